@@ -1,0 +1,111 @@
+//! The equation of state a scene chooses.
+
+use super::{Linear, Tait};
+use crate::{ParameterError, Real};
+use serde::{Deserialize, Serialize};
+
+/// An equation of state as written in a scene file (`[physics.eos]`):
+///
+/// ```toml
+/// type = "tait"          # or "linear"
+/// sound_speed = 20.0     # tait: c0
+/// gamma = 7.0            # tait
+/// clamp_negative = true  # optional, default false
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum EosSpec {
+    /// `p = k (rho - rho0)`; see [`Linear`].
+    Linear {
+        /// k.
+        stiffness: f64,
+        /// Replace negative pressure by 0.
+        #[serde(default)]
+        clamp_negative: bool,
+    },
+    /// `p = B ((rho/rho0)^gamma - 1)`; see [`Tait`].
+    Tait {
+        /// c0.
+        sound_speed: f64,
+        /// gamma.
+        gamma: f64,
+        /// Replace negative pressure by 0.
+        #[serde(default)]
+        clamp_negative: bool,
+    },
+}
+
+/// A built equation of state.
+///
+/// # Example
+/// ```
+/// use sph_core::eos::{Eos, EosSpec};
+/// let eos = Eos::<f64>::new(&EosSpec::Linear { stiffness: 10.0, clamp_negative: false }, 10.0).unwrap();
+/// assert_eq!(eos.pressure(10.0), 0.0);
+/// assert_eq!(eos.pressure(11.0), 10.0);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Eos<T> {
+    /// See [`Linear`].
+    Linear(Linear<T>),
+    /// See [`Tait`].
+    Tait(Tait<T>),
+}
+
+impl<T: Real> Eos<T> {
+    /// Builds the law of `spec` for rest density `rest_density`.
+    pub fn new(spec: &EosSpec, rest_density: f64) -> Result<Self, ParameterError> {
+        let rho0 = T::of(rest_density);
+        Ok(match *spec {
+            EosSpec::Linear {
+                stiffness,
+                clamp_negative,
+            } => Eos::Linear(Linear::new(T::of(stiffness), rho0, clamp_negative)?),
+            EosSpec::Tait {
+                sound_speed,
+                gamma,
+                clamp_negative,
+            } => Eos::Tait(Tait::new(
+                T::of(sound_speed),
+                T::of(gamma),
+                rho0,
+                clamp_negative,
+            )?),
+        })
+    }
+
+    /// Pressure at density `rho`.
+    #[inline]
+    pub fn pressure(&self, rho: T) -> T {
+        match self {
+            Eos::Linear(l) => l.pressure(rho),
+            Eos::Tait(t) => t.pressure(rho),
+        }
+    }
+
+    /// Speed of sound at rest density, for the CFL condition.
+    pub fn sound_speed(&self) -> T {
+        match self {
+            Eos::Linear(l) => l.sound_speed(),
+            Eos::Tait(t) => t.sound_speed,
+        }
+    }
+
+    /// Rest density rho0.
+    pub fn rest_density(&self) -> T {
+        match self {
+            Eos::Linear(l) => l.rest_density,
+            Eos::Tait(t) => t.rest_density,
+        }
+    }
+}
+
+/// `Ok` if `v` is finite and > 0, else an error naming `name`.
+pub(crate) fn positive<T: Real>(name: &str, v: T) -> Result<(), ParameterError> {
+    let f = v.as_f64();
+    if f.is_finite() && f > 0.0 {
+        Ok(())
+    } else {
+        Err(ParameterError::new(name, "must be finite and > 0", f))
+    }
+}

@@ -1,0 +1,68 @@
+//! The Wendland C2 kernel.
+
+use super::kernel::{Kernel, KernelLaplacian};
+use super::scale::Scale;
+use crate::Real;
+use crate::constants::WENDLAND_C2;
+
+/// The Wendland C2 kernel (Wendland 1995, "Piecewise polynomial, positive
+/// definite and compactly supported radial functions of minimal degree"),
+/// support h: `f(q) = (1 - q)^4 (1 + 4 q)`, `sigma_2 = 7 / pi`,
+/// `sigma_3 = 21 / (2 pi)`. Positive definite Fourier transform, so no pairing
+/// instability.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WendlandC2<T, const D: usize> {
+    s: Scale<T>,
+}
+
+impl<T: Real, const D: usize> WendlandC2<T, D> {
+    /// The kernel with support `h`; an error if h is not finite and positive.
+    pub fn new(h: T) -> Result<Self, crate::ParameterError> {
+        Ok(Self {
+            s: Scale::new::<D>(h, WENDLAND_C2)?,
+        })
+    }
+}
+
+impl<T: Real, const D: usize> Kernel<T, D> for WendlandC2<T, D> {
+    #[inline]
+    fn support(&self) -> T {
+        self.s.h
+    }
+
+    #[inline]
+    fn w(&self, r: T) -> T {
+        let q = self.s.q(r);
+        if q >= T::one() {
+            return T::zero();
+        }
+        let a = T::one() - q;
+        let a2 = a * a;
+        self.s.w * a2 * a2 * (T::one() + T::of(4.0) * q)
+    }
+
+    #[inline]
+    fn dw_dr(&self, r: T) -> T {
+        let q = self.s.q(r);
+        if q >= T::one() {
+            return T::zero();
+        }
+        let a = T::one() - q;
+        -self.s.g * T::of(20.0) * q * a * a * a
+    }
+}
+
+impl<T: Real, const D: usize> KernelLaplacian<T, D> for WendlandC2<T, D> {
+    #[inline]
+    fn laplacian_w(&self, r: T) -> T {
+        let q = self.s.q(r);
+        if q >= T::one() {
+            return T::zero();
+        }
+        let a = T::one() - q;
+        // f'' = -20 a^2 (1 - 4 q); f'/q = -20 a^3.
+        let dm1 = T::of(D as f64 - 1.0);
+        self.s.l
+            * (-T::of(20.0) * a * a * (T::one() - T::of(4.0) * q) - dm1 * T::of(20.0) * a * a * a)
+    }
+}

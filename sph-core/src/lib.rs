@@ -1,0 +1,29 @@
+//! The pure mathematics and model of sph: no I/O, no threads, no GPU.
+//!
+//! - [`Real`] and [`constants`]: the precisions (`f32`, `f64`), the
+//!   dimensions (2, 3) and every constant that depends on them.
+//! - [`kernels`]: spiky, poly6, viscosity, cubic spline and Wendland C2,
+//!   normalised per dimension.
+//! - [`eos`]: linear and Tait equations of state.
+//! - [`geometry`]: signed distance fields, positive in the fluid.
+//! - [`scene`]: the scene model read from TOML, with validation.
+//! - [`Solver`], [`Snapshot`], [`StepStats`], [`SolverError`]: the contract
+//!   every backend implements.
+#![deny(missing_docs)]
+
+pub mod constants;
+pub mod eos;
+mod error;
+pub mod geometry;
+pub mod kernels;
+mod real;
+pub mod scene;
+mod snapshot;
+mod solver;
+mod stats;
+
+pub use error::{ParameterError, SolverError};
+pub use real::Real;
+pub use snapshot::Snapshot;
+pub use solver::Solver;
+pub use stats::{NeighbourStats, StepStats};

@@ -1,0 +1,21 @@
+//! The scene model: everything a run needs, as read from a TOML file.
+//!
+//! Every enum is a kebab-case string in the file, every table rejects keys it
+//! does not know, and [`Scene::validate`] reports every problem at once, each
+//! with the path of its field (`fluid[0].spacing: must be > 0, got -0.1`).
+
+mod lattice;
+mod load;
+mod model;
+mod problems;
+mod validate;
+
+pub use lattice::Particles;
+pub use validate::MAX_PARTICLES;
+
+pub use load::SceneError;
+pub use model::{
+    Boundary, BoundaryModel, FluidBlock, Guard, Kernels, Numerics, Output, Physics, PressureForm,
+    Scene, Time, TimeStep, ViscositySpec,
+};
+pub use problems::{Problem, Problems};

@@ -1,0 +1,283 @@
+//! The scene's data types.
+
+use crate::eos::EosSpec;
+use crate::geometry::SdfSpec;
+use crate::kernels::KernelKind;
+use serde::{Deserialize, Serialize};
+
+/// A complete simulation set-up. See `scenes/*.toml` for commented examples.
+///
+/// # Example
+/// ```
+/// use sph_core::scene::Scene;
+/// let scene = Scene::from_toml_str(r#"
+///     name = "tiny"
+///     dimension = 2
+///     [[fluid]]
+///     origin = [0.1, 0.1]
+///     counts = [4, 4]
+///     spacing = 0.1
+///     [physics]
+///     smoothing_length = 0.2
+///     rest_density = 1000.0
+///     gravity = [0.0, -9.81]
+///     kernels = { density = "cubic-spline", pressure = "cubic-spline", viscosity = "viscosity" }
+///     eos = { type = "tait", sound_speed = 20.0, gamma = 7.0 }
+///     viscosity = { type = "none" }
+///     [boundary]
+///     geometry = { type = "inside-box", center = [1.0, 1.0], half_extents = [1.0, 1.0] }
+///     model = { type = "density-map" }
+///     [time]
+///     duration = 1.0
+///     step = { type = "fixed", dt = 1e-4 }
+/// "#).unwrap();
+/// assert_eq!(scene.particle_count(), 16);
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// A short name (`seed-1`), used for run directories.
+    pub name: String,
+    /// What the scene models, one or two sentences.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// 2 or 3.
+    pub dimension: usize,
+    /// Blocks of fluid particles on lattices; at least one.
+    pub fluid: Vec<FluidBlock>,
+    /// The physical model.
+    pub physics: Physics,
+    /// Walls: geometry and how fluid meets them.
+    pub boundary: Boundary,
+    /// Duration and time stepping.
+    pub time: Time,
+    /// Output cadence.
+    #[serde(default)]
+    pub output: Output,
+    /// Numerical housekeeping.
+    #[serde(default)]
+    pub numerics: Numerics,
+}
+
+/// A block of particles at rest (or moving together) on a lattice:
+/// `origin + spacing * (i, j[, k])` for `i < counts[0]`, ...
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidBlock {
+    /// Position of particle (0, 0[, 0]).
+    pub origin: Vec<f64>,
+    /// Particles along each axis, each >= 1.
+    pub counts: Vec<u64>,
+    /// Lattice spacing, > 0.
+    pub spacing: f64,
+    /// Mass of each particle. Give at most one of `mass` and `density`;
+    /// with neither, the mass is `rest_density * spacing^D`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    /// Density the block represents: mass = `density * spacing^D`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// Initial velocity of every particle (default zero).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<Vec<f64>>,
+}
+
+/// The physical model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Physics {
+    /// Kernel support radius h (the grid's cell size), > 0.
+    pub smoothing_length: f64,
+    /// Rest density rho0, > 0.
+    pub rest_density: f64,
+    /// Gravity vector, one entry per dimension.
+    pub gravity: Vec<f64>,
+    /// Kernel for each role.
+    pub kernels: Kernels,
+    /// Equation of state.
+    pub eos: EosSpec,
+    /// Form of the pressure force.
+    #[serde(default)]
+    pub pressure_form: PressureForm,
+    /// Viscosity model.
+    pub viscosity: ViscositySpec,
+}
+
+/// The kernel used in each role.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Kernels {
+    /// Density summation (needs a finite W(0): not `viscosity`).
+    pub density: KernelKind,
+    /// Pressure gradient (and Monaghan viscosity).
+    pub pressure: KernelKind,
+    /// Mueller viscosity's Laplacian (needs a Laplacian: not `spiky`).
+    pub viscosity: KernelKind,
+}
+
+/// How the pressure force is discretised.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PressureForm {
+    /// The seed's `-sum (p_i + p_j)/2 m_j/rho_j grad W` (Mueller 2003).
+    #[default]
+    Seed,
+    /// `-rho_i sum m_j (p_i/rho_i^2 + p_j/rho_j^2) grad W`, which conserves
+    /// momentum exactly (Monaghan 1992).
+    Symmetric,
+}
+
+/// The viscosity model.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ViscositySpec {
+    /// No viscosity: the solver has no viscosity loop.
+    None,
+    /// Mueller et al. 2003: `mu sum (v_j - v_i) m_j/rho_j lap W`.
+    Mueller {
+        /// Dynamic viscosity mu >= 0.
+        mu: f64,
+    },
+    /// Monaghan (1992) artificial viscosity, with `alpha` (linear) and
+    /// `beta` (quadratic, default 0) terms.
+    Monaghan {
+        /// alpha >= 0 (typically 0.01 to 0.1).
+        alpha: f64,
+        /// beta >= 0.
+        #[serde(default)]
+        beta: f64,
+    },
+}
+
+/// Walls: the geometry and how fluid meets it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Boundary {
+    /// Where the fluid may be (positive inside the fluid's domain).
+    pub geometry: SdfSpec,
+    /// The boundary model.
+    pub model: BoundaryModel,
+    /// The last-resort non-penetration guard; absent: off.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guard: Option<Guard>,
+}
+
+/// How fluid meets walls.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum BoundaryModel {
+    /// No wall forces (the geometry still bounds the statistics).
+    None,
+    /// The seed's penalty force `k_s (r - phi) grad phi` (times rho) when
+    /// `phi < r`.
+    Penalty {
+        /// k_s > 0.
+        stiffness: f64,
+        /// r > 0.
+        particle_radius: f64,
+    },
+    /// Koschier & Bender (2017) density map, planar-wall approximation.
+    DensityMap {
+        /// Samples of the tabulated wall integral over [0, h] (>= 16).
+        #[serde(default = "default_table_resolution")]
+        resolution: usize,
+    },
+}
+
+fn default_table_resolution() -> usize {
+    1024
+}
+
+/// The non-penetration guard: a particle closer than `margin` to the wall
+/// is put back at `phi = margin` and loses its velocity into the wall.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Guard {
+    /// Distance from the wall the guard keeps, >= 0.
+    pub margin: f64,
+}
+
+/// Duration and time stepping.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Time {
+    /// Simulated time to run, > 0.
+    pub duration: f64,
+    /// How dt is chosen.
+    pub step: TimeStep,
+}
+
+/// How the time step is chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum TimeStep {
+    /// A fixed dt.
+    Fixed {
+        /// dt > 0.
+        dt: f64,
+    },
+    /// `dt = min(l_v h/(c + v_max), l_f sqrt(h/a_max), l_nu h^2/nu)`,
+    /// clamped to `[dt_min, dt_max]`.
+    Cfl {
+        /// Advection/sound factor l_v in (0, 1].
+        #[serde(default = "default_lambda_v")]
+        lambda_v: f64,
+        /// Force factor l_f in (0, 1].
+        #[serde(default = "default_lambda_f")]
+        lambda_f: f64,
+        /// Viscous factor l_nu in (0, 1].
+        #[serde(default = "default_lambda_nu")]
+        lambda_nu: f64,
+        /// Lower bound, > 0: a step below it stops the run as unstable.
+        dt_min: f64,
+        /// Upper bound, >= dt_min.
+        dt_max: f64,
+    },
+}
+
+fn default_lambda_v() -> f64 {
+    0.4
+}
+fn default_lambda_f() -> f64 {
+    0.25
+}
+fn default_lambda_nu() -> f64 {
+    0.125
+}
+
+/// Output cadence.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// Write a frame every this many steps (>= 1); step 0 and the last step
+    /// are always written.
+    pub every: u64,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self { every: 10 }
+    }
+}
+
+/// Numerical housekeeping that does not change the physics.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Numerics {
+    /// Reorder particle arrays by cell (Z-order) every this many steps
+    /// (>= 1), for memory locality.
+    #[serde(default = "default_reorder_every")]
+    pub reorder_every: u64,
+}
+
+fn default_reorder_every() -> u64 {
+    64
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Self {
+            reorder_every: default_reorder_every(),
+        }
+    }
+}

@@ -1,0 +1,245 @@
+//! Scene validation: every problem at once, each with its field path.
+
+use super::{BoundaryModel, Problems, Scene, TimeStep, ViscositySpec};
+use crate::eos::EosSpec;
+use crate::geometry::Sdf;
+
+/// The most particles a scene may hold: ids are `u32` on the GPU.
+pub const MAX_PARTICLES: u64 = u32::MAX as u64;
+
+impl Scene {
+    /// Checks every field and every cross-field rule; `Err` lists all
+    /// problems found, in field order.
+    ///
+    /// # Example
+    /// ```
+    /// # let text = include_str!("../../tests/data/minimal_2d.toml");
+    /// use sph_core::scene::Scene;
+    /// let mut scene: Scene = toml::from_str(text).unwrap();
+    /// scene.fluid[0].spacing = -0.1;
+    /// let problems = scene.validate().unwrap_err();
+    /// assert!(problems.to_string().contains("fluid[0].spacing: must be finite and > 0, got -0.1"));
+    /// ```
+    pub fn validate(&self) -> Result<(), Problems> {
+        let mut p = Problems::default();
+        let dim = if matches!(self.dimension, 2 | 3) {
+            self.dimension
+        } else {
+            p.push(
+                "dimension",
+                format!("must be 2 or 3, got {}", self.dimension),
+            );
+            0
+        };
+        if self.name.trim().is_empty() {
+            p.push("name", "must not be empty");
+        }
+        self.validate_fluid(dim, &mut p);
+        self.validate_physics(dim, &mut p);
+        self.validate_boundary(dim, &mut p);
+        self.validate_time(&mut p);
+        if self.output.every == 0 {
+            p.push("output.every", "must be >= 1 (steps between frames), got 0");
+        }
+        if self.numerics.reorder_every == 0 {
+            p.push(
+                "numerics.reorder_every",
+                "must be >= 1 (steps between reorders), got 0",
+            );
+        }
+        if p.is_empty() && dim != 0 {
+            self.validate_fluid_inside(&mut p);
+        }
+        if p.is_empty() { Ok(()) } else { Err(p) }
+    }
+
+    fn validate_fluid(&self, dim: usize, p: &mut Problems) {
+        if self.fluid.is_empty() {
+            p.push("fluid", "must hold at least one block ([[fluid]])");
+        }
+        let mut total: u64 = 0;
+        for (b, block) in self.fluid.iter().enumerate() {
+            let path = format!("fluid[{b}]");
+            p.vector(&format!("{path}.origin"), &block.origin, dim);
+            if dim != 0 && block.counts.len() != dim {
+                p.push(
+                    format!("{path}.counts"),
+                    format!(
+                        "must have {dim} entries for a {dim}D scene, got {}",
+                        block.counts.len()
+                    ),
+                );
+            }
+            for (k, c) in block.counts.iter().enumerate() {
+                if *c == 0 {
+                    p.push(format!("{path}.counts[{k}]"), "must be >= 1, got 0");
+                }
+            }
+            let n = block
+                .counts
+                .iter()
+                .try_fold(1u64, |acc, c| acc.checked_mul(*c));
+            total = total.saturating_add(n.unwrap_or(u64::MAX));
+            p.positive(&format!("{path}.spacing"), block.spacing);
+            if block.mass.is_some() && block.density.is_some() {
+                p.push(
+                    format!("{path}.mass"),
+                    "give at most one of `mass` and `density`",
+                );
+            }
+            if let Some(m) = block.mass {
+                p.positive(&format!("{path}.mass"), m);
+            }
+            if let Some(d) = block.density {
+                p.positive(&format!("{path}.density"), d);
+            }
+            if let Some(v) = &block.velocity {
+                p.vector(&format!("{path}.velocity"), v, dim);
+            }
+        }
+        if total > MAX_PARTICLES {
+            p.push(
+                "fluid",
+                format!("holds {total} particles, more than the {MAX_PARTICLES} allowed"),
+            );
+        }
+    }
+
+    fn validate_physics(&self, dim: usize, p: &mut Problems) {
+        let ph = &self.physics;
+        p.positive("physics.smoothing_length", ph.smoothing_length);
+        p.positive("physics.rest_density", ph.rest_density);
+        p.vector("physics.gravity", &ph.gravity, dim);
+        if !ph.kernels.density.has_finite_centre() {
+            p.push(
+                "physics.kernels.density",
+                format!("`{}` is singular at r = 0 and cannot sum density; use spiky, poly6, cubic-spline or wendland-c2", ph.kernels.density),
+            );
+        }
+        if !ph.kernels.pressure.has_finite_centre() {
+            p.push(
+                "physics.kernels.pressure",
+                format!("`{}` has an unbounded gradient at r = 0; use spiky, poly6, cubic-spline or wendland-c2", ph.kernels.pressure),
+            );
+        }
+        if matches!(ph.viscosity, ViscositySpec::Mueller { .. })
+            && !ph.kernels.viscosity.has_laplacian()
+        {
+            p.push(
+                "physics.kernels.viscosity",
+                format!("`{}` has no Laplacian at r = 0; use viscosity, poly6, cubic-spline or wendland-c2", ph.kernels.viscosity),
+            );
+        }
+        match ph.eos {
+            EosSpec::Linear { stiffness, .. } => p.positive("physics.eos.stiffness", stiffness),
+            EosSpec::Tait {
+                sound_speed, gamma, ..
+            } => {
+                p.positive("physics.eos.sound_speed", sound_speed);
+                if !(gamma.is_finite() && (1.0..=20.0).contains(&gamma)) {
+                    p.push(
+                        "physics.eos.gamma",
+                        format!("must be in [1, 20], got {gamma}"),
+                    );
+                }
+            }
+        }
+        match ph.viscosity {
+            ViscositySpec::None => {}
+            ViscositySpec::Mueller { mu } => p.non_negative("physics.viscosity.mu", mu),
+            ViscositySpec::Monaghan { alpha, beta } => {
+                p.non_negative("physics.viscosity.alpha", alpha);
+                p.non_negative("physics.viscosity.beta", beta);
+            }
+        }
+    }
+
+    fn validate_boundary(&self, dim: usize, p: &mut Problems) {
+        let b = &self.boundary;
+        b.geometry.validate("boundary.geometry", dim, p);
+        match b.model {
+            BoundaryModel::None => {}
+            BoundaryModel::Penalty {
+                stiffness,
+                particle_radius,
+            } => {
+                p.positive("boundary.model.stiffness", stiffness);
+                p.positive("boundary.model.particle_radius", particle_radius);
+            }
+            BoundaryModel::DensityMap { resolution } => {
+                if !(16..=1 << 20).contains(&resolution) {
+                    p.push(
+                        "boundary.model.resolution",
+                        format!("must be in [16, 1048576], got {resolution}"),
+                    );
+                }
+            }
+        }
+        if let Some(g) = b.guard {
+            p.non_negative("boundary.guard.margin", g.margin);
+        }
+    }
+
+    fn validate_time(&self, p: &mut Problems) {
+        p.positive("time.duration", self.time.duration);
+        match self.time.step {
+            TimeStep::Fixed { dt } => p.positive("time.step.dt", dt),
+            TimeStep::Cfl {
+                lambda_v,
+                lambda_f,
+                lambda_nu,
+                dt_min,
+                dt_max,
+            } => {
+                p.fraction("time.step.lambda_v", lambda_v);
+                p.fraction("time.step.lambda_f", lambda_f);
+                p.fraction("time.step.lambda_nu", lambda_nu);
+                p.positive("time.step.dt_min", dt_min);
+                p.positive("time.step.dt_max", dt_max);
+                if dt_min.is_finite() && dt_max.is_finite() && dt_max < dt_min {
+                    p.push(
+                        "time.step.dt_max",
+                        format!("must be >= dt_min ({dt_min}), got {dt_max}"),
+                    );
+                }
+            }
+        }
+    }
+
+    /// Every particle must start strictly inside the fluid's domain.
+    fn validate_fluid_inside(&self, p: &mut Problems) {
+        match self.dimension {
+            2 => self.fluid_inside::<2>(p),
+            _ => self.fluid_inside::<3>(p),
+        }
+    }
+
+    fn fluid_inside<const D: usize>(&self, p: &mut Problems) {
+        let sdf = match self.boundary.geometry.build::<f64, D>() {
+            Ok(s) => s,
+            Err(e) => return p.push(format!("boundary.geometry.{}", e.name), e.message),
+        };
+        for (b, block) in self.fluid.iter().enumerate() {
+            let mut outside = 0u64;
+            let mut first = None;
+            for (k, x) in block.lattice::<f64, D>().enumerate() {
+                let phi = sdf.distance(&x);
+                if phi <= 0.0 {
+                    outside += 1;
+                    first.get_or_insert((k, x, phi));
+                }
+            }
+            if let Some((k, x, phi)) = first {
+                p.push(
+                    format!("fluid[{b}]"),
+                    format!(
+                        "{outside} particle(s) start outside the boundary geometry; the first is \
+                         particle {k} at {:?} with distance {phi:.4} (must be > 0 inside the fluid's \
+                         domain); move `origin`, or shrink `counts` or `spacing`",
+                        x.as_slice()
+                    ),
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,83 @@
+//! The trait every backend implements.
+
+use crate::{Snapshot, SolverError, StepStats};
+
+/// An SPH solver for one scene, in dimension `D`. Object safe: a
+/// `Box<dyn Solver<2>>` can hold any backend.
+///
+/// Contract: a solver built from a scene computes exactly the terms that
+/// scene enables; `step` either advances the state by one time step or
+/// returns an error and leaves the last good state readable through
+/// `snapshot`; `snapshot` is in original particle order.
+///
+/// # Example
+/// A toy backend (ballistic particles, no SPH) shows the shape of the trait:
+/// ```
+/// use nalgebra::Vector2;
+/// use sph_core::{Snapshot, Solver, SolverError, StepStats};
+///
+/// struct Ballistic { snap: Snapshot<2>, dt: f64 }
+///
+/// impl Solver<2> for Ballistic {
+///     fn step(&mut self) -> Result<StepStats, SolverError> {
+///         for (x, v) in self.snap.positions.iter_mut().zip(&mut self.snap.velocities) {
+///             v.y -= 9.81 * self.dt;
+///             *x += *v * self.dt;
+///         }
+///         self.snap.time += self.dt;
+///         self.snap.step += 1;
+///         Ok(self.stats())
+///     }
+///     fn time(&self) -> f64 { self.snap.time }
+///     fn len(&self) -> usize { self.snap.len() }
+///     fn snapshot(&self) -> Result<Snapshot<2>, SolverError> { Ok(self.snap.clone()) }
+///     fn stats(&self) -> StepStats {
+///         StepStats { step: self.snap.step, time: self.snap.time, dt: self.dt, ..StepStats::default() }
+///     }
+///     fn backend(&self) -> &'static str { "ballistic" }
+/// }
+///
+/// let snap = Snapshot {
+///     ids: vec![0], positions: vec![Vector2::zeros()], velocities: vec![Vector2::zeros()],
+///     densities: vec![1.0], pressures: vec![0.0], ..Snapshot::default()
+/// };
+/// let mut solver: Box<dyn Solver<2>> = Box::new(Ballistic { snap, dt: 0.01 });
+/// solver.advance_to(0.1).unwrap();
+/// assert!((solver.time() - 0.1).abs() < 1e-9);
+/// assert!(solver.snapshot().unwrap().positions[0].y < 0.0);
+/// ```
+pub trait Solver<const D: usize>: Send {
+    /// Advances by one time step.
+    fn step(&mut self) -> Result<StepStats, SolverError>;
+
+    /// Steps until the simulated time reaches `t` (within a millionth of a
+    /// step). Backends may shorten the last step to land on `t`; this
+    /// default takes whole steps.
+    fn advance_to(&mut self, t: f64) -> Result<StepStats, SolverError> {
+        let mut stats = self.stats();
+        while self.time() < t - 1e-6 * stats.dt.max(f64::MIN_POSITIVE) {
+            stats = self.step()?;
+        }
+        Ok(stats)
+    }
+
+    /// Simulated time.
+    fn time(&self) -> f64;
+
+    /// Number of particles.
+    fn len(&self) -> usize;
+
+    /// Whether the solver holds no particles.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The state, in original particle order (a device readback on the GPU).
+    fn snapshot(&self) -> Result<Snapshot<D>, SolverError>;
+
+    /// Statistics of the latest step.
+    fn stats(&self) -> StepStats;
+
+    /// The backend's name: `"serial"`, `"rayon"`, `"gpu"`.
+    fn backend(&self) -> &'static str;
+}

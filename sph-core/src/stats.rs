@@ -1,0 +1,39 @@
+//! What a step measured.
+
+/// Neighbour counts over all particles (a particle counts itself).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct NeighbourStats {
+    /// Fewest neighbours of any particle.
+    pub min: u32,
+    /// Mean over particles.
+    pub mean: f64,
+    /// Most neighbours of any particle.
+    pub max: u32,
+}
+
+/// Statistics of the latest step, and totals since the start.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepStats {
+    /// Steps taken.
+    pub step: u64,
+    /// Simulated time after the step.
+    pub time: f64,
+    /// dt of the latest step.
+    pub dt: f64,
+    /// Smallest dt used so far.
+    pub dt_min: f64,
+    /// Largest dt used so far.
+    pub dt_max: f64,
+    /// Neighbour counts of the latest step.
+    pub neighbours: NeighbourStats,
+    /// Largest particle speed after the step.
+    pub max_speed: f64,
+    /// Largest `|rho - rho0| / rho0` over particles in the latest step.
+    pub max_density_error: f64,
+    /// Mean `|rho - rho0| / rho0` over particles in the latest step.
+    pub mean_density_error: f64,
+    /// How often the non-penetration guard acted, in total.
+    pub guard_activations: u64,
+    /// Particles with `phi <= 0` (outside the fluid's domain) after the step.
+    pub particles_outside: u64,
+}
