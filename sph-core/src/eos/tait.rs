@@ -18,7 +18,6 @@ pub struct Tait<T> {
     /// Whether negative pressures are replaced by 0.
     pub clamp_negative: bool,
     b: T,
-    inv_rest_density: T,
     /// gamma as an integer when it is one: `powi` is exact and faster.
     gamma_int: Option<i32>,
 }
@@ -44,7 +43,6 @@ impl<T: Real> Tait<T> {
             rest_density,
             clamp_negative,
             b: rest_density * sound_speed * sound_speed / gamma,
-            inv_rest_density: T::one() / rest_density,
             gamma_int,
         })
     }
@@ -57,7 +55,9 @@ impl<T: Real> Tait<T> {
     /// Pressure at density `rho`.
     #[inline]
     pub fn pressure(&self, rho: T) -> T {
-        let ratio = rho * self.inv_rest_density;
+        // A division, not a multiplication by 1/rho0: rho0/rho0 is exactly
+        // 1, so p(rho0) = 0 exactly in both precisions.
+        let ratio = rho / self.rest_density;
         let pow = match self.gamma_int {
             Some(n) => ratio.powi(n),
             None => ratio.powf(self.gamma),

@@ -32,11 +32,11 @@ impl<T: Real, const D: usize> Kernel<T, D> for CubicSpline<T, D> {
 
     #[inline]
     fn w(&self, r: T) -> T {
-        let q = self.s.q(r);
         let half = T::of(0.5);
-        if q >= T::one() {
-            T::zero()
-        } else if q <= half {
+        let Some(q) = self.s.inside(r) else {
+            return T::zero();
+        };
+        if q <= half {
             self.s.w * (T::of(6.0) * (q * q * q - q * q) + T::one())
         } else {
             let a = T::one() - q;
@@ -46,11 +46,11 @@ impl<T: Real, const D: usize> Kernel<T, D> for CubicSpline<T, D> {
 
     #[inline]
     fn dw_dr(&self, r: T) -> T {
-        let q = self.s.q(r);
         let half = T::of(0.5);
-        if q >= T::one() {
-            T::zero()
-        } else if q <= half {
+        let Some(q) = self.s.inside(r) else {
+            return T::zero();
+        };
+        if q <= half {
             self.s.g * T::of(6.0) * q * (T::of(3.0) * q - T::of(2.0))
         } else {
             let a = T::one() - q;
@@ -62,12 +62,12 @@ impl<T: Real, const D: usize> Kernel<T, D> for CubicSpline<T, D> {
 impl<T: Real, const D: usize> KernelLaplacian<T, D> for CubicSpline<T, D> {
     #[inline]
     fn laplacian_w(&self, r: T) -> T {
-        let q = self.s.q(r);
         let half = T::of(0.5);
         let dm1 = T::of(D as f64 - 1.0);
-        if q >= T::one() {
-            T::zero()
-        } else if q <= half {
+        let Some(q) = self.s.inside(r) else {
+            return T::zero();
+        };
+        if q <= half {
             // f'' = 36 q - 12; f'/q = 18 q - 12 (finite at q = 0).
             self.s.l * (T::of(36.0) * q - T::of(12.0) + dm1 * (T::of(18.0) * q - T::of(12.0)))
         } else {

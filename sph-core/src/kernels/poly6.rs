@@ -30,20 +30,18 @@ impl<T: Real, const D: usize> Kernel<T, D> for Poly6<T, D> {
 
     #[inline]
     fn w(&self, r: T) -> T {
-        let q = self.s.q(r);
-        if q >= T::one() {
+        let Some(q) = self.s.inside(r) else {
             return T::zero();
-        }
+        };
         let a = T::one() - q * q;
         self.s.w * a * a * a
     }
 
     #[inline]
     fn dw_dr(&self, r: T) -> T {
-        let q = self.s.q(r);
-        if q >= T::one() {
+        let Some(q) = self.s.inside(r) else {
             return T::zero();
-        }
+        };
         let a = T::one() - q * q;
         -T::of(6.0) * self.s.g * q * a * a
     }
@@ -52,10 +50,9 @@ impl<T: Real, const D: usize> Kernel<T, D> for Poly6<T, D> {
 impl<T: Real, const D: usize> KernelLaplacian<T, D> for Poly6<T, D> {
     #[inline]
     fn laplacian_w(&self, r: T) -> T {
-        let q = self.s.q(r);
-        if q >= T::one() {
+        let Some(q) = self.s.inside(r) else {
             return T::zero();
-        }
+        };
         let a = T::one() - q * q;
         // f'' + (D - 1) f'/q with f'/q = -6 a^2, f'' = -6 a^2 + 24 q^2 a.
         let d = T::of(D as f64);

@@ -56,9 +56,11 @@ impl<T: Real> Scale<T> {
         }
     }
 
-    /// `q = r / h`.
+    /// `Some(q)` strictly inside the support, `None` for `r >= h` (tested
+    /// on r itself, so that `W(h)` is exactly 0 whatever the rounding of q).
     #[inline(always)]
-    pub fn q(&self, r: T) -> T {
-        r * self.inv_h
+    pub fn inside(&self, r: T) -> Option<T> {
+        let q = r * self.inv_h;
+        (r < self.h && q < T::one()).then_some(q)
     }
 }

@@ -32,20 +32,18 @@ impl<T: Real, const D: usize> Kernel<T, D> for Spiky<T, D> {
 
     #[inline]
     fn w(&self, r: T) -> T {
-        let q = self.s.q(r);
-        if q >= T::one() {
+        let Some(q) = self.s.inside(r) else {
             return T::zero();
-        }
+        };
         let a = T::one() - q;
         self.s.w * a * a * a
     }
 
     #[inline]
     fn dw_dr(&self, r: T) -> T {
-        let q = self.s.q(r);
-        if q >= T::one() {
+        let Some(q) = self.s.inside(r) else {
             return T::zero();
-        }
+        };
         let a = T::one() - q;
         -T::of(3.0) * self.s.g * a * a
     }

@@ -32,11 +32,12 @@ impl<T: Real, const D: usize> Viscosity<T, D> {
         })
     }
 
+    /// q inside the support, held at the floor near the singular centre.
     #[inline(always)]
-    fn held_q(&self, r: T) -> T {
-        let q = self.s.q(r);
+    fn held_q(&self, r: T) -> Option<T> {
+        let q = self.s.inside(r)?;
         let floor = singular_q_floor::<T>();
-        if q < floor { floor } else { q }
+        Some(if q < floor { floor } else { q })
     }
 }
 
@@ -48,10 +49,9 @@ impl<T: Real, const D: usize> Kernel<T, D> for Viscosity<T, D> {
 
     #[inline]
     fn w(&self, r: T) -> T {
-        let q = self.held_q(r);
-        if q >= T::one() {
+        let Some(q) = self.held_q(r) else {
             return T::zero();
-        }
+        };
         let f = if D == 2 {
             q * q / T::of(4.0) - q * q * q / T::of(9.0) - T::of(5.0 / 36.0) - q.ln() / T::of(6.0)
         } else {
@@ -63,10 +63,9 @@ impl<T: Real, const D: usize> Kernel<T, D> for Viscosity<T, D> {
 
     #[inline]
     fn dw_dr(&self, r: T) -> T {
-        let q = self.held_q(r);
-        if q >= T::one() {
+        let Some(q) = self.held_q(r) else {
             return T::zero();
-        }
+        };
         let df = if D == 2 {
             q / T::of(2.0) - q * q / T::of(3.0) - T::one() / (T::of(6.0) * q)
         } else {
@@ -79,10 +78,9 @@ impl<T: Real, const D: usize> Kernel<T, D> for Viscosity<T, D> {
 impl<T: Real, const D: usize> KernelLaplacian<T, D> for Viscosity<T, D> {
     #[inline]
     fn laplacian_w(&self, r: T) -> T {
-        let q = self.s.q(r);
-        if q >= T::one() {
+        let Some(q) = self.s.inside(r) else {
             return T::zero();
-        }
+        };
         // Dimensionless Laplacian: 1 - q in 2D (sigma 40/pi), 6 (1 - q) in
         // 3D (sigma 15/(2 pi), so 45/pi overall).
         let c = if D == 2 { T::one() } else { T::of(6.0) };

@@ -32,10 +32,9 @@ impl<T: Real, const D: usize> Kernel<T, D> for WendlandC2<T, D> {
 
     #[inline]
     fn w(&self, r: T) -> T {
-        let q = self.s.q(r);
-        if q >= T::one() {
+        let Some(q) = self.s.inside(r) else {
             return T::zero();
-        }
+        };
         let a = T::one() - q;
         let a2 = a * a;
         self.s.w * a2 * a2 * (T::one() + T::of(4.0) * q)
@@ -43,10 +42,9 @@ impl<T: Real, const D: usize> Kernel<T, D> for WendlandC2<T, D> {
 
     #[inline]
     fn dw_dr(&self, r: T) -> T {
-        let q = self.s.q(r);
-        if q >= T::one() {
+        let Some(q) = self.s.inside(r) else {
             return T::zero();
-        }
+        };
         let a = T::one() - q;
         -self.s.g * T::of(20.0) * q * a * a * a
     }
@@ -55,10 +53,9 @@ impl<T: Real, const D: usize> Kernel<T, D> for WendlandC2<T, D> {
 impl<T: Real, const D: usize> KernelLaplacian<T, D> for WendlandC2<T, D> {
     #[inline]
     fn laplacian_w(&self, r: T) -> T {
-        let q = self.s.q(r);
-        if q >= T::one() {
+        let Some(q) = self.s.inside(r) else {
             return T::zero();
-        }
+        };
         let a = T::one() - q;
         // f'' = -20 a^2 (1 - 4 q); f'/q = -20 a^3.
         let dm1 = T::of(D as f64 - 1.0);

@@ -234,7 +234,7 @@ impl Scene {
                     format!("fluid[{b}]"),
                     format!(
                         "{outside} particle(s) start outside the boundary geometry; the first is \
-                         particle {k} at {:?} with distance {phi:.4} (must be > 0 inside the fluid's \
+                         particle {k} at {:?} with distance {phi:.3e} (must be > 0 inside the fluid's \
                          domain); move `origin`, or shrink `counts` or `spacing`",
                         x.as_slice()
                     ),
