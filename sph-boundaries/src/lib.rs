@@ -1,1 +1,20 @@
-//! x
+//! How fluid meets walls: boundary models over the SDF geometry of
+//! `sph-core`, as pure per-particle functions that every backend calls.
+//!
+//! - [`Penalty`]: the seed program's penalty force.
+//! - [`DensityMap`]: after Koschier & Bender (2017), the wall's share of the
+//!   kernel integral as a function of the wall distance, tabulated once.
+//! - [`NonPenetrationGuard`]: the last-resort projection back into the fluid.
+//! - [`Walls`]: one scene's geometry, model and guard, built from its
+//!   [`Boundary`](sph_core::scene::Boundary) table.
+#![deny(missing_docs)]
+
+mod koschier2017_density_map;
+mod non_penetration_guard;
+mod penalty;
+mod walls;
+
+pub use koschier2017_density_map::DensityMap;
+pub use non_penetration_guard::NonPenetrationGuard;
+pub use penalty::Penalty;
+pub use walls::{WallModel, WallSample, Walls};

@@ -1,0 +1,265 @@
+//! The density-map boundary of Koschier & Bender (2017).
+
+use nalgebra::SVector;
+use sph_core::kernels::Kernel;
+use sph_core::scene::PressureForm;
+use sph_core::{ParameterError, Real};
+
+/// Wall density and pressure force after Koschier & Bender (2017), "Density
+/// maps for improved SPH boundary handling" (SCA '17), in the planar-wall
+/// approximation.
+///
+/// A particle at distance `phi` from a wall sees the solid as the half-space
+/// beyond a plane at that distance. The solid's share of the kernel integral,
+///
+/// `Gamma(phi) = int_{solid} W(|x - y|) dy`,
+///
+/// depends on `phi / h` only; it is tabulated once per kernel and h, on
+/// `resolution` intervals of `[0, h]` (with `Gamma(-phi) = 1 - Gamma(phi)`
+/// for particles that have entered the wall, and 0 beyond h). The solid acts
+/// as rest-density fluid: it adds `rho0 Gamma(phi)` to the density, so the
+/// density of a particle at a wall is right without boundary particles, and
+/// it exerts a pressure force whose gradient term is
+/// `grad (rho0 Gamma) = rho0 Gamma'(phi) grad phi`, with the particle's own
+/// pressure mirrored into the wall (clamped at 0: a wall pushes, it never
+/// pulls).
+///
+/// Between samples, Gamma is interpolated by cubic Hermite (with the exact
+/// derivative at the samples) and Gamma' linearly.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DensityMap<T, const D: usize> {
+    h: T,
+    inv_h: T,
+    rest_density: T,
+    intervals: usize,
+    /// Gamma at s_k = k / intervals, k = 0..=intervals.
+    gamma: Vec<T>,
+    /// -dGamma/ds at s_k (s = phi / h), which is >= 0.
+    slope: Vec<T>,
+}
+
+impl<T: Real, const D: usize> DensityMap<T, D> {
+    /// Tabulates the map for `kernel` (evaluated in `f64`; its support is h)
+    /// on `resolution >= 16` intervals, for rest density `rest_density`.
+    ///
+    /// # Example
+    /// ```
+    /// use sph_boundaries::DensityMap;
+    /// use sph_core::kernels::CubicSpline;
+    /// let k = CubicSpline::<f64, 2>::new(0.1).unwrap();
+    /// let map = DensityMap::<f64, 2>::new(&k, 1000.0, 1024).unwrap();
+    /// assert!((map.volume_fraction(0.0) - 0.5).abs() < 1e-9); // on the wall: half the kernel is solid
+    /// assert_eq!(map.volume_fraction(0.1), 0.0);              // one h away: none
+    /// ```
+    pub fn new<K: Kernel<f64, D>>(
+        kernel: &K,
+        rest_density: f64,
+        resolution: usize,
+    ) -> Result<Self, ParameterError> {
+        if !(16..=1 << 20).contains(&resolution) {
+            return Err(ParameterError::new(
+                "resolution",
+                "must be in [16, 1048576]",
+                resolution as f64,
+            ));
+        }
+        if !(rest_density.is_finite() && rest_density > 0.0) {
+            return Err(ParameterError::new(
+                "rest_density",
+                "must be finite and > 0",
+                rest_density,
+            ));
+        }
+        let h = kernel.support();
+        let n = resolution;
+        let plane = |t: f64| plane_integral::<K, D>(kernel, t);
+        let mut slope = vec![0.0f64; n + 1];
+        let mut gamma = vec![0.0f64; n + 1];
+        for k in (0..n).rev() {
+            let (a, b) = (k as f64 / n as f64 * h, (k + 1) as f64 / n as f64 * h);
+            gamma[k] = gamma[k + 1] + gauss(&plane, a, b, &GL4);
+        }
+        for (k, s) in slope.iter_mut().enumerate() {
+            // -dGamma/ds = h * A(s h).
+            *s = h * plane(k as f64 / n as f64 * h);
+        }
+        Ok(Self {
+            h: T::of(h),
+            inv_h: T::of(1.0 / h),
+            rest_density: T::of(rest_density),
+            intervals: n,
+            gamma: gamma.into_iter().map(T::of).collect(),
+            slope: slope.into_iter().map(T::of).collect(),
+        })
+    }
+
+    /// The support h: the wall does nothing for `phi >= h`.
+    pub fn range(&self) -> T {
+        self.h
+    }
+
+    /// Table position of `s in [0, 1)`: interval index and fraction.
+    #[inline]
+    fn locate(&self, s: T) -> (usize, T) {
+        let x = s * T::of(self.intervals as f64);
+        let k = x.floor();
+        let idx = (k.as_f64() as usize).min(self.intervals - 1);
+        (idx, x - T::of(idx as f64))
+    }
+
+    /// `Gamma(s)` for `s = phi / h in [0, 1)`.
+    #[inline]
+    fn gamma_positive(&self, s: T) -> T {
+        let (k, u) = self.locate(s);
+        let ds = T::one() / T::of(self.intervals as f64);
+        let (u2, u3) = (u * u, u * u * u);
+        let two = T::of(2.0);
+        let three = T::of(3.0);
+        let h00 = two * u3 - three * u2 + T::one();
+        let h10 = u3 - two * u2 + u;
+        let h01 = -two * u3 + three * u2;
+        let h11 = u3 - u2;
+        h00 * self.gamma[k] - h10 * ds * self.slope[k] + h01 * self.gamma[k + 1]
+            - h11 * ds * self.slope[k + 1]
+    }
+
+    /// The solid's share of the kernel integral at wall distance `phi`:
+    /// 0 for `phi >= h`, 1/2 on the wall, 1 for `phi <= -h`.
+    #[inline]
+    pub fn volume_fraction(&self, phi: T) -> T {
+        let s = phi * self.inv_h;
+        if s >= T::one() {
+            T::zero()
+        } else if s <= -T::one() {
+            T::one()
+        } else if s >= T::zero() {
+            self.gamma_positive(s)
+        } else {
+            T::one() - self.gamma_positive(-s)
+        }
+    }
+
+    /// `d Gamma / d phi` (<= 0: the share shrinks away from the wall).
+    #[inline]
+    pub fn volume_fraction_derivative(&self, phi: T) -> T {
+        let s = (phi * self.inv_h).abs();
+        if s >= T::one() {
+            return T::zero();
+        }
+        let (k, u) = self.locate(s);
+        -(self.slope[k] * (T::one() - u) + self.slope[k + 1] * u) * self.inv_h
+    }
+
+    /// The wall's contribution to a particle's density, `rho0 Gamma(phi)`.
+    #[inline]
+    pub fn density(&self, phi: T) -> T {
+        self.rest_density * self.volume_fraction(phi)
+    }
+
+    /// Gradient of the wall's density contribution with respect to the
+    /// particle's position, `rho0 Gamma'(phi) grad phi`.
+    #[inline]
+    pub fn density_gradient(&self, phi: T, grad: &SVector<T, D>) -> SVector<T, D> {
+        grad * (self.rest_density * self.volume_fraction_derivative(phi))
+    }
+
+    /// The wall's pressure acceleration on a particle with pressure `p` and
+    /// density `rho`, the continuum limit of the fluid's pressure sum with the
+    /// wall as rest-density fluid at pressure `max(p, 0)`:
+    /// symmetric `-(p/rho^2 + p/rho0^2) grad(rho0 Gamma)`,
+    /// seed `-(p / rho) Gamma'(phi) grad phi`.
+    #[inline]
+    pub fn pressure_acceleration(
+        &self,
+        phi: T,
+        grad: &SVector<T, D>,
+        p: T,
+        rho: T,
+        form: PressureForm,
+    ) -> SVector<T, D> {
+        let pw = p.max(T::zero());
+        let dg = self.volume_fraction_derivative(phi);
+        let factor = match form {
+            PressureForm::Symmetric => {
+                (pw / (rho * rho) + pw / (self.rest_density * self.rest_density))
+                    * self.rest_density
+            }
+            PressureForm::Seed => pw / rho,
+        };
+        grad * (-factor * dg)
+    }
+}
+
+/// 4-point Gauss-Legendre nodes and weights on [-1, 1].
+const GL4: [(f64, f64); 4] = [
+    (-0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
+    (-0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
+    (0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
+    (0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
+];
+
+/// 16-point Gauss-Legendre on [-1, 1] (half the nodes; symmetric).
+const GL16: [(f64, f64); 8] = [
+    (0.095_012_509_837_637_44, 0.189_450_610_455_068_5),
+    (0.281_603_550_779_258_9, 0.182_603_415_044_923_6),
+    (0.458_016_777_657_227_4, 0.169_156_519_395_002_5),
+    (0.617_876_244_402_643_7, 0.149_595_988_816_576_7),
+    (0.755_404_408_355_003, 0.124_628_971_255_533_9),
+    (0.865_631_202_387_831_7, 0.095_158_511_682_492_78),
+    (0.944_575_023_073_232_6, 0.062_253_523_938_647_89),
+    (0.989_400_934_991_649_9, 0.027_152_459_411_754_09),
+];
+
+fn gauss(f: &impl Fn(f64) -> f64, a: f64, b: f64, rule: &[(f64, f64)]) -> f64 {
+    let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+    half * rule.iter().map(|(x, w)| w * f(mid + half * x)).sum::<f64>()
+}
+
+fn gauss16(f: &impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
+    let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+    half * GL16
+        .iter()
+        .map(|(x, w)| w * (f(mid + half * x) + f(mid - half * x)))
+        .sum::<f64>()
+}
+
+/// `int f` over `[a, b]` in `pieces` pieces of 16-point Gauss-Legendre, with
+/// an extra break at `kink` if it lies inside (the cubic spline's q = 1/2).
+fn integrate(f: &impl Fn(f64) -> f64, a: f64, b: f64, kink: f64, pieces: usize) -> f64 {
+    if a >= b {
+        return 0.0;
+    }
+    let segments: &[(f64, f64)] = &if kink > a && kink < b {
+        vec![(a, kink), (kink, b)]
+    } else {
+        vec![(a, b)]
+    };
+    segments
+        .iter()
+        .map(|&(lo, hi)| {
+            let len = (hi - lo) / pieces as f64;
+            (0..pieces)
+                .map(|p| gauss16(f, lo + p as f64 * len, lo + (p + 1) as f64 * len))
+                .sum::<f64>()
+        })
+        .sum()
+}
+
+/// Integral of W over the plane (line in 2D) at distance `t` from the
+/// particle: 3D `int_t^h W(r) 2 pi r dr`; 2D `2 int_0^sqrt(h^2-t^2)
+/// W(sqrt(t^2 + x^2)) dx`.
+fn plane_integral<K: Kernel<f64, D>, const D: usize>(kernel: &K, t: f64) -> f64 {
+    let h = kernel.support();
+    if t >= h {
+        return 0.0;
+    }
+    if D == 3 {
+        let f = |r: f64| kernel.w(r) * 2.0 * std::f64::consts::PI * r;
+        integrate(&f, t, h, 0.5 * h, 2)
+    } else {
+        let f = |x: f64| kernel.w((t * t + x * x).sqrt());
+        let end = (h * h - t * t).sqrt();
+        let kink = (0.25 * h * h - t * t).max(0.0).sqrt();
+        2.0 * integrate(&f, 0.0, end, kink, 4)
+    }
+}

@@ -1,0 +1,143 @@
+//! A scene's walls: geometry, boundary model and guard, ready per particle.
+
+use crate::{DensityMap, NonPenetrationGuard, Penalty};
+use nalgebra::SVector;
+use sph_core::geometry::{Sdf, SdfTree};
+use sph_core::kernels::AnyKernel;
+use sph_core::scene::{BoundaryModel, PressureForm, Scene};
+use sph_core::{ParameterError, Real};
+
+/// The boundary model of a scene, built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum WallModel<T, const D: usize> {
+    /// No wall forces.
+    None,
+    /// See [`Penalty`].
+    Penalty(Penalty<T>),
+    /// See [`DensityMap`].
+    DensityMap(DensityMap<T, D>),
+}
+
+/// The wall as one particle sees it: distance and gradient of the SDF.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallSample<T, const D: usize> {
+    /// Signed distance (positive in the fluid).
+    pub phi: T,
+    /// Unit gradient, pointing into the fluid.
+    pub grad: SVector<T, D>,
+}
+
+/// Everything a backend needs to apply a scene's boundary to one particle.
+///
+/// # Example
+/// ```
+/// use sph_boundaries::Walls;
+/// use sph_core::scene::Scene;
+/// use nalgebra::Vector2;
+/// let scene = Scene::from_toml_str(include_str!("../../sph-core/tests/data/minimal_2d.toml")).unwrap();
+/// let walls = Walls::<f64, 2>::from_scene(&scene).unwrap();
+/// let near_floor = walls.sample(&Vector2::new(1.0, 0.05)).expect("within h of the floor");
+/// assert!(walls.density(&near_floor) > 0.0);
+/// assert!(walls.sample(&Vector2::new(1.0, 1.0)).is_none(), "far from every wall: no work");
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Walls<T: Real, const D: usize> {
+    /// The geometry.
+    pub sdf: SdfTree<T, D>,
+    /// The boundary model.
+    pub model: WallModel<T, D>,
+    /// The guard, if the scene enables it.
+    pub guard: Option<NonPenetrationGuard<T>>,
+    form: PressureForm,
+    range: T,
+}
+
+impl<T: Real, const D: usize> Walls<T, D> {
+    /// Builds the walls of a (validated) scene.
+    pub fn from_scene(scene: &Scene) -> Result<Self, ParameterError> {
+        let sdf = scene.boundary.geometry.build::<T, D>()?;
+        let h = scene.physics.smoothing_length;
+        let model = match scene.boundary.model {
+            BoundaryModel::None => WallModel::None,
+            BoundaryModel::Penalty {
+                stiffness,
+                particle_radius,
+            } => WallModel::Penalty(Penalty::new(T::of(stiffness), T::of(particle_radius))?),
+            BoundaryModel::DensityMap { resolution } => {
+                let kernel = AnyKernel::<f64, D>::new(scene.physics.kernels.density, h)?;
+                WallModel::DensityMap(DensityMap::new(
+                    &kernel,
+                    scene.physics.rest_density,
+                    resolution,
+                )?)
+            }
+        };
+        let range = match &model {
+            WallModel::None => T::zero(),
+            WallModel::Penalty(p) => p.range(),
+            WallModel::DensityMap(m) => m.range(),
+        };
+        let guard = scene
+            .boundary
+            .guard
+            .map(|g| NonPenetrationGuard::new(T::of(g.margin)))
+            .transpose()?;
+        Ok(Self {
+            sdf,
+            model,
+            guard,
+            form: scene.physics.pressure_form,
+            range,
+        })
+    }
+
+    /// The wall distance beyond which the model does nothing.
+    pub fn range(&self) -> T {
+        self.range
+    }
+
+    /// The wall as seen from `x`, or `None` when x is at least
+    /// [`range`](Self::range) from every wall (then there is no wall work).
+    #[inline]
+    pub fn sample(&self, x: &SVector<T, D>) -> Option<WallSample<T, D>> {
+        if matches!(self.model, WallModel::None) {
+            return None;
+        }
+        let (phi, grad) = self.sdf.distance_and_gradient(x);
+        (phi < self.range).then_some(WallSample { phi, grad })
+    }
+
+    /// The wall's contribution to density (density map only).
+    #[inline]
+    pub fn density(&self, s: &WallSample<T, D>) -> T {
+        match &self.model {
+            WallModel::DensityMap(m) => m.density(s.phi),
+            _ => T::zero(),
+        }
+    }
+
+    /// The wall's acceleration on a particle with pressure `p` and density
+    /// `rho`.
+    #[inline]
+    pub fn acceleration(&self, s: &WallSample<T, D>, p: T, rho: T) -> SVector<T, D> {
+        match &self.model {
+            WallModel::None => SVector::zeros(),
+            WallModel::Penalty(w) => w.acceleration(s.phi, &s.grad),
+            WallModel::DensityMap(m) => m.pressure_acceleration(s.phi, &s.grad, p, rho, self.form),
+        }
+    }
+
+    /// Applies the guard, if any, to one particle; `true` if it acted.
+    #[inline]
+    pub fn guard(&self, x: &mut SVector<T, D>, v: &mut SVector<T, D>) -> bool {
+        self.guard
+            .as_ref()
+            .is_some_and(|g| g.apply(&self.sdf, x, v))
+    }
+
+    /// Whether `x` is outside the fluid's domain (`phi <= 0`).
+    #[inline]
+    pub fn is_outside(&self, x: &SVector<T, D>) -> bool {
+        self.sdf.distance(x) <= T::zero()
+    }
+}
