@@ -2,9 +2,10 @@
 //!
 //! This facade re-exports the workspace's library crates:
 //! [`core`] (kernels, equations of state, geometry, the scene model and the
-//! [`Solver`](core::Solver) trait) and [`boundaries`] (how fluid meets
-//! walls). The serial, rayon and wgpu backends arrive with their own issues,
-//! with a `Backend` choice here.
+//! [`Solver`](core::Solver) trait), [`boundaries`] (how fluid meets walls)
+//! and [`cpu`] (serial and rayon solvers), and turns a scene into a solver
+//! by [`Backend`] and [`Precision`] with [`SolverBuilder`]. The built-in
+//! scenes are in [`scenes`].
 //!
 //! # Example
 //! ```
@@ -16,5 +17,10 @@
 //! ```
 #![deny(missing_docs)]
 
+mod backend;
+pub mod scenes;
+
+pub use backend::{AnySolver, Backend, Precision, SolverBuilder};
 pub use sph_boundaries as boundaries;
 pub use sph_core as core;
+pub use sph_cpu as cpu;

@@ -56,10 +56,13 @@ impl<T: Real> NonPenetrationGuard<T> {
         if phi >= self.margin {
             return false;
         }
+        // Aim a few ulps of |x| past the margin, so that rounding in phi
+        // cannot leave the particle a hair inside.
+        let slack = T::of(4.0) * T::EPS * (T::one() + x.norm());
         for _ in 0..PROJECTIONS {
-            *x += n * (self.margin - phi);
+            *x += n * (self.margin + slack - phi);
             (phi, n) = sdf.distance_and_gradient(x);
-            if phi >= self.margin - T::EPS * (T::one() + self.margin.abs()) {
+            if phi >= self.margin {
                 break;
             }
         }

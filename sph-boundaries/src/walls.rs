@@ -135,9 +135,9 @@ impl<T: Real, const D: usize> Walls<T, D> {
             .is_some_and(|g| g.apply(&self.sdf, x, v))
     }
 
-    /// Whether `x` is outside the fluid's domain (`phi <= 0`).
+    /// Whether `x` is inside the solid (`phi < 0`); on the wall is not.
     #[inline]
     pub fn is_outside(&self, x: &SVector<T, D>) -> bool {
-        self.sdf.distance(x) <= T::zero()
+        self.sdf.distance(x) < T::zero()
     }
 }

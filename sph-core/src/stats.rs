@@ -34,6 +34,6 @@ pub struct StepStats {
     pub mean_density_error: f64,
     /// How often the non-penetration guard acted, in total.
     pub guard_activations: u64,
-    /// Particles with `phi <= 0` (outside the fluid's domain) after the step.
+    /// Particles with `phi < 0` (inside the solid) after the step.
     pub particles_outside: u64,
 }

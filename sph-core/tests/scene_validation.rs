@@ -334,7 +334,13 @@ fn scene_with<const D: usize>() -> impl Strategy<Value = Scene> {
             viscosity,
         ),
         (tree::<D>(), model, prop::option::of(0.0..1.0f64)),
-        (1e-3..100.0f64, step, 1u64..1000, 1u64..1000),
+        (
+            1e-3..100.0f64,
+            step,
+            1u64..1000,
+            1u64..1000,
+            prop::option::of(1e-3..1e6f64),
+        ),
         "[a-z][a-z0-9-]{0,12}",
     )
         .prop_map(|(fluid, ph, b, t, name)| {
@@ -364,6 +370,7 @@ fn scene_with<const D: usize>() -> impl Strategy<Value = Scene> {
             scene.time.step = t.1;
             scene.output.every = t.2;
             scene.numerics.reorder_every = t.3;
+            scene.numerics.speed_limit = t.4;
             scene
         })
 }

@@ -1,4 +1,20 @@
-//! Serial and rayon CPU backends for sph.
+//! Serial and rayon CPU backends for sph: one code path, two executors.
 //!
-//! Not built yet: this crate lands with its own issue (CPU backends). It
-//! contains no solver and claims nothing until then.
+//! [`CpuSolver<T, D, X>`](CpuSolver) implements [`sph_core::Solver`] for
+//! precision `T` (`f32`, `f64`), dimension `D` (2, 3) and executor `X`
+//! ([`Serial`] or [`Rayon`]). The executor only drives loops over fixed-size
+//! chunks of particles; every per-particle function is shared, so rayon
+//! results are bitwise identical to serial results for any thread count.
+#![deny(missing_docs)]
+
+mod cpu_solver;
+pub mod executor;
+pub mod model;
+pub mod neighbour_search;
+pub mod physics;
+pub mod reorder;
+pub mod spatial_hash;
+mod step;
+
+pub use cpu_solver::CpuSolver;
+pub use executor::{Executor, Rayon, Serial};

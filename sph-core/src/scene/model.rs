@@ -268,6 +268,11 @@ pub struct Numerics {
     /// (>= 1), for memory locality.
     #[serde(default = "default_reorder_every")]
     pub reorder_every: u64,
+    /// A particle faster than this stops the run as unstable. Default: 100
+    /// times the speed of sound of the equation of state (weakly
+    /// compressible SPH assumes flow speeds far below it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_limit: Option<f64>,
 }
 
 fn default_reorder_every() -> u64 {
@@ -278,6 +283,7 @@ impl Default for Numerics {
     fn default() -> Self {
         Self {
             reorder_every: default_reorder_every(),
+            speed_limit: None,
         }
     }
 }

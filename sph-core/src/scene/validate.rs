@@ -47,6 +47,9 @@ impl Scene {
                 "must be >= 1 (steps between reorders), got 0",
             );
         }
+        if let Some(v) = self.numerics.speed_limit {
+            p.positive("numerics.speed_limit", v);
+        }
         if p.is_empty() && dim != 0 {
             self.validate_fluid_inside(&mut p);
         }

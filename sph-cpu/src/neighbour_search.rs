@@ -1,0 +1,183 @@
+//! Neighbour lists by spatial hashing and counting sort.
+
+use crate::executor::{CHUNK, Executor};
+use crate::spatial_hash::{Cell, SpatialHash, stencil};
+use nalgebra::SVector;
+use sph_core::{NeighbourStats, Real};
+
+/// Neighbours of one chunk of [`CHUNK`] consecutive particles, in CSR form.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct ChunkList {
+    offsets: Vec<u32>,
+    indices: Vec<u32>,
+}
+
+/// For each particle, every particle (itself included) closer than h, in a
+/// deterministic order: stencil cell by stencil cell, and by index within a
+/// cell. Stored as one CSR block per chunk of particles, so that chunks are
+/// built in parallel and never copied; there is no fixed capacity per cell
+/// or per particle.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct NeighbourList {
+    chunks: Vec<ChunkList>,
+    len: usize,
+}
+
+impl NeighbourList {
+    /// Neighbours of particle `i`.
+    #[inline]
+    #[must_use]
+    pub fn of(&self, i: usize) -> &[u32] {
+        let c = &self.chunks[i / CHUNK];
+        let k = i % CHUNK;
+        &c.indices[c.offsets[k] as usize..c.offsets[k + 1] as usize]
+    }
+
+    /// Number of particles.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there are no particles.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Total number of (ordered) pairs, self-pairs included.
+    #[must_use]
+    pub fn pairs(&self) -> usize {
+        self.chunks.iter().map(|c| c.indices.len()).sum()
+    }
+
+    /// Minimum, mean and maximum neighbour count.
+    #[must_use]
+    pub fn stats(&self) -> NeighbourStats {
+        let mut s = NeighbourStats {
+            min: u32::MAX,
+            mean: 0.0,
+            max: 0,
+        };
+        for c in &self.chunks {
+            for w in c.offsets.windows(2) {
+                let n = w[1] - w[0];
+                s.min = s.min.min(n);
+                s.max = s.max.max(n);
+            }
+        }
+        if self.len == 0 {
+            s.min = 0;
+        } else {
+            s.mean = self.pairs() as f64 / self.len as f64;
+        }
+        s
+    }
+}
+
+/// The grid of one step: particles counting-sorted by bucket.
+#[derive(Clone, Debug, Default)]
+pub struct Grid<const D: usize> {
+    cells: Vec<Cell<D>>,
+    start: Vec<u32>,
+    sorted: Vec<u32>,
+}
+
+impl<const D: usize> Grid<D> {
+    /// The cell of each particle, as computed by the last build.
+    #[must_use]
+    pub fn cells(&self) -> &[Cell<D>] {
+        &self.cells
+    }
+}
+
+/// Builds the grid (count, exclusive prefix sum, scatter) and the neighbour
+/// lists of `x` for support `h`.
+pub fn build<T: Real, const D: usize, X: Executor>(
+    exec: &X,
+    x: &[SVector<T, D>],
+    h: T,
+    grid: &mut Grid<D>,
+) -> NeighbourList {
+    let n = x.len();
+    let hash = SpatialHash::new(h, n);
+    grid.cells.resize(n, [0; D]);
+    exec.for_chunks(&mut grid.cells, |start, out| {
+        for (k, c) in out.iter_mut().enumerate() {
+            *c = hash.cell(&x[start + k]);
+        }
+    });
+    // Counting sort by bucket. Serial: O(n) integer work, and a stable
+    // scatter keeps indices ascending within a bucket.
+    grid.start.clear();
+    grid.start.resize(hash.buckets() + 1, 0);
+    let buckets: Vec<u32> = grid.cells.iter().map(|c| hash.bucket(c) as u32).collect();
+    for &b in &buckets {
+        grid.start[b as usize + 1] += 1;
+    }
+    for b in 0..hash.buckets() {
+        grid.start[b + 1] += grid.start[b];
+    }
+    grid.sorted.clear();
+    grid.sorted.resize(n, 0);
+    let mut fill = grid.start.clone();
+    for (i, &b) in buckets.iter().enumerate() {
+        grid.sorted[fill[b as usize] as usize] = i as u32;
+        fill[b as usize] += 1;
+    }
+    let offsets = stencil::<D>();
+    let h2 = h * h;
+    let grid_ref = &*grid;
+    let chunks = exec.map_chunks(n, |range| {
+        let mut list = ChunkList {
+            offsets: Vec::with_capacity(range.len() + 1),
+            indices: Vec::new(),
+        };
+        list.offsets.push(0);
+        let mut seen = Vec::with_capacity(offsets.len());
+        for i in range {
+            let xi = x[i];
+            let ci = grid_ref.cells[i];
+            seen.clear();
+            for o in &offsets {
+                let c: Cell<D> = std::array::from_fn(|k| ci[k].wrapping_add(o[k]));
+                let b = hash.bucket(&c);
+                // Two stencil cells may share a bucket; visit it once.
+                if seen.contains(&b) {
+                    continue;
+                }
+                seen.push(b);
+                for &j in
+                    &grid_ref.sorted[grid_ref.start[b] as usize..grid_ref.start[b + 1] as usize]
+                {
+                    if (x[j as usize] - xi).norm_squared() < h2 {
+                        list.indices.push(j);
+                    }
+                }
+            }
+            list.offsets.push(list.indices.len() as u32);
+        }
+        list
+    });
+    NeighbourList { chunks, len: n }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::executor::Serial;
+    use nalgebra::Vector2;
+
+    #[test]
+    fn pair_at_distance_below_h_is_found_both_ways() {
+        let x = vec![
+            Vector2::new(0.0, 0.0),
+            Vector2::new(0.09, 0.0),
+            Vector2::new(0.3, 0.0),
+        ];
+        let list = build(&Serial, &x, 0.1, &mut Grid::default());
+        assert_eq!(list.of(0), &[0, 1]);
+        assert_eq!(list.of(1), &[0, 1]);
+        assert_eq!(list.of(2), &[2]);
+    }
+}

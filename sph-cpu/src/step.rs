@@ -1,0 +1,266 @@
+//! The step, stage by stage (DESIGN section 4).
+
+use crate::cpu_solver::CpuSolver;
+use crate::executor::Executor;
+use crate::neighbour_search;
+use crate::physics::{self, acceleration, cfl_time_step};
+use crate::reorder::{permute, z_order};
+use nalgebra::SVector;
+use sph_core::scene::TimeStep;
+use sph_core::{Real, SolverError, StepStats};
+
+/// A particle that failed the stability check: id, quantity, value.
+type Bad = Option<(u32, &'static str, f64)>;
+
+impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
+    /// Reorders the particle arrays by the Z-order of their cells.
+    pub(crate) fn reorder(&mut self) {
+        let perm = z_order(&self.x, self.model.h);
+        permute(&mut self.x, &perm);
+        permute(&mut self.v, &perm);
+        permute(&mut self.m, &perm);
+        permute(&mut self.rho, &perm);
+        permute(&mut self.p, &perm);
+        permute(&mut self.id, &perm);
+    }
+
+    /// Stages 1-3: grid, neighbours, wall samples, then density and pressure
+    /// into `rho_new`, `p_new`.
+    pub(crate) fn densities(&mut self) {
+        self.neighbours =
+            neighbour_search::build(&self.exec, &self.x, self.model.h, &mut self.grid);
+        let model = &self.model;
+        let x = &self.x;
+        if model.wall_forces {
+            self.wall.resize(x.len(), None);
+            self.exec.for_chunks(&mut self.wall, |start, out| {
+                for (k, w) in out.iter_mut().enumerate() {
+                    *w = model.walls.sample(&x[start + k]);
+                }
+            });
+        } else {
+            self.wall.clear();
+        }
+        let (m, nb, wall) = (&self.m, &self.neighbours, &self.wall);
+        self.exec
+            .for_chunks2(&mut self.rho_new, &mut self.p_new, |start, rho, p| {
+                for k in 0..rho.len() {
+                    let i = start + k;
+                    let w = wall.get(i).and_then(Option::as_ref);
+                    rho[k] = physics::density(model, i, nb.of(i), x, m, w);
+                    p[k] = model.eos.pressure(rho[k]);
+                }
+            });
+    }
+
+    pub(crate) fn max_speed(&self, v: &[SVector<T, D>]) -> T {
+        let m = self.exec.map_chunks(v.len(), |r| {
+            r.map(|i| v[i].norm_squared()).fold(T::zero(), T::max)
+        });
+        m.into_iter().fold(T::zero(), T::max).sqrt()
+    }
+
+    /// `(max, mean)` of `|rho - rho0| / rho0` over `rho` (fixed-order sums).
+    pub(crate) fn density_errors(&self) -> (f64, f64) {
+        let rho0 = self.model.rest_density.as_f64();
+        let rho = &self.rho;
+        let parts = self.exec.map_chunks(rho.len(), |r| {
+            r.map(|i| (rho[i].as_f64() - rho0).abs() / rho0)
+                .fold((0.0f64, 0.0f64), |(mx, s), e| (mx.max(e), s + e))
+        });
+        let (mx, sum) = parts
+            .into_iter()
+            .fold((0.0, 0.0), |(a, b), (c, d)| (f64::max(a, c), b + d));
+        (
+            mx,
+            if rho.is_empty() {
+                0.0
+            } else {
+                sum / rho.len() as f64
+            },
+        )
+    }
+
+    fn unstable(&self, step: u64, bad: (u32, &'static str, f64)) -> SolverError {
+        SolverError::Unstable {
+            step,
+            particle: bad.0 as usize,
+            quantity: bad.1,
+            value: bad.2,
+        }
+    }
+
+    /// The first (lowest id) particle whose value fails `ok`.
+    fn first_bad(&self, found: Vec<Bad>) -> Bad {
+        found.into_iter().flatten().min_by_key(|b| b.0)
+    }
+
+    /// One step of at most `max_dt`.
+    pub(crate) fn advance(&mut self, max_dt: Option<f64>) -> Result<StepStats, SolverError> {
+        let step = self.stats.step + 1;
+        if self.stats.step.is_multiple_of(self.reorder_every) {
+            self.reorder();
+        }
+        self.densities();
+        // The densities are checked before anything moves.
+        let (rho_new, ids) = (&self.rho_new, &self.id);
+        let bad = self.exec.map_chunks(rho_new.len(), |r| {
+            r.filter(|&i| !(rho_new[i].finite() && rho_new[i] > T::zero()))
+                .map(|i| (ids[i], "density", rho_new[i].as_f64()))
+                .min_by_key(|b| b.0)
+        });
+        if let Some(b) = self.first_bad(bad) {
+            return Err(self.unstable(step, b));
+        }
+        // Stage 4: accelerations.
+        let model = &self.model;
+        let state = physics::State {
+            x: &self.x,
+            v: &self.v,
+            m: &self.m,
+            rho: &self.rho_new,
+            p: &self.p_new,
+        };
+        let (nb, wall) = (&self.neighbours, &self.wall);
+        self.exec.for_chunks(&mut self.a, |start, out| {
+            for (k, a) in out.iter_mut().enumerate() {
+                let i = start + k;
+                *a = acceleration(
+                    model,
+                    i,
+                    nb.of(i),
+                    &state,
+                    wall.get(i).and_then(Option::as_ref),
+                );
+            }
+        });
+        // Stage 5: time step and integration.
+        let dt = self.time_step(max_dt, step)?;
+        let (x, v, a, ids) = (&self.x, &self.v, &self.a, &self.id);
+        let limit2 = model.speed_limit * model.speed_limit;
+        let results = self
+            .exec
+            .for_chunks2(&mut self.x_new, &mut self.v_new, |start, xs, vs| {
+                let mut guarded = 0u64;
+                let mut bad: Bad = None;
+                let mut vmax2 = T::zero();
+                for k in 0..xs.len() {
+                    let i = start + k;
+                    let mut vn = v[i] + a[i] * dt;
+                    let mut xn = x[i] + vn * dt;
+                    if model.walls.guard(&mut xn, &mut vn) {
+                        guarded += 1;
+                    }
+                    let v2 = vn.norm_squared();
+                    let problem = if !xn.iter().all(|c| c.finite()) {
+                        Some(("position", xn.norm().as_f64()))
+                    } else if !v2.finite() || v2 > limit2 {
+                        Some(("velocity", v2.sqrt().as_f64()))
+                    } else {
+                        None
+                    };
+                    if let Some((q, val)) = problem
+                        && bad.is_none_or(|b| ids[i] < b.0)
+                    {
+                        bad = Some((ids[i], q, val));
+                    }
+                    vmax2 = vmax2.max(v2);
+                    xs[k] = xn;
+                    vs[k] = vn;
+                }
+                (guarded, bad, vmax2)
+            });
+        let guarded: u64 = results.iter().map(|r| r.0).sum();
+        let vmax = results.iter().map(|r| r.2).fold(T::zero(), T::max).sqrt();
+        if let Some(b) = self.first_bad(results.into_iter().map(|r| r.1).collect()) {
+            return Err(self.unstable(step, b));
+        }
+        // Stage 6 passed: commit.
+        std::mem::swap(&mut self.x, &mut self.x_new);
+        std::mem::swap(&mut self.v, &mut self.v_new);
+        std::mem::swap(&mut self.rho, &mut self.rho_new);
+        std::mem::swap(&mut self.p, &mut self.p_new);
+        let dt64 = dt.as_f64();
+        self.time += dt64;
+        let first = self.stats.step == 0;
+        let (max_err, mean_err) = self.density_errors();
+        self.stats = StepStats {
+            step,
+            time: self.time,
+            dt: dt64,
+            dt_min: if first {
+                dt64
+            } else {
+                self.stats.dt_min.min(dt64)
+            },
+            dt_max: if first {
+                dt64
+            } else {
+                self.stats.dt_max.max(dt64)
+            },
+            neighbours: self.neighbours.stats(),
+            max_speed: vmax.as_f64(),
+            max_density_error: max_err,
+            mean_density_error: mean_err,
+            guard_activations: self.stats.guard_activations + guarded,
+            particles_outside: 0,
+        };
+        Ok(self.stats)
+    }
+
+    /// The scene's fixed dt, or the CFL step from this step's speeds and
+    /// accelerations, never above `max_dt`.
+    fn time_step(&self, max_dt: Option<f64>, step: u64) -> Result<T, SolverError> {
+        let dt = match self.model.time_step {
+            TimeStep::Fixed { dt } => T::of(dt),
+            TimeStep::Cfl {
+                lambda_v,
+                lambda_f,
+                lambda_nu,
+                dt_min,
+                dt_max,
+            } => {
+                let a = &self.a;
+                let amax = self.exec.map_chunks(a.len(), |r| {
+                    r.map(|i| a[i].norm_squared()).fold(T::zero(), T::max)
+                });
+                let amax = amax.into_iter().fold(T::zero(), T::max).sqrt();
+                let m = &self.model;
+                let cfl = cfl_time_step(
+                    (T::of(lambda_v), T::of(lambda_f), T::of(lambda_nu)),
+                    m.h,
+                    m.sound_speed,
+                    self.max_speed(&self.v),
+                    amax,
+                    m.kinematic_viscosity,
+                );
+                let dt = cfl.map_or(dt_max, Real::as_f64).min(dt_max);
+                if dt < dt_min {
+                    return Err(SolverError::Unstable {
+                        step,
+                        particle: self.argmax_acceleration(),
+                        quantity: "time step (CFL below dt_min)",
+                        value: dt,
+                    });
+                }
+                T::of(dt)
+            }
+        };
+        Ok(match max_dt {
+            Some(limit) if limit < dt.as_f64() => T::of(limit),
+            _ => dt,
+        })
+    }
+
+    /// Id of the particle with the largest acceleration (lowest id on ties).
+    fn argmax_acceleration(&self) -> usize {
+        let mut best = (T::zero(), u32::MAX);
+        for (k, a) in self.a.iter().enumerate() {
+            let a2 = a.norm_squared();
+            if a2 > best.0 || (a2 == best.0 && self.id[k] < best.1) {
+                best = (a2, self.id[k]);
+            }
+        }
+        best.1 as usize
+    }
+}

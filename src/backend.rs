@@ -1,0 +1,184 @@
+//! Choosing a backend and a precision, and building a solver from a scene.
+
+use sph_core::scene::Scene;
+use sph_core::{ParameterError, Solver, SolverError};
+use sph_cpu::{CpuSolver, Rayon, Serial};
+use std::fmt;
+use std::str::FromStr;
+
+/// Which backend runs the simulation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Backend {
+    /// One thread, the reference.
+    Serial,
+    /// A rayon pool (see [`SolverBuilder::threads`]).
+    #[default]
+    Rayon,
+    /// wgpu (not in this build yet: asking for it is an error).
+    Gpu,
+}
+
+impl Backend {
+    /// `"serial"`, `"rayon"` or `"gpu"`.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Backend::Serial => "serial",
+            Backend::Rayon => "rayon",
+            Backend::Gpu => "gpu",
+        }
+    }
+}
+
+impl fmt::Display for Backend {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Backend {
+    type Err = ParameterError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "serial" => Ok(Backend::Serial),
+            "rayon" => Ok(Backend::Rayon),
+            "gpu" => Ok(Backend::Gpu),
+            _ => Err(ParameterError::plain(
+                "backend",
+                &format!("unknown backend `{s}`; expected serial, rayon or gpu"),
+            )),
+        }
+    }
+}
+
+/// The floating-point precision of the simulation state.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Precision {
+    /// 32-bit.
+    F32,
+    /// 64-bit (the CPU default).
+    #[default]
+    F64,
+}
+
+impl FromStr for Precision {
+    type Err = ParameterError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "f32" => Ok(Precision::F32),
+            "f64" => Ok(Precision::F64),
+            _ => Err(ParameterError::plain(
+                "precision",
+                &format!("unknown precision `{s}`; expected f32 or f64"),
+            )),
+        }
+    }
+}
+
+/// A solver of either dimension.
+pub enum AnySolver {
+    /// A 2D solver.
+    D2(Box<dyn Solver<2>>),
+    /// A 3D solver.
+    D3(Box<dyn Solver<3>>),
+}
+
+impl fmt::Debug for AnySolver {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AnySolver::D2(s) => write!(f, "AnySolver::D2({}, {} particles)", s.backend(), s.len()),
+            AnySolver::D3(s) => write!(f, "AnySolver::D3({}, {} particles)", s.backend(), s.len()),
+        }
+    }
+}
+
+/// How to build a solver: backend, precision and thread count.
+///
+/// # Example
+/// ```
+/// use sph::{Backend, Precision, SolverBuilder};
+/// use sph::core::scene::Scene;
+/// let scene = Scene::from_toml_str(sph::scenes::builtin("seed-1").unwrap()).unwrap();
+/// let mut solver = SolverBuilder::new(Backend::Serial, Precision::F64).build::<2>(&scene).unwrap();
+/// solver.step().unwrap();
+/// assert_eq!(solver.len(), 100);
+/// assert!(SolverBuilder::new(Backend::Gpu, Precision::F32).build::<2>(&scene).is_err());
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SolverBuilder {
+    /// The backend.
+    pub backend: Backend,
+    /// The precision.
+    pub precision: Precision,
+    /// Rayon threads (`None`: one per core); must be `None` or 1 for serial.
+    pub threads: Option<usize>,
+}
+
+impl SolverBuilder {
+    /// A builder for `backend` in `precision`, default threads.
+    #[must_use]
+    pub fn new(backend: Backend, precision: Precision) -> Self {
+        Self {
+            backend,
+            precision,
+            threads: None,
+        }
+    }
+
+    /// With `threads` rayon threads.
+    #[must_use]
+    pub fn threads(self, threads: usize) -> Self {
+        Self {
+            threads: Some(threads),
+            ..self
+        }
+    }
+
+    /// Builds a solver for a `D`-dimensional scene.
+    pub fn build<const D: usize>(&self, scene: &Scene) -> Result<Box<dyn Solver<D>>, SolverError> {
+        sph_core::constants::assert_dimension::<D>();
+        match (self.backend, self.precision) {
+            (Backend::Serial, _) if self.threads.is_some_and(|t| t != 1) => {
+                Err(ParameterError::plain(
+                    "threads",
+                    "the serial backend runs on one thread; use --backend rayon for more",
+                )
+                .into())
+            }
+            (Backend::Serial, Precision::F32) => {
+                Ok(Box::new(CpuSolver::<f32, D, _>::new(scene, Serial)?))
+            }
+            (Backend::Serial, Precision::F64) => {
+                Ok(Box::new(CpuSolver::<f64, D, _>::new(scene, Serial)?))
+            }
+            (Backend::Rayon, Precision::F32) => {
+                Ok(Box::new(CpuSolver::<f32, D, _>::new(scene, self.rayon()?)?))
+            }
+            (Backend::Rayon, Precision::F64) => {
+                Ok(Box::new(CpuSolver::<f64, D, _>::new(scene, self.rayon()?)?))
+            }
+            (Backend::Gpu, _) => Err(SolverError::Unsupported(
+                "the gpu backend is not part of this build yet; use --backend serial or rayon"
+                    .into(),
+            )),
+        }
+    }
+
+    /// Builds a solver for a scene of either dimension.
+    pub fn build_any(&self, scene: &Scene) -> Result<AnySolver, SolverError> {
+        match scene.dimension {
+            2 => Ok(AnySolver::D2(self.build::<2>(scene)?)),
+            3 => Ok(AnySolver::D3(self.build::<3>(scene)?)),
+            d => {
+                Err(ParameterError::plain("dimension", &format!("must be 2 or 3, got {d}")).into())
+            }
+        }
+    }
+
+    fn rayon(&self) -> Result<Rayon, SolverError> {
+        match self.threads {
+            Some(t) => Rayon::with_threads(t),
+            None => Ok(Rayon::global()),
+        }
+    }
+}
