@@ -126,6 +126,14 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         out
     }
 
+    /// Replaces every particle's velocity by `f(id, position)`, for set-ups
+    /// the scene format cannot express (a velocity field).
+    pub fn set_velocities(&mut self, f: impl Fn(u32, &SVector<T, D>) -> SVector<T, D>) {
+        for k in 0..self.x.len() {
+            self.v[k] = f(self.id[k], &self.x[k]);
+        }
+    }
+
     /// Takes one step of at most `max_dt` (the scene's dt or CFL step
     /// otherwise); see [`Solver::step`].
     pub fn step_at_most(&mut self, max_dt: Option<f64>) -> Result<StepStats, SolverError> {

@@ -1,0 +1,109 @@
+//! Contract: for every particle, the neighbour list is exactly the set of
+//! particles j (itself included) with `|x_i - x_j|^2 < h^2`, as a brute-force
+//! double loop finds them, for random, clustered, coincident, far-flung and
+//! negative-coordinate particles and for many particles in one cell, in 2D
+//! and 3D, f32 and f64; building twice gives the same lists in the same
+//! order, on either executor. A stencil missing a cell, a hash collision
+//! visited twice or a fixed per-cell capacity fails this.
+
+#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
+
+use nalgebra::SVector;
+use proptest::prelude::*;
+use sph_core::Real;
+use sph_cpu::neighbour_search::{Grid, build};
+use sph_cpu::{Rayon, Serial};
+
+/// Point clouds of the named kinds, in units of h = 1.
+fn cloud<const D: usize>() -> impl Strategy<Value = Vec<[f64; D]>> {
+    let uniform = prop::collection::vec(proptest::array::uniform::<_, D>(-5.0..5.0f64), 1..400);
+    let clustered = (
+        prop::collection::vec(proptest::array::uniform::<_, D>(-20.0..20.0f64), 1..5),
+        prop::collection::vec(
+            (0usize..5, proptest::array::uniform::<_, D>(-0.7..0.7f64)),
+            1..300,
+        ),
+    )
+        .prop_map(|(centres, offs)| {
+            offs.into_iter()
+                .map(|(c, o)| std::array::from_fn(|k| centres[c % centres.len()][k] + o[k]))
+                .collect()
+        });
+    let coincident = (
+        proptest::array::uniform::<_, D>(-3.0..3.0f64),
+        1usize..200,
+        prop::collection::vec(proptest::array::uniform::<_, D>(-3.0..3.0f64), 0..50),
+    )
+        .prop_map(|(p, n, rest)| std::iter::repeat_n(p, n).chain(rest).collect());
+    let far_flung = prop::collection::vec(
+        (
+            proptest::array::uniform::<_, D>(-1e6..1e6f64),
+            proptest::array::uniform::<_, D>(-1.5..1.5f64),
+            1usize..6,
+        ),
+        1..60,
+    )
+    .prop_map(|groups| {
+        groups
+            .into_iter()
+            .flat_map(|(c, o, n)| {
+                (0..n).map(move |k| std::array::from_fn(|d| c[d] + o[d] * k as f64 / 3.0))
+            })
+            .collect()
+    });
+    let one_cell = prop::collection::vec(proptest::array::uniform::<_, D>(0.0..0.999f64), 50..600);
+    prop_oneof![uniform, clustered, coincident, far_flung, one_cell]
+}
+
+fn check<T: Real, const D: usize>(points: &[[f64; D]], h: f64) -> Result<(), TestCaseError> {
+    let h = T::of(h);
+    let x: Vec<SVector<T, D>> = points
+        .iter()
+        .map(|p| SVector::from_fn(|k, _| T::of(p[k]) * h))
+        .collect();
+    let list = build(&Serial, &x, h, &mut Grid::default());
+    let h2 = h * h;
+    for i in 0..x.len() {
+        let mut got: Vec<u32> = list.of(i).to_vec();
+        got.sort_unstable();
+        let want: Vec<u32> = (0..x.len() as u32)
+            .filter(|&j| (x[j as usize] - x[i]).norm_squared() < h2)
+            .collect();
+        prop_assert_eq!(&got, &want, "particle {} of {}", i, x.len());
+    }
+    let again = build(
+        &Rayon::with_threads(3).unwrap(),
+        &x,
+        h,
+        &mut Grid::default(),
+    );
+    prop_assert_eq!(again, list, "rebuild on rayon gives a different order");
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    #[test]
+    fn neighbours_are_brute_force_2d(points in cloud::<2>(), h in prop::sample::select(vec![1e-3, 0.37, 1.0, 250.0])) {
+        check::<f64, 2>(&points, h)?;
+        check::<f32, 2>(&points, h)?;
+    }
+
+    #[test]
+    fn neighbours_are_brute_force_3d(points in cloud::<3>(), h in prop::sample::select(vec![1e-3, 0.37, 1.0, 250.0])) {
+        check::<f64, 3>(&points, h)?;
+        check::<f32, 3>(&points, h)?;
+    }
+}
+
+#[test]
+fn thousands_of_particles_in_one_cell() {
+    // 5000 particles inside one cell: every pair is a neighbour; no cap.
+    let x: Vec<SVector<f64, 2>> = (0..5000)
+        .map(|k| SVector::from([(k % 71) as f64 * 1e-3, (k / 71) as f64 * 1e-4]))
+        .collect();
+    let list = build(&Serial, &x, 1.0, &mut Grid::default());
+    assert!((0..x.len()).all(|i| list.of(i).len() == 5000));
+    assert_eq!(list.stats().max, 5000);
+}

@@ -1,0 +1,105 @@
+//! Contract: a state that stops being finite or bounded ends the run with
+//! `SolverError::Unstable` naming the step, the particle and the quantity,
+//! quickly, and the state left readable is the last good one: no NaN ever
+//! reaches a snapshot.
+
+#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
+
+use sph::core::scene::{Scene, TimeStep};
+use sph::core::{Solver, SolverError};
+use sph::{Backend, Precision, SolverBuilder};
+
+fn seed_1_with_dt(dt: f64) -> Scene {
+    let mut s = Scene::from_toml_str(sph::scenes::builtin("seed-1").unwrap()).unwrap();
+    s.time.step = TimeStep::Fixed { dt };
+    s.boundary.guard = None;
+    s
+}
+
+#[test]
+fn far_too_large_dt_ends_unstable_with_step_and_particle() {
+    for precision in [Precision::F32, Precision::F64] {
+        let scene = seed_1_with_dt(2.0);
+        let mut solver = SolverBuilder::new(Backend::Serial, precision)
+            .build::<2>(&scene)
+            .unwrap();
+        let mut err = None;
+        for _ in 0..100 {
+            match solver.step() {
+                Ok(_) => {}
+                Err(e) => {
+                    err = Some(e);
+                    break;
+                }
+            }
+        }
+        let Some(SolverError::Unstable {
+            step,
+            particle,
+            quantity,
+            value,
+        }) = err
+        else {
+            panic!("{precision:?}: expected Unstable within 100 steps, got {err:?}");
+        };
+        assert!(
+            (1..=100).contains(&step) && particle < 100,
+            "step {step}, particle {particle}"
+        );
+        assert!(
+            ["position", "velocity", "density"].contains(&quantity),
+            "{quantity}"
+        );
+        assert!(!value.is_finite() || value > 0.0);
+        let message = SolverError::Unstable {
+            step,
+            particle,
+            quantity,
+            value,
+        }
+        .to_string();
+        assert!(
+            message.contains(&format!("step {step}"))
+                && message.contains(&format!("particle {particle}")),
+            "{message}"
+        );
+        // The last good state: finite, and at the step before the failure.
+        let snap = solver.snapshot().unwrap();
+        assert_eq!(snap.step, step - 1);
+        assert!(
+            snap.positions
+                .iter()
+                .chain(&snap.velocities)
+                .all(|v| v.iter().all(|c| c.is_finite()))
+        );
+        assert!(
+            snap.densities
+                .iter()
+                .chain(&snap.pressures)
+                .all(|v| v.is_finite())
+        );
+        // And the solver stays stopped at the bad step, it does not go on.
+        assert!(solver.step().is_err());
+    }
+}
+
+#[test]
+fn cfl_below_its_floor_is_unstable_not_a_crawl() {
+    let mut scene = seed_1_with_dt(0.02);
+    scene.time.step = TimeStep::Cfl {
+        lambda_v: 0.4,
+        lambda_f: 0.25,
+        lambda_nu: 0.125,
+        dt_min: 1.0,
+        dt_max: 2.0,
+    };
+    let mut solver = SolverBuilder::new(Backend::Serial, Precision::F64)
+        .build::<2>(&scene)
+        .unwrap();
+    match solver.step() {
+        Err(SolverError::Unstable {
+            step: 1, quantity, ..
+        }) => assert!(quantity.contains("CFL")),
+        other => panic!("expected Unstable at step 1, got {other:?}"),
+    }
+}
