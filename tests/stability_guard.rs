@@ -6,7 +6,7 @@
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use sph::core::scene::{Scene, TimeStep};
-use sph::core::{Solver, SolverError};
+use sph::core::SolverError;
 use sph::{Backend, Precision, SolverBuilder};
 
 fn seed_1_with_dt(dt: f64) -> Scene {
