@@ -18,8 +18,8 @@
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use nalgebra::Vector2;
+use sph::core::Snapshot;
 use sph::core::scene::Scene;
-use sph::core::{Snapshot, Solver};
 use sph::{Backend, Precision, SolverBuilder};
 
 fn centre(s: &Snapshot<2>) -> Vector2<f64> {

@@ -5,8 +5,8 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-use sph::core::scene::{Scene, TimeStep};
 use sph::core::SolverError;
+use sph::core::scene::{Scene, TimeStep};
 use sph::{Backend, Precision, SolverBuilder};
 
 fn seed_1_with_dt(dt: f64) -> Scene {
