@@ -11,9 +11,9 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
+use sph::core::StepStats;
 use sph::core::geometry::Sdf;
 use sph::core::scene::Scene;
-use sph::core::{Solver, StepStats};
 use sph::{Backend, Precision, SolverBuilder};
 
 fn run(name: &str, band: (f64, f64)) -> StepStats {
