@@ -3,7 +3,7 @@
 //! line lands.
 //!
 //! ```text
-//! cargo run --release --example run_scene -- seed-1 2000 [serial|rayon] [f32|f64]
+//! cargo run --release --example run_scene -- seed-1 2000 [serial|rayon] [f32|f64] [particles]
 //! ```
 #![allow(clippy::print_stdout)] // an example's job is to print
 
@@ -40,6 +40,23 @@ fn run<const D: usize>(solver: &mut dyn Solver<D>, steps: u64) -> Result<(), Sol
         .iter()
         .fold((f64::MAX, f64::MIN), |(a, b), &d| (a.min(d), b.max(d)));
     let wall = t0.elapsed().as_secs_f64();
+    let speed = |k: usize| snap.velocities[k].norm();
+    if let Some(k) = (0..snap.len()).max_by(|&a, &b| speed(a).total_cmp(&speed(b))) {
+        println!(
+            "fastest: particle {k} at {:?}, speed {:.4}, density {:.4}",
+            snap.positions[k].as_slice(),
+            speed(k),
+            snap.densities[k]
+        );
+    }
+    let dense = |k: usize| snap.densities[k];
+    if let Some(k) = (0..snap.len()).max_by(|&a, &b| dense(a).total_cmp(&dense(b))) {
+        println!(
+            "densest: particle {k} at {:?}, density {:.4}",
+            snap.positions[k].as_slice(),
+            dense(k)
+        );
+    }
     println!(
         "density range [{lo:.4}, {hi:.4}]; {:.3} s wall, {:.3e} particle-steps/s",
         wall,
@@ -71,7 +88,10 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     };
     let scene = match Scene::from_toml_str(&text) {
-        Ok(s) => s,
+        Ok(s) => match args.get(5).and_then(|s| s.parse::<u64>().ok()) {
+            Some(n) => sph::scenes::resized(&s, n),
+            None => s,
+        },
         Err(e) => {
             eprintln!("error: {name}: {e}");
             return ExitCode::from(2);

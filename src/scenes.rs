@@ -52,3 +52,40 @@ pub fn builtin(name: &str) -> Option<&'static str> {
 pub fn names() -> impl Iterator<Item = &'static str> {
     BUILTIN.iter().map(|(n, _)| *n)
 }
+
+/// `scene` at another resolution: every fluid block keeps its extent, the
+/// spacing (and with it h, an explicit particle mass and a fixed dt) is
+/// scaled so that the total comes near `particles`. For benchmarks and
+/// convergence studies.
+///
+/// # Example
+/// ```
+/// let scene = sph::core::scene::Scene::from_toml_str(sph::scenes::builtin("dam-break-2d").unwrap()).unwrap();
+/// let big = sph::scenes::resized(&scene, 100_000);
+/// assert!((big.particle_count() as f64 / 1e5 - 1.0).abs() < 0.05);
+/// big.validate().unwrap();
+/// ```
+#[must_use]
+pub fn resized(scene: &sph_core::scene::Scene, particles: u64) -> sph_core::scene::Scene {
+    use sph_core::scene::TimeStep;
+    let d = scene.dimension as i32;
+    let factor = (scene.particle_count() as f64 / particles.max(1) as f64).powf(1.0 / f64::from(d));
+    let mut out = scene.clone();
+    for block in &mut out.fluid {
+        let s = block.spacing;
+        let s2 = s * factor;
+        for k in 0..block.counts.len() {
+            let extent = block.counts[k] as f64 * s;
+            let lo = block.origin[k] - 0.5 * s;
+            block.counts[k] = ((extent / s2).round() as u64).max(1);
+            block.origin[k] = lo + 0.5 * s2;
+        }
+        block.spacing = s2;
+        block.mass = block.mass.map(|m| m * factor.powi(d));
+    }
+    out.physics.smoothing_length *= factor;
+    if let TimeStep::Fixed { dt } = &mut out.time.step {
+        *dt *= factor;
+    }
+    out
+}

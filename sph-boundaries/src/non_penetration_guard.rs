@@ -19,7 +19,8 @@ use sph_core::{ParameterError, Real};
 /// let guard = NonPenetrationGuard::new(0.0_f64).unwrap();
 /// let (mut x, mut v) = (Vector2::new(0.3, -0.1), Vector2::new(1.0, -2.0));
 /// assert!(guard.apply(&floor, &mut x, &mut v));
-/// assert_eq!((x, v), (Vector2::new(0.3, 0.0), Vector2::new(1.0, 0.0)));
+/// assert!(x.y >= 0.0 && x.y < 1e-12, "back on the wall (a few ulps inside the fluid)");
+/// assert_eq!(v, Vector2::new(1.0, 0.0), "the velocity into the wall is gone");
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NonPenetrationGuard<T> {

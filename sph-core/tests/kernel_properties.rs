@@ -224,3 +224,18 @@ fn seed_3d_spiky_constant_in_2d_is_not_normalised() {
     let ours = AnyKernel::<f64, 2>::new(KernelKind::Spiky, h).unwrap();
     assert!((radial_integral::<2>(|r| ours.w(r), h) - 1.0).abs() < 1e-12);
 }
+
+proptest! {
+    #[test]
+    fn grad_factor_is_dw_dr_over_r(kind in kinds(), h in log_uniform(1e-4, 1e4), q in 1e-3..1.2f64) {
+        // Overrides cancel the division by r analytically; they must agree
+        // with dW/dr / r to rounding (a few ulps of the larger term).
+        let k = AnyKernel::<f64, 3>::new(kind, h).unwrap();
+        let r = q * h;
+        let (f, want) = (k.grad_factor(r), k.dw_dr(r) / r);
+        prop_assert!((f - want).abs() <= 1e-12 * want.abs().max(k.grad_factor(0.5 * h).abs()), "{kind}: {f} vs {want}");
+        let k2 = AnyKernel::<f64, 2>::new(kind, h).unwrap();
+        let (f2, want2) = (k2.grad_factor(r), k2.dw_dr(r) / r);
+        prop_assert!((f2 - want2).abs() <= 1e-12 * want2.abs().max(k2.grad_factor(0.5 * h).abs()), "{kind} 2D: {f2} vs {want2}");
+    }
+}

@@ -43,6 +43,8 @@ pub struct CpuSolver<T: Real, const D: usize, X: Executor> {
     pub(crate) rho_new: Vec<T>,
     pub(crate) p_new: Vec<T>,
     pub(crate) a: Vec<SVector<T, D>>,
+    pub(crate) p_over_rho2: Vec<T>,
+    pub(crate) volume: Vec<T>,
     pub(crate) wall: Vec<Option<WallSample<T, D>>>,
     pub(crate) grid: Grid<D>,
     pub(crate) neighbours: NeighbourList,
@@ -74,6 +76,8 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             rho_new: vec![T::zero(); n],
             p_new: vec![T::zero(); n],
             a: vec![SVector::zeros(); n],
+            p_over_rho2: vec![T::zero(); n],
+            volume: vec![T::zero(); n],
             wall: Vec::new(),
             grid: Grid::default(),
             neighbours: NeighbourList::default(),
@@ -81,7 +85,8 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             stats: StepStats::default(),
         };
         solver.reorder();
-        solver.densities();
+        solver.neighbour_stage();
+        solver.density_stage();
         std::mem::swap(&mut solver.rho, &mut solver.rho_new);
         std::mem::swap(&mut solver.p, &mut solver.p_new);
         solver.stats = StepStats {

@@ -44,6 +44,13 @@ pub trait Executor: Send + Sync + Debug + 'static {
     where
         R: Send,
         F: Fn(Range<usize>) -> R + Sync + Send;
+
+    /// `f(k, &mut items[k])` for every item (one item per task: items are
+    /// whole chunks of work, such as a chunk's neighbour lists).
+    fn for_each<A, F>(&self, items: &mut [A], f: F)
+    where
+        A: Send,
+        F: Fn(usize, &mut A) + Sync + Send;
 }
 
 fn chunk_range(c: usize, n: usize) -> Range<usize> {
@@ -95,6 +102,16 @@ impl Executor for Serial {
         (0..n.div_ceil(CHUNK))
             .map(|c| f(chunk_range(c, n)))
             .collect()
+    }
+
+    fn for_each<A, F>(&self, items: &mut [A], f: F)
+    where
+        A: Send,
+        F: Fn(usize, &mut A) + Sync + Send,
+    {
+        for (k, a) in items.iter_mut().enumerate() {
+            f(k, a);
+        }
     }
 }
 
@@ -190,6 +207,14 @@ impl Executor for Rayon {
                 .map(|c| f(chunk_range(c, n)))
                 .collect()
         })
+    }
+
+    fn for_each<A, F>(&self, items: &mut [A], f: F)
+    where
+        A: Send,
+        F: Fn(usize, &mut A) + Sync + Send,
+    {
+        self.run(|| items.par_iter_mut().enumerate().for_each(|(k, a)| f(k, a)));
     }
 }
 

@@ -5,11 +5,20 @@ use crate::spatial_hash::{Cell, SpatialHash, stencil};
 use nalgebra::SVector;
 use sph_core::{NeighbourStats, Real};
 
-/// Neighbours of one chunk of [`CHUNK`] consecutive particles, in CSR form.
-#[derive(Clone, Debug, Default, PartialEq)]
+/// Neighbours of one chunk of [`CHUNK`] consecutive particles, in CSR form,
+/// with the chunk's scratch (kept between steps: no allocation once warm).
+#[derive(Clone, Debug, Default)]
 struct ChunkList {
     offsets: Vec<u32>,
     indices: Vec<u32>,
+    candidates: Vec<u32>,
+    seen: Vec<usize>,
+}
+
+impl PartialEq for ChunkList {
+    fn eq(&self, other: &Self) -> bool {
+        self.offsets == other.offsets && self.indices == other.indices
+    }
 }
 
 /// For each particle, every particle (itself included) closer than h, in a
@@ -79,7 +88,9 @@ impl NeighbourList {
 #[derive(Clone, Debug, Default)]
 pub struct Grid<const D: usize> {
     cells: Vec<Cell<D>>,
+    buckets: Vec<u32>,
     start: Vec<u32>,
+    fill: Vec<u32>,
     sorted: Vec<u32>,
 }
 
@@ -92,74 +103,100 @@ impl<const D: usize> Grid<D> {
 }
 
 /// Builds the grid (count, exclusive prefix sum, scatter) and the neighbour
-/// lists of `x` for support `h`.
+/// lists of `x` for support `h` into `list`, reusing its storage.
+///
+/// Particles are kept in cell order by the periodic Z-order reorder, so
+/// consecutive particles mostly share a cell: the candidates of a cell are
+/// gathered once and tested against each of its particles.
 pub fn build<T: Real, const D: usize, X: Executor>(
     exec: &X,
     x: &[SVector<T, D>],
     h: T,
     grid: &mut Grid<D>,
-) -> NeighbourList {
+    list: &mut NeighbourList,
+) {
     let n = x.len();
     let hash = SpatialHash::new(h, n);
     grid.cells.resize(n, [0; D]);
-    exec.for_chunks(&mut grid.cells, |start, out| {
-        for (k, c) in out.iter_mut().enumerate() {
-            *c = hash.cell(&x[start + k]);
-        }
-    });
+    grid.buckets.resize(n, 0);
+    exec.for_chunks2(
+        &mut grid.cells,
+        &mut grid.buckets,
+        |start, cells, buckets| {
+            for k in 0..cells.len() {
+                cells[k] = hash.cell(&x[start + k]);
+                buckets[k] = hash.bucket(&cells[k]) as u32;
+            }
+        },
+    );
     // Counting sort by bucket. Serial: O(n) integer work, and a stable
     // scatter keeps indices ascending within a bucket.
     grid.start.clear();
     grid.start.resize(hash.buckets() + 1, 0);
-    let buckets: Vec<u32> = grid.cells.iter().map(|c| hash.bucket(c) as u32).collect();
-    for &b in &buckets {
+    for &b in &grid.buckets {
         grid.start[b as usize + 1] += 1;
     }
     for b in 0..hash.buckets() {
         grid.start[b + 1] += grid.start[b];
     }
-    grid.sorted.clear();
     grid.sorted.resize(n, 0);
-    let mut fill = grid.start.clone();
-    for (i, &b) in buckets.iter().enumerate() {
-        grid.sorted[fill[b as usize] as usize] = i as u32;
-        fill[b as usize] += 1;
+    grid.fill.clear();
+    grid.fill.extend_from_slice(&grid.start);
+    for (i, &b) in grid.buckets.iter().enumerate() {
+        grid.sorted[grid.fill[b as usize] as usize] = i as u32;
+        grid.fill[b as usize] += 1;
     }
     let offsets = stencil::<D>();
     let h2 = h * h;
     let grid_ref = &*grid;
-    let chunks = exec.map_chunks(n, |range| {
-        let mut list = ChunkList {
-            offsets: Vec::with_capacity(range.len() + 1),
-            indices: Vec::new(),
-        };
-        list.offsets.push(0);
-        let mut seen = Vec::with_capacity(offsets.len());
+    list.len = n;
+    list.chunks
+        .resize_with(n.div_ceil(CHUNK), ChunkList::default);
+    exec.for_each(&mut list.chunks, |c, chunk| {
+        let range = c * CHUNK..((c + 1) * CHUNK).min(n);
+        chunk.offsets.clear();
+        chunk.indices.clear();
+        chunk.offsets.push(0);
+        let mut cell = None;
         for i in range {
-            let xi = x[i];
             let ci = grid_ref.cells[i];
-            seen.clear();
-            for o in &offsets {
-                let c: Cell<D> = std::array::from_fn(|k| ci[k].wrapping_add(o[k]));
-                let b = hash.bucket(&c);
-                // Two stencil cells may share a bucket; visit it once.
-                if seen.contains(&b) {
-                    continue;
-                }
-                seen.push(b);
-                for &j in
-                    &grid_ref.sorted[grid_ref.start[b] as usize..grid_ref.start[b + 1] as usize]
-                {
-                    if (x[j as usize] - xi).norm_squared() < h2 {
-                        list.indices.push(j);
+            if cell != Some(ci) {
+                cell = Some(ci);
+                chunk.candidates.clear();
+                chunk.seen.clear();
+                for o in &offsets {
+                    let c: Cell<D> = std::array::from_fn(|k| ci[k].wrapping_add(o[k]));
+                    let b = hash.bucket(&c);
+                    // Two stencil cells may share a bucket; visit it once.
+                    if chunk.seen.contains(&b) {
+                        continue;
                     }
+                    chunk.seen.push(b);
+                    chunk.candidates.extend_from_slice(
+                        &grid_ref.sorted
+                            [grid_ref.start[b] as usize..grid_ref.start[b + 1] as usize],
+                    );
                 }
             }
-            list.offsets.push(list.indices.len() as u32);
+            // Branch-free filter: about a third of the candidates are kept,
+            // in no predictable pattern, so a conditional push would
+            // mispredict on most of them. Write every candidate, advance the
+            // end only for those inside h.
+            let xi = x[i];
+            let mut end = chunk.indices.len();
+            chunk.indices.resize(end + chunk.candidates.len(), 0);
+            let out = &mut chunk.indices[end..];
+            let mut kept = 0;
+            for &j in &chunk.candidates {
+                out[kept] = j;
+                kept += usize::from((x[j as usize] - xi).norm_squared() < h2);
+            }
+            end += kept;
+            chunk.indices.truncate(end);
+            chunk.offsets.push(end as u32);
         }
-        list
     });
-    NeighbourList { chunks, len: n }
+    list.chunks.truncate(n.div_ceil(CHUNK));
 }
 
 #[cfg(test)]
@@ -175,7 +212,8 @@ mod tests {
             Vector2::new(0.09, 0.0),
             Vector2::new(0.3, 0.0),
         ];
-        let list = build(&Serial, &x, 0.1, &mut Grid::default());
+        let mut list = NeighbourList::default();
+        build(&Serial, &x, 0.1, &mut Grid::default(), &mut list);
         assert_eq!(list.of(0), &[0, 1]);
         assert_eq!(list.of(1), &[0, 1]);
         assert_eq!(list.of(2), &[2]);

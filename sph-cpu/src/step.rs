@@ -24,11 +24,17 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         permute(&mut self.id, &perm);
     }
 
-    /// Stages 1-3: grid, neighbours, wall samples, then density and pressure
-    /// into `rho_new`, `p_new`.
-    pub(crate) fn densities(&mut self) {
-        self.neighbours =
-            neighbour_search::build(&self.exec, &self.x, self.model.h, &mut self.grid);
+    /// Stages 1-2: grid and neighbour lists, and the wall samples of every
+    /// particle (when the scene has wall forces). Public for stage
+    /// benchmarks and profiling; [`step`](sph_core::Solver::step) runs it.
+    pub fn neighbour_stage(&mut self) {
+        neighbour_search::build(
+            &self.exec,
+            &self.x,
+            self.model.h,
+            &mut self.grid,
+            &mut self.neighbours,
+        );
         let model = &self.model;
         let x = &self.x;
         if model.wall_forces {
@@ -41,7 +47,13 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         } else {
             self.wall.clear();
         }
-        let (m, nb, wall) = (&self.m, &self.neighbours, &self.wall);
+    }
+
+    /// Stage 3: density and pressure of every particle from the current
+    /// neighbour lists (into the step's scratch; the state is unchanged).
+    pub fn density_stage(&mut self) {
+        let model = &self.model;
+        let (x, m, nb, wall) = (&self.x, &self.m, &self.neighbours, &self.wall);
         self.exec
             .for_chunks2(&mut self.rho_new, &mut self.p_new, |start, rho, p| {
                 for k in 0..rho.len() {
@@ -51,6 +63,47 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
                     p[k] = model.eos.pressure(rho[k]);
                 }
             });
+    }
+
+    /// Stage 4: the acceleration of every particle from the densities and
+    /// pressures of [`density_stage`](Self::density_stage), with the
+    /// per-particle factors of the pair terms formed once.
+    pub fn force_stage(&mut self) {
+        let (m, rho, p) = (&self.m, &self.rho_new, &self.p_new);
+        self.exec.for_chunks2(
+            &mut self.p_over_rho2,
+            &mut self.volume,
+            |start, pr2, vol| {
+                for k in 0..pr2.len() {
+                    let i = start + k;
+                    pr2[k] = p[i] / (rho[i] * rho[i]);
+                    vol[k] = m[i] / rho[i];
+                }
+            },
+        );
+        let model = &self.model;
+        let state = physics::State {
+            x: &self.x,
+            v: &self.v,
+            m: &self.m,
+            rho: &self.rho_new,
+            p: &self.p_new,
+            p_over_rho2: &self.p_over_rho2,
+            volume: &self.volume,
+        };
+        let (nb, wall) = (&self.neighbours, &self.wall);
+        self.exec.for_chunks(&mut self.a, |start, out| {
+            for (k, a) in out.iter_mut().enumerate() {
+                let i = start + k;
+                *a = acceleration(
+                    model,
+                    i,
+                    nb.of(i),
+                    &state,
+                    wall.get(i).and_then(Option::as_ref),
+                );
+            }
+        });
     }
 
     pub(crate) fn max_speed(&self, v: &[SVector<T, D>]) -> T {
@@ -101,7 +154,8 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         if self.stats.step.is_multiple_of(self.reorder_every) {
             self.reorder();
         }
-        self.densities();
+        self.neighbour_stage();
+        self.density_stage();
         // The densities are checked before anything moves.
         let (rho_new, ids) = (&self.rho_new, &self.id);
         let bad = self.exec.map_chunks(rho_new.len(), |r| {
@@ -112,29 +166,9 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         if let Some(b) = self.first_bad(bad) {
             return Err(self.unstable(step, b));
         }
-        // Stage 4: accelerations.
-        let model = &self.model;
-        let state = physics::State {
-            x: &self.x,
-            v: &self.v,
-            m: &self.m,
-            rho: &self.rho_new,
-            p: &self.p_new,
-        };
-        let (nb, wall) = (&self.neighbours, &self.wall);
-        self.exec.for_chunks(&mut self.a, |start, out| {
-            for (k, a) in out.iter_mut().enumerate() {
-                let i = start + k;
-                *a = acceleration(
-                    model,
-                    i,
-                    nb.of(i),
-                    &state,
-                    wall.get(i).and_then(Option::as_ref),
-                );
-            }
-        });
+        self.force_stage();
         // Stage 5: time step and integration.
+        let model = &self.model;
         let dt = self.time_step(max_dt, step)?;
         let (x, v, a, ids) = (&self.x, &self.v, &self.a, &self.id);
         let limit2 = model.speed_limit * model.speed_limit;

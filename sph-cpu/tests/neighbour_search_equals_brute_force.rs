@@ -11,7 +11,17 @@
 use nalgebra::SVector;
 use proptest::prelude::*;
 use sph_core::Real;
-use sph_cpu::neighbour_search::{Grid, build};
+use sph_cpu::neighbour_search::{Grid, NeighbourList, build};
+
+fn list_of<T: Real, const D: usize, X: sph_cpu::Executor>(
+    exec: &X,
+    x: &[SVector<T, D>],
+    h: T,
+) -> NeighbourList {
+    let mut list = NeighbourList::default();
+    build(exec, x, h, &mut Grid::default(), &mut list);
+    list
+}
 use sph_cpu::{Rayon, Serial};
 
 /// Point clouds of the named kinds, in units of h = 1.
@@ -61,7 +71,7 @@ fn check<T: Real, const D: usize>(points: &[[f64; D]], h: f64) -> Result<(), Tes
         .iter()
         .map(|p| SVector::from_fn(|k, _| T::of(p[k]) * h))
         .collect();
-    let list = build(&Serial, &x, h, &mut Grid::default());
+    let list = list_of(&Serial, &x, h);
     let h2 = h * h;
     for i in 0..x.len() {
         let mut got: Vec<u32> = list.of(i).to_vec();
@@ -71,13 +81,12 @@ fn check<T: Real, const D: usize>(points: &[[f64; D]], h: f64) -> Result<(), Tes
             .collect();
         prop_assert_eq!(&got, &want, "particle {} of {}", i, x.len());
     }
-    let again = build(
-        &Rayon::with_threads(3).unwrap(),
-        &x,
-        h,
-        &mut Grid::default(),
-    );
-    prop_assert_eq!(again, list, "rebuild on rayon gives a different order");
+    let again = list_of(&Rayon::with_threads(3).unwrap(), &x, h);
+    prop_assert_eq!(&again, &list, "rebuild on rayon gives a different order");
+    // Reusing a list built for other particles must give the same result.
+    let mut reused = list_of(&Serial, &x[..x.len() / 2], h * T::of(1.5));
+    build(&Serial, &x, h, &mut Grid::default(), &mut reused);
+    prop_assert_eq!(&reused, &list);
     Ok(())
 }
 
@@ -103,7 +112,7 @@ fn thousands_of_particles_in_one_cell() {
     let x: Vec<SVector<f64, 2>> = (0..5000)
         .map(|k| SVector::from([(k % 71) as f64 * 1e-3, (k / 71) as f64 * 1e-4]))
         .collect();
-    let list = build(&Serial, &x, 1.0, &mut Grid::default());
+    let list = list_of(&Serial, &x, 1.0);
     assert!((0..x.len()).all(|i| list.of(i).len() == 5000));
     assert_eq!(list.stats().max, 5000);
 }

@@ -54,6 +54,30 @@ impl<T: Real, const D: usize> AnyKernel<T, D> {
     }
 }
 
+/// A computation generic over the kernel type, run by
+/// [`AnyKernel::visit`]: the match on the kernel happens once, outside the
+/// caller's loop, and the loop itself is monomorphised per kernel.
+pub trait KernelVisitor<T: Real, const D: usize> {
+    /// What the computation returns.
+    type Output;
+    /// Runs the computation with the concrete kernel.
+    fn visit<K: Kernel<T, D>>(self, kernel: &K) -> Self::Output;
+}
+
+impl<T: Real, const D: usize> AnyKernel<T, D> {
+    /// Runs `v` with the concrete kernel inside.
+    #[inline]
+    pub fn visit<V: KernelVisitor<T, D>>(&self, v: V) -> V::Output {
+        match self {
+            Self::Spiky(k) => v.visit(k),
+            Self::Poly6(k) => v.visit(k),
+            Self::Viscosity(k) => v.visit(k),
+            Self::CubicSpline(k) => v.visit(k),
+            Self::WendlandC2(k) => v.visit(k),
+        }
+    }
+}
+
 macro_rules! dispatch {
     ($self:expr, $k:ident => $e:expr, [$($v:ident),*]) => {
         match $self { $(Self::$v($k) => $e,)* }
@@ -72,6 +96,10 @@ impl<T: Real, const D: usize> Kernel<T, D> for AnyKernel<T, D> {
     #[inline]
     fn dw_dr(&self, r: T) -> T {
         dispatch!(self, k => k.dw_dr(r), [Spiky, Poly6, Viscosity, CubicSpline, WendlandC2])
+    }
+    #[inline]
+    fn grad_factor(&self, r: T) -> T {
+        dispatch!(self, k => k.grad_factor(r), [Spiky, Poly6, Viscosity, CubicSpline, WendlandC2])
     }
 }
 
@@ -121,6 +149,10 @@ impl<T: Real, const D: usize> Kernel<T, D> for AnyLaplacianKernel<T, D> {
     #[inline]
     fn dw_dr(&self, r: T) -> T {
         dispatch!(self, k => k.dw_dr(r), [Poly6, Viscosity, CubicSpline, WendlandC2])
+    }
+    #[inline]
+    fn grad_factor(&self, r: T) -> T {
+        dispatch!(self, k => k.grad_factor(r), [Poly6, Viscosity, CubicSpline, WendlandC2])
     }
 }
 

@@ -57,6 +57,21 @@ impl<T: Real, const D: usize> Kernel<T, D> for CubicSpline<T, D> {
             -self.s.g * T::of(6.0) * a * a
         }
     }
+
+    #[inline]
+    fn grad_factor(&self, r: T) -> T {
+        let half = T::of(0.5);
+        let Some(q) = self.s.inside(r) else {
+            return T::zero();
+        };
+        if q <= half {
+            // f'(q)/q = 6 (3 q - 2), finite at the centre.
+            self.s.l * T::of(6.0) * (T::of(3.0) * q - T::of(2.0))
+        } else {
+            let a = T::one() - q;
+            -self.s.l * T::of(6.0) * a * a / q
+        }
+    }
 }
 
 impl<T: Real, const D: usize> KernelLaplacian<T, D> for CubicSpline<T, D> {

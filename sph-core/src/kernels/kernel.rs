@@ -31,17 +31,26 @@ pub trait Kernel<T: Real, const D: usize>: Copy + Debug + Send + Sync {
     /// The radial derivative dW/dr at distance `r >= 0`.
     fn dw_dr(&self, r: T) -> T;
 
+    /// `(1/r) dW/dr`, so that `grad W = r_vec * grad_factor(|r_vec|)`. At
+    /// r = 0 it is the finite limit for kernels smooth at the centre, and 0
+    /// for those with a cusp (spiky, viscosity). Kernels override it where
+    /// the division by r cancels analytically (it is the force loop's
+    /// inner-most cost).
+    #[inline]
+    fn grad_factor(&self, r: T) -> T {
+        if r > T::zero() {
+            self.dw_dr(r) / r
+        } else {
+            T::zero()
+        }
+    }
+
     /// The gradient of W with respect to the first point, at offset
     /// `r = x_i - x_j`: `dW/dr * r / |r|`. Zero at `r = 0`, where the kernels
     /// with a cusp (spiky) have no gradient and symmetry gives zero net force.
     #[inline]
     fn grad_w(&self, r: &SVector<T, D>) -> SVector<T, D> {
-        let d = r.norm();
-        if d > T::zero() && d < self.support() {
-            r * (self.dw_dr(d) / d)
-        } else {
-            SVector::zeros()
-        }
+        r * self.grad_factor(r.norm())
     }
 }
 

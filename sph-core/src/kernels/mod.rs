@@ -15,7 +15,7 @@ mod spiky;
 mod viscosity;
 mod wendland_c2;
 
-pub use any_kernel::{AnyKernel, AnyLaplacianKernel};
+pub use any_kernel::{AnyKernel, AnyLaplacianKernel, KernelVisitor};
 pub use cubic_spline::CubicSpline;
 pub use kernel::{Kernel, KernelLaplacian};
 pub use kind::KernelKind;

@@ -45,6 +45,15 @@ impl<T: Real, const D: usize> Kernel<T, D> for Poly6<T, D> {
         let a = T::one() - q * q;
         -T::of(6.0) * self.s.g * q * a * a
     }
+
+    #[inline]
+    fn grad_factor(&self, r: T) -> T {
+        let Some(q) = self.s.inside(r) else {
+            return T::zero();
+        };
+        let a = T::one() - q * q;
+        -T::of(6.0) * self.s.l * a * a
+    }
 }
 
 impl<T: Real, const D: usize> KernelLaplacian<T, D> for Poly6<T, D> {

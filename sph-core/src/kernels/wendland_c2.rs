@@ -48,6 +48,16 @@ impl<T: Real, const D: usize> Kernel<T, D> for WendlandC2<T, D> {
         let a = T::one() - q;
         -self.s.g * T::of(20.0) * q * a * a * a
     }
+
+    #[inline]
+    fn grad_factor(&self, r: T) -> T {
+        let Some(q) = self.s.inside(r) else {
+            return T::zero();
+        };
+        // f'(q)/q = -20 (1 - q)^3, and (1/r) dW/dr = sigma/h^(D+2) f'(q)/q.
+        let a = T::one() - q;
+        -self.s.l * T::of(20.0) * a * a * a
+    }
 }
 
 impl<T: Real, const D: usize> KernelLaplacian<T, D> for WendlandC2<T, D> {

@@ -1,0 +1,58 @@
+//! Throughput of whole steps: serial and rayon, f32, on dam-break-2d at
+//! 1e3, 1e4, 1e5 particles and bowl-3d at 1e4, 1e5. Reported as elements
+//! (particles) per second, i.e. particle-steps per second.
+//!
+//! `cargo bench --bench step`; figures go to BENCHMARKS.md with the machine.
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use sph::core::Solver;
+use sph::core::scene::Scene;
+use sph::cpu::{CpuSolver, Executor, Rayon, Serial};
+use std::time::Duration;
+
+fn scene(name: &str, particles: u64) -> Scene {
+    let base = Scene::from_toml_str(sph::scenes::builtin(name).unwrap_or_default())
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    sph::scenes::resized(&base, particles)
+}
+
+fn bench_scene<const D: usize>(c: &mut Criterion, name: &str, sizes: &[u64]) {
+    let mut group = c.benchmark_group(format!("step/{name}"));
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4));
+    for &n in sizes {
+        let scene = scene(name, n);
+        let particles = scene.particle_count();
+        group.throughput(Throughput::Elements(particles));
+        run::<D, _>(&mut group, &scene, Serial, particles);
+        run::<D, _>(&mut group, &scene, Rayon::global(), particles);
+    }
+    group.finish();
+}
+
+fn run<const D: usize, X: Executor>(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    scene: &Scene,
+    exec: X,
+    particles: u64,
+) {
+    let name = exec.name();
+    let mut solver = CpuSolver::<f32, D, X>::new(scene, exec).unwrap_or_else(|e| panic!("{e}"));
+    // A few steps first, so that the flow (not the lattice) is measured.
+    for _ in 0..5 {
+        solver.step().unwrap_or_else(|e| panic!("{e}"));
+    }
+    group.bench_function(BenchmarkId::new(format!("{name}-f32"), particles), |b| {
+        b.iter(|| solver.step().unwrap_or_else(|e| panic!("{e}")));
+    });
+}
+
+fn steps(c: &mut Criterion) {
+    bench_scene::<2>(c, "dam-break-2d", &[1_000, 10_000, 100_000]);
+    bench_scene::<3>(c, "bowl-3d", &[10_000, 100_000]);
+}
+
+criterion_group!(benches, steps);
+criterion_main!(benches);
