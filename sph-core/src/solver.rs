@@ -50,6 +50,14 @@ pub trait Solver<const D: usize>: Send {
     /// Advances by one time step.
     fn step(&mut self) -> Result<StepStats, SolverError>;
 
+    /// Takes one step of at most `max_dt`, to land on an output or end time.
+    /// This default, for backends that cannot shorten a step, takes a
+    /// normal one.
+    fn step_at_most(&mut self, max_dt: f64) -> Result<StepStats, SolverError> {
+        let _ = max_dt;
+        self.step()
+    }
+
     /// Steps until the simulated time reaches `t` (within a millionth of a
     /// step). Backends may shorten the last step to land on `t`; this
     /// default takes whole steps.

@@ -138,17 +138,15 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             self.v[k] = f(self.id[k], &self.x[k]);
         }
     }
-
-    /// Takes one step of at most `max_dt` (the scene's dt or CFL step
-    /// otherwise); see [`Solver::step`].
-    pub fn step_at_most(&mut self, max_dt: Option<f64>) -> Result<StepStats, SolverError> {
-        self.advance(max_dt)
-    }
 }
 
 impl<T: Real, const D: usize, X: Executor> Solver<D> for CpuSolver<T, D, X> {
     fn step(&mut self) -> Result<StepStats, SolverError> {
         self.advance(None)
+    }
+
+    fn step_at_most(&mut self, max_dt: f64) -> Result<StepStats, SolverError> {
+        self.advance(Some(max_dt))
     }
 
     fn advance_to(&mut self, t: f64) -> Result<StepStats, SolverError> {

@@ -1,0 +1,107 @@
+//! Command-line syntax (clap derive).
+
+use crate::error::CliError;
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Smoothed-particle hydrodynamics in 2D and 3D.
+#[derive(Debug, Parser)]
+#[command(name = "sph", version, about, propagate_version = true)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// List the built-in scenes.
+    ///
+    /// Example: sph scenes
+    Scenes,
+    /// Run a scene and write its frames, resolved scene and summary.
+    ///
+    /// Example: sph run dam-break-2d --until 0.2 --every 50 --format vtk,csv --out runs/db
+    Run(RunArgs),
+}
+
+/// The backend to run on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BackendArg {
+    /// One thread: the reference.
+    Serial,
+    /// All cores (or --threads).
+    Rayon,
+    /// wgpu (not in this build yet).
+    Gpu,
+}
+
+/// The floating-point precision.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PrecisionArg {
+    /// 32-bit (the GPU default).
+    F32,
+    /// 64-bit (the CPU default).
+    F64,
+}
+
+/// A frame file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    /// VTK XML PolyData (`.vtp`) with a `frames.pvd` series for ParaView.
+    Vtk,
+    /// CSV with header `id,x,y,z,vx,vy,vz,density,pressure`, rows in id order.
+    Csv,
+}
+
+/// `sph run` arguments.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// A built-in scene name (see `sph scenes`) or a path to a TOML file.
+    pub scene: String,
+    /// Backend.
+    #[arg(long, value_enum, default_value = "rayon")]
+    pub backend: BackendArg,
+    /// Precision (default f64 on the CPU, f32 on the GPU).
+    #[arg(long, value_enum)]
+    pub precision: Option<PrecisionArg>,
+    /// Number of steps to take (instead of the scene's duration).
+    #[arg(long, conflicts_with = "until")]
+    pub steps: Option<u64>,
+    /// Simulated time to run to (instead of the scene's duration).
+    #[arg(long)]
+    pub until: Option<f64>,
+    /// Output directory (default: runs/<scene name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write a frame every K steps (default: the scene's output.every).
+    #[arg(long)]
+    pub every: Option<u64>,
+    /// Frame formats, comma separated.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "vtk")]
+    pub format: Vec<FormatArg>,
+    /// Override a scene value: a dotted path and a TOML value, e.g.
+    /// `--set physics.gravity=[0,-2]` or `--set fluid[0].spacing=0.01`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Rayon threads (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No progress output.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+impl Command {
+    /// Runs the subcommand.
+    pub fn execute(self) -> Result<(), CliError> {
+        match self {
+            Command::Scenes => {
+                crate::scene_source::list_scenes();
+                Ok(())
+            }
+            Command::Run(args) => crate::run::run(&args),
+        }
+    }
+}

@@ -1,0 +1,37 @@
+//! The `sph` command line.
+//!
+//! `sph scenes` lists the built-in scenes; `sph run SCENE` runs one (or a
+//! TOML file) and writes a run directory that ParaView opens (DESIGN section
+//! 8). Exit codes: 0 success, 2 invalid input, 1 a run that failed.
+
+mod cli;
+mod error;
+mod locate;
+mod output;
+mod overrides;
+mod progress;
+mod run;
+mod scene_source;
+
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = match cli::Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            // clap prints help and version to stdout with exit 0, usage
+            // errors to stderr; map the latter to our input-error code.
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match cli.command.execute() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

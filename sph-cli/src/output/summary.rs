@@ -1,0 +1,49 @@
+//! `summary.json`.
+
+use serde::Serialize;
+
+/// The keys of DESIGN section 8, plus how the run ended.
+#[derive(Debug, Default, Serialize)]
+pub struct Summary {
+    /// Scene name.
+    pub scene: String,
+    /// `serial`, `rayon` or `gpu`.
+    pub backend: String,
+    /// `f32` or `f64`.
+    pub precision: String,
+    /// 2 or 3.
+    pub dim: usize,
+    /// Number of particles.
+    pub particles: usize,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time reached.
+    pub sim_time: f64,
+    /// Wall time spent stepping the solver (output excluded).
+    pub wall_s: f64,
+    /// `particles * steps / wall_s`.
+    pub particle_steps_per_s: f64,
+    /// Threads used.
+    pub threads: usize,
+    /// Smallest dt used.
+    pub dt_min: f64,
+    /// Largest dt used.
+    pub dt_max: f64,
+    /// Largest `|rho - rho0| / rho0` at the last step.
+    pub max_density_error: f64,
+    /// Particles inside the solid at the end.
+    pub particles_outside: u64,
+    /// How often the non-penetration guard acted.
+    pub guard_activations: u64,
+    /// Frames written.
+    pub frames: usize,
+    /// `completed`, `interrupted` or `failed`.
+    pub status: String,
+    /// Whether the run was interrupted (SIGINT).
+    pub interrupted: bool,
+    /// The error of a failed run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Wall time of the whole run, output included.
+    pub total_wall_s: f64,
+}

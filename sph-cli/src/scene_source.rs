@@ -1,0 +1,79 @@
+//! Where a scene comes from: a built-in name or a TOML file, with `--set`
+//! overrides, parsed and validated with located messages.
+
+use crate::error::{CliError, input};
+use crate::locate::locate;
+use crate::overrides::apply_set;
+use sph::core::scene::Scene;
+use std::path::Path;
+
+/// A scene ready to run, with where it came from.
+#[derive(Debug)]
+pub struct Loaded {
+    /// The validated scene, overrides applied.
+    pub scene: Scene,
+}
+
+/// Prints every built-in scene with its description.
+#[allow(clippy::print_stdout)] // the command's output
+pub fn list_scenes() {
+    for (name, text) in sph::scenes::BUILTIN {
+        let description = Scene::from_toml_str(text)
+            .map(|s| s.description)
+            .unwrap_or_default();
+        println!("{name:24} {description}");
+    }
+}
+
+/// Resolves `arg` (a built-in name or a file), applies `sets`, parses and
+/// validates.
+pub fn load(arg: &str, sets: &[String]) -> Result<Loaded, CliError> {
+    let (origin, text) = if let Some(text) = sph::scenes::builtin(arg) {
+        (format!("built-in scene `{arg}`"), text.to_owned())
+    } else if Path::new(arg).is_file() {
+        let text = std::fs::read_to_string(arg)
+            .map_err(|e| input(format!("cannot read scene file {arg}: {e}")))?;
+        (arg.to_owned(), text)
+    } else {
+        let names: Vec<_> = sph::scenes::names().collect();
+        return Err(input(format!(
+            "unknown scene `{arg}`: it is neither a built-in scene nor a file.\nBuilt-in scenes: {}",
+            names.join(", ")
+        )));
+    };
+    let scene: Scene = if sets.is_empty() {
+        toml::from_str(&text).map_err(|e| input(format!("{origin}: {e}")))?
+    } else {
+        let mut table: toml::Table =
+            toml::from_str(&text).map_err(|e| input(format!("{origin}: {e}")))?;
+        for s in sets {
+            apply_set(&mut table, s)?;
+        }
+        let joined = sets.join(" ");
+        toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| {
+                input(format!("{origin} with --set {joined}: {}", e.message()))
+            })?
+    };
+    if let Err(problems) = scene.validate() {
+        let mut lines = vec![format!("{origin}: invalid scene:")];
+        for p in &problems.0 {
+            let at = if sets.iter().any(|s| {
+                s.split('=')
+                    .next()
+                    .is_some_and(|k| p.path.starts_with(k.trim()))
+            }) {
+                "set on the command line".to_owned()
+            } else {
+                match locate(&text, &p.path) {
+                    Some((line, col)) => format!("line {line}, column {col}"),
+                    None => "not in the file (a default)".to_owned(),
+                }
+            };
+            lines.push(format!("  {} ({at}): {}", p.path, p.message));
+        }
+        return Err(input(lines.join("\n")));
+    }
+    Ok(Loaded { scene })
+}
