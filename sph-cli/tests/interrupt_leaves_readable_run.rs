@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 fn sigint_leaves_complete_frames_and_an_interrupted_summary() {
     let dir = std::env::temp_dir().join(format!("sph-cli-sigint-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_sph"))
+    let child = Command::new(env!("CARGO_BIN_EXE_sph"))
         .args([
             "run", "seed-40k", "--steps", "1000000", "--every", "2", "--quiet", "--out",
         ])
