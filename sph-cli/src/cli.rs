@@ -24,6 +24,47 @@ pub enum Command {
     ///
     /// Example: sph run dam-break-2d --until 0.2 --every 50 --format vtk,csv --out runs/db
     Run(RunArgs),
+    /// Render a run directory to PNG frames and an animated GIF.
+    ///
+    /// Example: sph render runs/dam-break-2d --out docs/dam-break-2d.gif --color speed
+    Render(RenderArgs),
+}
+
+/// What colours the particles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ColorArg {
+    /// |v|.
+    Speed,
+    /// rho.
+    Density,
+    /// p.
+    Pressure,
+}
+
+/// `sph render` arguments.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// The directory an `sph run` wrote (its --out).
+    pub run_dir: PathBuf,
+    /// A `.gif` file (PNG frames go beside it, in NAME_frames/) or a
+    /// directory (PNG frames and animation.gif). Default: RUN_DIR/render/.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Colour by.
+    #[arg(long, value_enum, default_value = "speed")]
+    pub color: ColorArg,
+    /// Image size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "800x600")]
+    pub size: String,
+    /// 3D: direction from the scene's centre to the camera, x,y,z.
+    #[arg(long, value_name = "X,Y,Z")]
+    pub camera_dir: Option<String>,
+    /// 3D: vertical field of view in degrees.
+    #[arg(long, default_value_t = 40.0)]
+    pub fov: f64,
+    /// No summary line.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// The backend to run on.
@@ -102,6 +143,7 @@ impl Command {
                 Ok(())
             }
             Command::Run(args) => crate::run::run(&args),
+            Command::Render(args) => crate::render::render(&args),
         }
     }
 }

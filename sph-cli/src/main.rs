@@ -2,7 +2,9 @@
 //!
 //! `sph scenes` lists the built-in scenes; `sph run SCENE` runs one (or a
 //! TOML file) and writes a run directory that ParaView opens (DESIGN section
-//! 8). Exit codes: 0 success, 2 invalid input, 1 a run that failed.
+//! 8); `sph render RUN_DIR` draws it to PNG frames and an animated GIF.
+//! Exit codes: 0 success, 2 invalid input, 1 a run that failed, 130
+//! interrupted.
 
 mod cli;
 mod error;
@@ -10,6 +12,7 @@ mod locate;
 mod output;
 mod overrides;
 mod progress;
+mod render;
 mod run;
 mod scene_source;
 
