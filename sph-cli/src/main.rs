@@ -19,7 +19,17 @@ mod scene_source;
 use clap::Parser;
 use std::process::ExitCode;
 
+/// Writes a line to stderr; a closed stderr is not worth a panic.
+pub fn note(line: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "{line}");
+}
+
 fn main() -> ExitCode {
+    // A bug must still not show the user a backtrace: one line, and exit 1.
+    std::panic::set_hook(Box::new(|info| {
+        note(&format!("internal error (please report it): {info}"));
+    }));
     let cli = match cli::Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -33,7 +43,7 @@ fn main() -> ExitCode {
     match cli.command.execute() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            note(&format!("error: {e}"));
             ExitCode::from(e.exit_code())
         }
     }

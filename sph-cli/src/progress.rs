@@ -51,7 +51,10 @@ impl Progress {
             }
             Progress::Log { last } => {
                 if last.elapsed() >= Duration::from_secs(5) {
-                    eprintln!("[{:5.1}%] {msg}", 100.0 * fraction.clamp(0.0, 1.0));
+                    crate::note(&format!(
+                        "[{:5.1}%] {msg}",
+                        100.0 * fraction.clamp(0.0, 1.0)
+                    ));
                     *last = Instant::now();
                 }
             }
@@ -64,9 +67,9 @@ impl Progress {
             Progress::Silent => {}
             Progress::Bar(b) => {
                 b.finish_and_clear();
-                eprintln!("{line}");
+                crate::note(line);
             }
-            Progress::Log { .. } => eprintln!("{line}"),
+            Progress::Log { .. } => crate::note(line),
         }
     }
 }

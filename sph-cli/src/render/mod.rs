@@ -90,12 +90,12 @@ pub fn render(args: &RenderArgs) -> Result<(), CliError> {
     write_atomic(&gif_path, &gif)
         .map_err(|e| CliError::Run(format!("cannot write {}: {e}", gif_path.display())))?;
     if !args.quiet {
-        eprintln!(
+        crate::note(&format!(
             "{} frames: PNG in {}, GIF {}",
             images.len(),
             png_dir.display(),
             gif_path.display()
-        );
+        ));
     }
     Ok(())
 }
