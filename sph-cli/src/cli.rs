@@ -113,7 +113,7 @@ pub struct RunArgs {
     /// Simulated time to run to (instead of the scene's duration).
     #[arg(long)]
     pub until: Option<f64>,
-    /// Output directory (default: runs/<scene name>).
+    /// Output directory (default: `runs/NAME`, NAME the scene's name).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Write a frame every K steps (default: the scene's output.every).

@@ -26,7 +26,8 @@ pub fn note(line: &str) {
 }
 
 fn main() -> ExitCode {
-    // A bug must still not show the user a backtrace: one line, and exit 1.
+    // A bug must still not show the user a backtrace: one line instead (the
+    // process then exits with Rust's panic status, 101).
     std::panic::set_hook(Box::new(|info| {
         note(&format!("internal error (please report it): {info}"));
     }));
