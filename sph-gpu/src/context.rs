@@ -1,0 +1,98 @@
+//! The GPU context: instance, adapter, device and queue, built once.
+
+use sph_core::SolverError;
+
+/// A wgpu device on the Vulkan backend, with the adapter it came from.
+/// Built once and shared by every pipeline; tests may build their own from
+/// a device and queue they already hold ([`GpuContext::from_parts`]).
+#[derive(Debug)]
+pub struct GpuContext {
+    /// The logical device.
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+    /// What the adapter says about itself (name, driver, type).
+    pub info: wgpu::AdapterInfo,
+}
+
+impl GpuContext {
+    /// Opens the first Vulkan adapter (a discrete GPU if there is one) with
+    /// its own limits. Only Vulkan is asked for, so a missing driver is an
+    /// error that says so, never a silent fall-back to a slow GL path.
+    pub fn new() -> Result<Self, SolverError> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends: wgpu::Backends::VULKAN,
+            ..wgpu::InstanceDescriptor::new_without_display_handle()
+        });
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            ..Default::default()
+        }))
+        .map_err(|e| SolverError::Device(no_adapter_message(&e.to_string())))?;
+        let info = adapter.get_info();
+        let limits = adapter.limits();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("sph"),
+            required_features: wgpu::Features::empty(),
+            required_limits: limits,
+            ..Default::default()
+        }))
+        .map_err(|e| {
+            SolverError::Device(format!(
+                "the Vulkan adapter `{}` refused a device: {e}",
+                info.name
+            ))
+        })?;
+        Ok(Self {
+            device,
+            queue,
+            info,
+        })
+    }
+
+    /// A context over a device and queue the caller already holds.
+    #[must_use]
+    pub fn from_parts(device: wgpu::Device, queue: wgpu::Queue, info: wgpu::AdapterInfo) -> Self {
+        Self {
+            device,
+            queue,
+            info,
+        }
+    }
+
+    /// `name (driver, device type)`, for reports.
+    #[must_use]
+    pub fn describe(&self) -> String {
+        format!(
+            "{} ({} {}, {:?})",
+            self.info.name, self.info.driver, self.info.driver_info, self.info.device_type
+        )
+    }
+}
+
+/// What to tell a user who has no Vulkan adapter: which adapters exist on
+/// other backends (a GL-only machine), and how to get one.
+fn no_adapter_message(cause: &str) -> String {
+    let all = wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends: wgpu::Backends::all(),
+        ..wgpu::InstanceDescriptor::new_without_display_handle()
+    });
+    let others: Vec<String> = pollster::block_on(all.enumerate_adapters(wgpu::Backends::all()))
+        .iter()
+        .map(|a| {
+            let i = a.get_info();
+            format!("{} on {:?}", i.name, i.backend)
+        })
+        .collect();
+    let found = if others.is_empty() {
+        "no adapter on any backend".to_owned()
+    } else {
+        format!("only non-Vulkan adapters: {}", others.join(", "))
+    };
+    format!(
+        "no Vulkan adapter ({cause}; {found}). The GPU backend runs on Vulkan only; install a Vulkan \
+         driver, or Mesa's software one (Debian: apt-get install mesa-vulkan-drivers libvulkan1)"
+    )
+}

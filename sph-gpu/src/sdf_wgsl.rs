@@ -1,0 +1,145 @@
+//! The boundary SDF tree emitted as WGSL, from the same `SdfSpec` the CPU
+//! builds its `SdfTree` from, with the same formulas and sign convention
+//! (positive in the fluid; gradient into the fluid).
+
+use sph_core::geometry::SdfSpec;
+use std::fmt::Write;
+
+/// An `f32` WGSL literal (`1.5e0f`), never an integer.
+pub fn lit(x: f64) -> String {
+    format!("{:e}f", x as f32)
+}
+
+fn vecd<const D: usize>(v: &[f64]) -> String {
+    let parts: Vec<String> = (0..D)
+        .map(|k| lit(v.get(k).copied().unwrap_or(0.0)))
+        .collect();
+    format!("vec{D}<f32>({})", parts.join(", "))
+}
+
+/// WGSL source defining `struct SdfEval { phi: f32, grad: vecD<f32> }` and
+/// `fn sdf(p: vecD<f32>) -> SdfEval` for the tree `spec` (validated).
+#[must_use]
+pub fn emit<const D: usize>(spec: &SdfSpec) -> String {
+    let mut out = format!(
+        "struct SdfEval {{ phi: f32, grad: vec{D}<f32> }}\n\
+         fn sdf_axis(k: u32) -> vec{D}<f32> {{ var e = vec{D}<f32>(0.0); e[k] = 1.0; return e; }}\n\
+         fn sdf_unit_or(v: vec{D}<f32>, fallback: vec{D}<f32>) -> vec{D}<f32> {{\n  let n = length(v);\n  if (n > 0.0) {{ return v / n; }}\n  return fallback;\n}}\n\
+         fn sdf_sign(x: f32) -> f32 {{ return select(-1.0, 1.0, x >= 0.0); }}\n\
+         fn sdf_solid_box(p: vec{D}<f32>, c: vec{D}<f32>, hext: vec{D}<f32>) -> SdfEval {{\n  let rel = p - c;\n  let q = abs(rel) - hext;\n  let o = max(q, vec{D}<f32>(0.0));\n  let d = length(o);\n  var s = vec{D}<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ s[k] = sdf_sign(rel[k]); }}\n  if (d > 0.0) {{ return SdfEval(d, o / d * s); }}\n  var best = 0u;\n  for (var k = 1u; k < {D}u; k++) {{ if (q[k] > q[best]) {{ best = k; }} }}\n  return SdfEval(q[best], sdf_axis(best) * s[best]);\n}}\n"
+    );
+    let mut counter = 0usize;
+    let root = node::<D>(spec, &mut out, &mut counter);
+    let _ = writeln!(
+        out,
+        "fn sdf(p: vec{D}<f32>) -> SdfEval {{ return {root}(p); }}"
+    );
+    out
+}
+
+/// Emits the function for `spec` and returns its name.
+fn node<const D: usize>(spec: &SdfSpec, out: &mut String, counter: &mut usize) -> String {
+    let body = match spec {
+        SdfSpec::HalfSpace { normal, point } => {
+            let n = normal.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let unit: Vec<f64> = normal.iter().map(|x| x / n).collect();
+            format!(
+                "  let n = {};\n  return SdfEval(dot(n, p - {}), n);",
+                vecd::<D>(&unit),
+                vecd::<D>(point)
+            )
+        }
+        SdfSpec::Box {
+            center,
+            half_extents,
+        } => {
+            format!(
+                "  return sdf_solid_box(p, {}, {});",
+                vecd::<D>(center),
+                vecd::<D>(half_extents)
+            )
+        }
+        SdfSpec::InsideBox {
+            center,
+            half_extents,
+        } => format!(
+            "  let e = sdf_solid_box(p, {}, {});\n  return SdfEval(-e.phi, -e.grad);",
+            vecd::<D>(center),
+            vecd::<D>(half_extents)
+        ),
+        SdfSpec::Sphere { center, radius } => format!(
+            "  let rel = p - {};\n  return SdfEval(length(rel) - {}, sdf_unit_or(rel, sdf_axis(0u)));",
+            vecd::<D>(center),
+            lit(*radius)
+        ),
+        SdfSpec::InsideSphere { center, radius } => format!(
+            "  let rel = p - {};\n  return SdfEval({} - length(rel), -sdf_unit_or(rel, -sdf_axis(0u)));",
+            vecd::<D>(center),
+            lit(*radius)
+        ),
+        SdfSpec::Capsule { a, b, radius } => {
+            let ba: Vec<f64> = (0..D).map(|k| b[k] - a[k]).collect();
+            let len2: f64 = ba.iter().map(|x| x * x).sum();
+            let inv = if len2 > 0.0 { 1.0 / len2 } else { 0.0 };
+            // On the axis itself: a unit normal to it (the CPU's choice).
+            let k = (0..D)
+                .min_by(|&i, &j| ba[i].abs().total_cmp(&ba[j].abs()))
+                .unwrap_or(0);
+            let mut e = vec![0.0; D];
+            e[k] = 1.0;
+            let t = ba[k] * inv;
+            let m: Vec<f64> = (0..D).map(|i| e[i] - ba[i] * t).collect();
+            let mn = m.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let normal: Vec<f64> = if mn > 0.0 {
+                m.iter().map(|x| x / mn).collect()
+            } else {
+                e
+            };
+            format!(
+                "  let pa = p - {};\n  let ba = {};\n  let t = clamp(dot(pa, ba) * {}, 0.0, 1.0);\n  let v = pa - ba * t;\n  return SdfEval(length(v) - {}, sdf_unit_or(v, {}));",
+                vecd::<D>(a),
+                vecd::<D>(&ba),
+                lit(inv),
+                lit(*radius),
+                vecd::<D>(&normal)
+            )
+        }
+        SdfSpec::Bowl { center, radius } => format!(
+            "  let rel = p - {c};\n  let r = {r};\n  let y = rel[1];\n  let up = sdf_axis(1u);\n  var hz = rel;\n  hz[1] = 0.0;\n  let rho = length(hz);\n\
+             \x20 if (y >= 0.0) {{\n    if (rho >= r) {{ return SdfEval(y, up); }}\n    let odir = sdf_unit_or(hz, sdf_axis(0u));\n    let v = up * y - odir * (r - rho);\n    return SdfEval(length(v), sdf_unit_or(v, up));\n  }}\n\
+             \x20 let dist = length(rel);\n  if (dist <= r) {{ return SdfEval(r - dist, -sdf_unit_or(rel, -up)); }}\n\
+             \x20 let to_sphere = dist - r;\n  if (to_sphere <= -y) {{ return SdfEval(-to_sphere, -rel / dist); }}\n  return SdfEval(y, up);",
+            c = vecd::<D>(center),
+            r = lit(*radius)
+        ),
+        SdfSpec::Union { of } | SdfSpec::Intersection { of } => {
+            let union = matches!(spec, SdfSpec::Union { .. });
+            let names: Vec<String> = of.iter().map(|s| node::<D>(s, out, counter)).collect();
+            let mut b = format!("  var e = {}(p);\n", names[0]);
+            for n in &names[1..] {
+                let cmp = if union { ">" } else { "<" };
+                let _ = writeln!(
+                    b,
+                    "  {{ let f = {n}(p); if (f.phi {cmp} e.phi) {{ e = f; }} }}"
+                );
+            }
+            b.push_str("  return e;");
+            b
+        }
+        SdfSpec::Difference { from, subtract } => {
+            let a = node::<D>(from, out, counter);
+            let s = node::<D>(subtract, out, counter);
+            format!(
+                "  let a = {a}(p);\n  let b = {s}(p);\n  if (-b.phi < a.phi) {{ return SdfEval(-b.phi, -b.grad); }}\n  return a;"
+            )
+        }
+        SdfSpec::Translate { offset, shape } => {
+            let inner = node::<D>(shape, out, counter);
+            format!("  return {inner}(p - {});", vecd::<D>(offset))
+        }
+    };
+    let name = format!("sdf_node_{counter}");
+    *counter += 1;
+    let _ = write!(out, "fn {name}(p: vec{D}<f32>) -> SdfEval {{\n{body}\n}}\n");
+    name
+}
