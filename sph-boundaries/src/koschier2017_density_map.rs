@@ -93,6 +93,17 @@ impl<T: Real, const D: usize> DensityMap<T, D> {
         })
     }
 
+    /// Sample `k` of the table (`k <= resolution`): `Gamma(k / resolution)`
+    /// and `-dGamma/ds` there (s = phi / h), for backends that interpolate
+    /// the same table themselves (the GPU).
+    #[must_use]
+    pub fn table_entry(&self, k: usize) -> (T, T) {
+        (
+            self.gamma[k.min(self.intervals)],
+            self.slope[k.min(self.intervals)],
+        )
+    }
+
     /// The support h: the wall does nothing for `phi >= h`.
     pub fn range(&self) -> T {
         self.h
