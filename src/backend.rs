@@ -14,7 +14,7 @@ pub enum Backend {
     /// A rayon pool (see [`SolverBuilder::threads`]).
     #[default]
     Rayon,
-    /// wgpu (not in this build yet: asking for it is an error).
+    /// wgpu on Vulkan, f32.
     Gpu,
 }
 
@@ -102,7 +102,8 @@ impl fmt::Debug for AnySolver {
 /// let mut solver = SolverBuilder::new(Backend::Serial, Precision::F64).build::<2>(&scene).unwrap();
 /// solver.step().unwrap();
 /// assert_eq!(solver.len(), 100);
-/// assert!(SolverBuilder::new(Backend::Gpu, Precision::F32).build::<2>(&scene).is_err());
+/// let err = SolverBuilder::new(Backend::Gpu, Precision::F64).build::<2>(&scene).unwrap_err();
+/// assert!(err.to_string().contains("f32"));
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SolverBuilder {

@@ -3,7 +3,7 @@
 //! This facade re-exports the workspace's library crates:
 //! [`core`] (kernels, equations of state, geometry, the scene model and the
 //! [`Solver`](core::Solver) trait), [`boundaries`] (how fluid meets walls)
-//! and [`cpu`] (serial and rayon solvers), and turns a scene into a solver
+//! [`cpu`] (serial and rayon solvers) and [`gpu`] (wgpu), and turns a scene into a solver
 //! by [`Backend`] and [`Precision`] with [`SolverBuilder`]. The built-in
 //! scenes are in [`scenes`].
 //!
@@ -24,3 +24,4 @@ pub use backend::{AnySolver, Backend, Precision, SolverBuilder};
 pub use sph_boundaries as boundaries;
 pub use sph_core as core;
 pub use sph_cpu as cpu;
+pub use sph_gpu as gpu;

@@ -11,6 +11,7 @@
 //!   every backend implements.
 #![deny(missing_docs)]
 
+mod cfl;
 pub mod constants;
 pub mod eos;
 mod error;
@@ -22,6 +23,7 @@ mod snapshot;
 mod solver;
 mod stats;
 
+pub use cfl::cfl_time_step;
 pub use error::{ParameterError, SolverError};
 pub use real::Real;
 pub use snapshot::Snapshot;

@@ -89,14 +89,6 @@ impl<T: Real, const D: usize> Model<T, D> {
                 beta: T::of(beta),
             }),
         };
-        let kinematic_viscosity = match ph.viscosity {
-            ViscositySpec::Mueller { mu } => mu / ph.rest_density,
-            // Monaghan's alpha term is a viscosity nu = alpha h c / (2 (D + 2)).
-            ViscositySpec::Monaghan { alpha, .. } => {
-                alpha * ph.smoothing_length * eos.sound_speed().as_f64() / (2.0 * (D as f64 + 2.0))
-            }
-            ViscositySpec::None => 0.0,
-        };
         let g = SVector::<T, D>::from_fn(|k, _| T::of(ph.gravity[k]));
         let walls = Walls::from_scene(scene)?;
         let wall_forces = !matches!(walls.model, WallModel::None);
@@ -112,14 +104,9 @@ impl<T: Real, const D: usize> Model<T, D> {
             walls,
             wall_forces,
             time_step: scene.time.step,
-            speed_limit: T::of(
-                scene
-                    .numerics
-                    .speed_limit
-                    .unwrap_or(100.0 * sound_speed.as_f64()),
-            ),
+            speed_limit: T::of(scene.speed_limit()),
             sound_speed,
-            kinematic_viscosity: T::of(kinematic_viscosity),
+            kinematic_viscosity: T::of(scene.kinematic_viscosity()),
             rest_density: T::of(ph.rest_density),
         })
     }

@@ -18,6 +18,19 @@ const STATUS_WORDS: usize = 8;
 /// `status[1]` when no particle failed.
 const NO_FAILURE: u32 = u32::MAX;
 
+/// Which passes a submission runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stage {
+    /// Grid and densities (the initial state).
+    ToDensity,
+    /// Grid, densities and forces (CFL: dt is chosen after).
+    ToForces,
+    /// Integration only.
+    Integrate,
+    /// The whole step (fixed dt).
+    Full,
+}
+
 struct Pass {
     pipeline: wgpu::ComputePipeline,
     /// One bind group per parity of the position/velocity ping-pong.
@@ -53,6 +66,10 @@ pub struct GpuSolver<const D: usize> {
     time: f64,
     stats: StepStats,
     walls: Walls<f64, D>,
+    time_step: TimeStep,
+    h: f64,
+    sound_speed: f64,
+    nu: f64,
     _keep: Vec<wgpu::Buffer>,
 }
 
@@ -79,10 +96,9 @@ impl<const D: usize> GpuSolver<D> {
             )
             .into());
         }
-        let TimeStep::Fixed { dt } = scene.time.step else {
-            return Err(SolverError::Unsupported(
-                "CFL time stepping is not on the GPU backend yet; use a fixed dt (time.step = { type = \"fixed\", dt = ... }) or a CPU backend".into(),
-            ));
+        let dt = match scene.time.step {
+            TimeStep::Fixed { dt } => dt,
+            TimeStep::Cfl { dt_max, .. } => dt_max,
         };
         let walls = Walls::<f64, D>::from_scene(scene)?;
         let particles = scene.particles::<f32, D>();
@@ -218,10 +234,11 @@ impl<const D: usize> GpuSolver<D> {
         );
         let forces = make(
             "forces",
-            &[U, R, R, R, R, R, R, R, R, S],
+            &[U, R, R, R, R, R, R, R, R, S, S],
             [0, 1].map(|c| {
                 vec![
                     &params, &pos[c], &vel[c], &mass, &rho, &prs, &counts, &sorted, &table, &acc,
+                    &status,
                 ]
             }),
         );
@@ -265,26 +282,28 @@ impl<const D: usize> GpuSolver<D> {
             time: 0.0,
             stats: StepStats::default(),
             walls,
+            time_step: scene.time.step,
+            h: scene.physics.smoothing_length,
+            sound_speed: scene.sound_speed(),
+            nu: scene.kinematic_viscosity(),
             _keep: keep,
         };
         // Densities of the initial state, so that snapshot 0 has them.
-        let status = solver.run_passes(false)?;
+        solver.begin();
+        let status = solver.submit(Stage::ToDensity)?;
         solver.stats.neighbours = neighbour_stats(&status, n);
         solver.stats.max_density_error = f64::from(f32::from_bits(status[3]));
         Ok(solver)
     }
 
-    /// Records and runs the passes of one step (or only the grid and
-    /// densities when `integrate` is false); returns the status words.
-    fn run_passes(&mut self, integrate: bool) -> Result<Vec<u32>, SolverError> {
-        let c = self.parity;
-        let n = self.n;
+    /// Starts a step: this step's parameters, status words reset.
+    fn begin(&self) {
         let queue = &self.ctx.queue;
         queue.write_buffer(
             &self.params,
             0,
             bytemuck::bytes_of(&Params {
-                n,
+                n: self.n,
                 mask: self.mask,
                 dt: self.dt,
                 pad: 0,
@@ -294,15 +313,22 @@ impl<const D: usize> GpuSolver<D> {
         init[1] = NO_FAILURE;
         init[5] = u32::MAX;
         queue.write_buffer(&self.status, 0, bytemuck::cast_slice(&init));
+    }
+
+    /// Records and runs the passes of `stage`; returns the status words.
+    fn submit(&self, stage: Stage) -> Result<Vec<u32>, SolverError> {
+        let c = self.parity;
         let mut enc = self
             .ctx
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("step"),
             });
-        enc.clear_buffer(&self.counts, 0, None);
-        enc.clear_buffer(&self.cursor, 0, None);
-        let groups = dispatch_size(n.div_ceil(WORKGROUP_SIZE));
+        if stage != Stage::Integrate {
+            enc.clear_buffer(&self.counts, 0, None);
+            enc.clear_buffer(&self.cursor, 0, None);
+        }
+        let groups = dispatch_size(self.n.div_ceil(WORKGROUP_SIZE));
         {
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("step"),
@@ -313,16 +339,20 @@ impl<const D: usize> GpuSolver<D> {
                 pass.set_bind_group(0, &p.bind[c], &[]);
                 pass.dispatch_workgroups(groups.0, groups.1, 1);
             };
-            run(&mut pass, &self.hash);
-            self.scan.record(&mut pass);
-            run(&mut pass, &self.scatter);
-            run(&mut pass, &self.density);
-            if integrate {
+            if stage != Stage::Integrate {
+                run(&mut pass, &self.hash);
+                self.scan.record(&mut pass);
+                run(&mut pass, &self.scatter);
+                run(&mut pass, &self.density);
+            }
+            if matches!(stage, Stage::ToForces | Stage::Full) {
                 run(&mut pass, &self.forces);
+            }
+            if matches!(stage, Stage::Integrate | Stage::Full) {
                 run(&mut pass, &self.integrate);
             }
         }
-        queue.submit([enc.finish()]);
+        self.ctx.queue.submit([enc.finish()]);
         readback::read::<u32>(&self.ctx, &self.status, (STATUS_WORDS * 4) as u64)
     }
 
@@ -354,49 +384,11 @@ fn neighbour_stats(status: &[u32], n: usize) -> NeighbourStats {
 
 impl<const D: usize> Solver<D> for GpuSolver<D> {
     fn step(&mut self) -> Result<StepStats, SolverError> {
-        let step = self.stats.step + 1;
-        let status = self.run_passes(true)?;
-        if status[1] != NO_FAILURE {
-            let quantity = match status[1] % 4 {
-                1 => "position",
-                2 => "velocity",
-                _ => "density",
-            };
-            return Err(SolverError::Unstable {
-                step,
-                particle: (status[1] / 4) as usize,
-                quantity,
-                value: f64::NAN,
-            });
-        }
-        // Commit: the integrated state becomes the current one.
-        self.parity = 1 - self.parity;
-        let dt = f64::from(self.dt);
-        self.time += dt;
-        self.stats = StepStats {
-            step,
-            time: self.time,
-            dt,
-            dt_min: dt,
-            dt_max: dt,
-            neighbours: neighbour_stats(&status, self.n as usize),
-            max_speed: f64::from(f32::from_bits(status[2])),
-            max_density_error: f64::from(f32::from_bits(status[3])),
-            mean_density_error: 0.0,
-            guard_activations: self.stats.guard_activations + u64::from(status[0]),
-            particles_outside: 0,
-        };
-        Ok(self.stats)
+        self.step_limited(None)
     }
 
     fn step_at_most(&mut self, max_dt: f64) -> Result<StepStats, SolverError> {
-        let full = self.dt;
-        if max_dt < f64::from(full) {
-            self.dt = max_dt as f32;
-        }
-        let r = self.step();
-        self.dt = full;
-        r
+        self.step_limited(Some(max_dt))
     }
 
     fn time(&self) -> f64 {
@@ -445,5 +437,104 @@ impl<const D: usize> Solver<D> for GpuSolver<D> {
 
     fn backend(&self) -> &'static str {
         "gpu"
+    }
+}
+
+impl<const D: usize> GpuSolver<D> {
+    /// One step of at most `max_dt`: the scene's fixed dt, or the CFL step
+    /// from the previous step's largest speed and this step's largest
+    /// acceleration (read back between the force and integration passes).
+    fn step_limited(&mut self, max_dt: Option<f64>) -> Result<StepStats, SolverError> {
+        let step = self.stats.step + 1;
+        let status = match self.time_step {
+            TimeStep::Fixed { dt } => {
+                self.dt = max_dt.map_or(dt, |m| m.min(dt)) as f32;
+                self.begin();
+                self.submit(Stage::Full)?
+            }
+            TimeStep::Cfl {
+                lambda_v,
+                lambda_f,
+                lambda_nu,
+                dt_min,
+                dt_max,
+            } => {
+                self.begin();
+                let first = self.submit(Stage::ToForces)?;
+                if first[1] == NO_FAILURE {
+                    let amax = f64::from(f32::from_bits(first[7]));
+                    let cfl = sph_core::cfl_time_step(
+                        (lambda_v, lambda_f, lambda_nu),
+                        self.h,
+                        self.sound_speed,
+                        self.stats.max_speed,
+                        amax,
+                        self.nu,
+                    );
+                    let dt = cfl.unwrap_or(dt_max).min(dt_max);
+                    if dt < dt_min {
+                        return Err(SolverError::Unstable {
+                            step,
+                            particle: 0,
+                            quantity: "time step (CFL below dt_min)",
+                            value: dt,
+                        });
+                    }
+                    self.dt = max_dt.map_or(dt, |m| m.min(dt)) as f32;
+                    self.ctx.queue.write_buffer(
+                        &self.params,
+                        0,
+                        bytemuck::bytes_of(&Params {
+                            n: self.n,
+                            mask: self.mask,
+                            dt: self.dt,
+                            pad: 0,
+                        }),
+                    );
+                    self.submit(Stage::Integrate)?
+                } else {
+                    first
+                }
+            }
+        };
+        if status[1] != NO_FAILURE {
+            let quantity = match status[1] % 4 {
+                1 => "position",
+                2 => "velocity",
+                _ => "density",
+            };
+            return Err(SolverError::Unstable {
+                step,
+                particle: (status[1] / 4) as usize,
+                quantity,
+                value: f64::NAN,
+            });
+        }
+        // Commit: the integrated state becomes the current one.
+        self.parity = 1 - self.parity;
+        let dt = f64::from(self.dt);
+        self.time += dt;
+        self.stats = StepStats {
+            step,
+            time: self.time,
+            dt,
+            dt_min: if step == 1 {
+                dt
+            } else {
+                self.stats.dt_min.min(dt)
+            },
+            dt_max: if step == 1 {
+                dt
+            } else {
+                self.stats.dt_max.max(dt)
+            },
+            neighbours: neighbour_stats(&status, self.n as usize),
+            max_speed: f64::from(f32::from_bits(status[2])),
+            max_density_error: f64::from(f32::from_bits(status[3])),
+            mean_density_error: 0.0,
+            guard_activations: self.stats.guard_activations + u64::from(status[0]),
+            particles_outside: 0,
+        };
+        Ok(self.stats)
     }
 }

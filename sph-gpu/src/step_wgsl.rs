@@ -39,10 +39,7 @@ fn prelude<const D: usize>(scene: &Scene) -> String {
             )
         }
     };
-    let sound = match ph.eos {
-        EosSpec::Linear { stiffness, .. } => stiffness.sqrt(),
-        EosSpec::Tait { sound_speed, .. } => sound_speed,
-    };
+    let sound = scene.sound_speed();
     let (visc, mu, alpha, beta) = match ph.viscosity {
         ViscositySpec::None | ViscositySpec::Mueller { mu: 0.0 } => (0, 0.0, 0.0, 0.0),
         ViscositySpec::Mueller { mu } => (1, mu, 0.0, 0.0),
@@ -60,7 +57,7 @@ fn prelude<const D: usize>(scene: &Scene) -> String {
         .boundary
         .guard
         .map_or((false, 0.0), |g| (true, g.margin));
-    let speed_limit = scene.numerics.speed_limit.unwrap_or(100.0 * sound);
+    let speed_limit = scene.speed_limit();
     let stencil = 3u32.pow(D as u32);
     let vis_kernel = if visc == 1 {
         kernels_wgsl::emit::<D>("kv", ph.kernels.viscosity, h)
@@ -191,7 +188,7 @@ pub fn pass<const D: usize>(scene: &Scene, name: &str) -> String {
             loop = neighbours("      sum += mass[j] * kd_w(sqrt(d2));\n      count++;")
         ),
         "forces" => format!(
-            "{p}@group(0) @binding(0) var<uniform> params: Params;\n@group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;\n@group(0) @binding(2) var<storage, read> vel: array<vec4<f32>>;\n@group(0) @binding(3) var<storage, read> mass: array<f32>;\n@group(0) @binding(4) var<storage, read> rho: array<f32>;\n@group(0) @binding(5) var<storage, read> prs: array<f32>;\n@group(0) @binding(6) var<storage, read> offsets: array<u32>;\n@group(0) @binding(7) var<storage, read> sorted: array<u32>;\n@group(0) @binding(8) var<storage, read> table: array<vec2<f32>>;\n@group(0) @binding(9) var<storage, read_write> acc: array<vec4<f32>>;\n{DENSITY_MAP}{header}  let xi = pos_of(pos[i]);\n  let vi = pos_of(vel[i]);\n  let rhoi = rho[i];\n  let pi = prs[i];\n  let pr2i = pi / (rhoi * rhoi);\n  var sum_p = vec{D}<f32>(0.0);\n  var sum_v = vec{D}<f32>(0.0);\n{loop}  var a: vec{D}<f32>;\n  if (SYMMETRIC) {{ a = -sum_p; }} else {{ a = sum_p * (-0.5 / rhoi); }}\n  if (VISC == 1u) {{ a += sum_v * (MU / rhoi); }}\n  if (VISC == 2u) {{ a += sum_v; }}\n  a += GRAVITY;\n  if (WALL != 0u) {{\n    let e = sdf(xi);\n    if (WALL == 1u && e.phi < PEN_R) {{ a += e.grad * (PEN_K * (PEN_R - e.phi)); }}\n    if (WALL == 2u && e.phi < H) {{\n      let pw = max(pi, 0.0);\n      var f: f32;\n      if (SYMMETRIC) {{ f = (pw / (rhoi * rhoi) + pw / (RHO0 * RHO0)) * RHO0; }} else {{ f = pw / rhoi; }}\n      a += e.grad * (-f * dm_dfraction(e.phi));\n    }}\n  }}\n  var o = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ o[k] = a[k]; }}\n  acc[i] = o;\n}}\n",
+            "{p}@group(0) @binding(0) var<uniform> params: Params;\n@group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;\n@group(0) @binding(2) var<storage, read> vel: array<vec4<f32>>;\n@group(0) @binding(3) var<storage, read> mass: array<f32>;\n@group(0) @binding(4) var<storage, read> rho: array<f32>;\n@group(0) @binding(5) var<storage, read> prs: array<f32>;\n@group(0) @binding(6) var<storage, read> offsets: array<u32>;\n@group(0) @binding(7) var<storage, read> sorted: array<u32>;\n@group(0) @binding(8) var<storage, read> table: array<vec2<f32>>;\n@group(0) @binding(9) var<storage, read_write> acc: array<vec4<f32>>;\n@group(0) @binding(10) var<storage, read_write> status: array<atomic<u32>>;\n{DENSITY_MAP}{header}  let xi = pos_of(pos[i]);\n  let vi = pos_of(vel[i]);\n  let rhoi = rho[i];\n  let pi = prs[i];\n  let pr2i = pi / (rhoi * rhoi);\n  var sum_p = vec{D}<f32>(0.0);\n  var sum_v = vec{D}<f32>(0.0);\n{loop}  var a: vec{D}<f32>;\n  if (SYMMETRIC) {{ a = -sum_p; }} else {{ a = sum_p * (-0.5 / rhoi); }}\n  if (VISC == 1u) {{ a += sum_v * (MU / rhoi); }}\n  if (VISC == 2u) {{ a += sum_v; }}\n  a += GRAVITY;\n  if (WALL != 0u) {{\n    let e = sdf(xi);\n    if (WALL == 1u && e.phi < PEN_R) {{ a += e.grad * (PEN_K * (PEN_R - e.phi)); }}\n    if (WALL == 2u && e.phi < H) {{\n      let pw = max(pi, 0.0);\n      var f: f32;\n      if (SYMMETRIC) {{ f = (pw / (rhoi * rhoi) + pw / (RHO0 * RHO0)) * RHO0; }} else {{ f = pw / rhoi; }}\n      a += e.grad * (-f * dm_dfraction(e.phi));\n    }}\n  }}\n  var o = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ o[k] = a[k]; }}\n  acc[i] = o;\n  atomicMax(&status[7], bitcast<u32>(length(a)));\n}}\n",
             loop = neighbours(&format!(
                 "      if (j == i) {{ continue; }}\n      let d = sqrt(d2);\n      let gf = kp_gf(d);\n      let rhoj = rho[j];\n      if (SYMMETRIC) {{ sum_p += r * (mass[j] * (pr2i + prs[j] / (rhoj * rhoj)) * gf); }}\n      else {{ sum_p += r * ((pi + prs[j]) * (mass[j] / rhoj) * gf); }}\n{}",
                 match ph_visc(scene) {

@@ -127,11 +127,27 @@ fn bowl_3d_agrees_with_serial_f32() {
 }
 
 #[test]
-fn cfl_scenes_are_refused_with_a_clear_error() {
-    let err = GpuSolver::<2>::new(&builtin("dam-break-2d"), ctx()).unwrap_err();
-    assert!(
-        err.to_string()
-            .contains("CFL time stepping is not on the GPU backend yet"),
-        "{err}"
-    );
+fn cfl_steps_agree_with_serial_f32() {
+    // dam-break-2d as shipped: CFL steps chosen from the same speeds and
+    // accelerations (up to f32 rounding) as the CPU's.
+    let scene = builtin("dam-break-2d");
+    let mut cpu = CpuSolver::<f32, 2, Serial>::new(&scene, Serial).unwrap();
+    let mut gpu = GpuSolver::<2>::new(&scene, ctx()).unwrap();
+    for _ in 0..20 {
+        let (a, b) = (cpu.step().unwrap(), gpu.step().unwrap());
+        assert!(
+            (a.dt - b.dt).abs() <= 1e-4 * a.dt,
+            "dt {} vs {}",
+            a.dt,
+            b.dt
+        );
+    }
+    let (a, b) = (cpu.snapshot().unwrap(), gpu.snapshot().unwrap());
+    let h = scene.physics.smoothing_length;
+    let dx = (0..a.len())
+        .map(|k| (a.positions[k] - b.positions[k]).norm())
+        .fold(0.0, f64::max)
+        / h;
+    eprintln!("dam-break-2d (CFL): after 20 steps max |dx| = {dx:.3e} h");
+    assert!(dx < 1e-4, "{dx:e} h");
 }

@@ -4,6 +4,7 @@
 //! does not know, and [`Scene::validate`] reports every problem at once, each
 //! with the path of its field (`fluid[0].spacing: must be > 0, got -0.1`).
 
+mod derived;
 mod lattice;
 mod load;
 mod model;

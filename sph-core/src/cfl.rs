@@ -1,10 +1,16 @@
-//! The CFL time step.
+//! The CFL time step, shared by every backend.
 
-use sph_core::Real;
+use crate::Real;
 
 /// `dt = min(l_v h / (c + v_max), l_f sqrt(h / a_max), l_nu h^2 / nu)`:
 /// sound and advection, forces (Monaghan 1992), viscous diffusion. Terms with
 /// a zero denominator impose no limit; the result is `None` when none does.
+///
+/// # Example
+/// ```
+/// let dt = sph_core::cfl_time_step((0.4, 0.25, 0.125), 0.1_f64, 10.0, 0.0, 0.0, 0.0);
+/// assert_eq!(dt, Some(0.004));
+/// ```
 #[must_use]
 pub fn cfl_time_step<T: Real>(
     lambdas: (T, T, T),

@@ -1,0 +1,40 @@
+//! Quantities every backend derives from a scene the same way.
+
+use super::{Scene, ViscositySpec};
+use crate::eos::EosSpec;
+
+impl Scene {
+    /// Speed of sound at rest density: `sqrt(k)` for the linear EOS, `c0`
+    /// for Tait.
+    #[must_use]
+    pub fn sound_speed(&self) -> f64 {
+        match self.physics.eos {
+            EosSpec::Linear { stiffness, .. } => stiffness.sqrt(),
+            EosSpec::Tait { sound_speed, .. } => sound_speed,
+        }
+    }
+
+    /// Kinematic viscosity for the CFL viscous limit: `mu / rho0`
+    /// (Mueller), Monaghan's equivalent `alpha h c / (2 (D + 2))`, or 0.
+    #[must_use]
+    pub fn kinematic_viscosity(&self) -> f64 {
+        let ph = &self.physics;
+        match ph.viscosity {
+            ViscositySpec::Mueller { mu } => mu / ph.rest_density,
+            ViscositySpec::Monaghan { alpha, .. } => {
+                alpha * ph.smoothing_length * self.sound_speed()
+                    / (2.0 * (self.dimension as f64 + 2.0))
+            }
+            ViscositySpec::None => 0.0,
+        }
+    }
+
+    /// Speed beyond which a run counts as unstable: `numerics.speed_limit`,
+    /// or 100 times the speed of sound.
+    #[must_use]
+    pub fn speed_limit(&self) -> f64 {
+        self.numerics
+            .speed_limit
+            .unwrap_or(100.0 * self.sound_speed())
+    }
+}
