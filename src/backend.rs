@@ -102,7 +102,9 @@ impl fmt::Debug for AnySolver {
 /// let mut solver = SolverBuilder::new(Backend::Serial, Precision::F64).build::<2>(&scene).unwrap();
 /// solver.step().unwrap();
 /// assert_eq!(solver.len(), 100);
-/// let err = SolverBuilder::new(Backend::Gpu, Precision::F64).build::<2>(&scene).unwrap_err();
+/// let Err(err) = SolverBuilder::new(Backend::Gpu, Precision::F64).build::<2>(&scene) else {
+///     panic!("the GPU computes in f32");
+/// };
 /// assert!(err.to_string().contains("f32"));
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -158,10 +160,15 @@ impl SolverBuilder {
             (Backend::Rayon, Precision::F64) => {
                 Ok(Box::new(CpuSolver::<f64, D, _>::new(scene, self.rayon()?)?))
             }
-            (Backend::Gpu, _) => Err(SolverError::Unsupported(
-                "the gpu backend is not part of this build yet; use --backend serial or rayon"
-                    .into(),
-            )),
+            (Backend::Gpu, Precision::F64) => Err(ParameterError::plain(
+                "precision",
+                "the gpu backend computes in f32; ask for f32, or use the serial or rayon backend for f64",
+            )
+            .into()),
+            (Backend::Gpu, Precision::F32) => {
+                let ctx = std::sync::Arc::new(sph_gpu::GpuContext::new()?);
+                Ok(Box::new(sph_gpu::GpuSolver::<D>::new(scene, ctx)?))
+            }
         }
     }
 

@@ -20,6 +20,12 @@ impl GpuContext {
     /// its own limits. Only Vulkan is asked for, so a missing driver is an
     /// error that says so, never a silent fall-back to a slow GL path.
     pub fn new() -> Result<Self, SolverError> {
+        Self::with_limits(None)
+    }
+
+    /// As [`new`](Self::new), with `limits` instead of the adapter's own
+    /// (lower ones, to test how the solver meets small devices).
+    pub fn with_limits(limits: Option<wgpu::Limits>) -> Result<Self, SolverError> {
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
             backends: wgpu::Backends::VULKAN,
             ..wgpu::InstanceDescriptor::new_without_display_handle()
@@ -32,7 +38,7 @@ impl GpuContext {
         }))
         .map_err(|e| SolverError::Device(no_adapter_message(&e.to_string())))?;
         let info = adapter.get_info();
-        let limits = adapter.limits();
+        let limits = limits.unwrap_or_else(|| adapter.limits());
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("sph"),
             required_features: wgpu::Features::empty(),

@@ -119,6 +119,10 @@ impl<const D: usize> GpuSolver<D> {
             });
         }
         let device = &ctx.device;
+        // Errors in creating buffers and pipelines come back as errors, not
+        // as wgpu's default panic.
+        let oom_scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let validation_scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let storage = wgpu::BufferUsages::STORAGE
             | wgpu::BufferUsages::COPY_SRC
             | wgpu::BufferUsages::COPY_DST;
@@ -258,6 +262,16 @@ impl<const D: usize> GpuSolver<D> {
             }),
         );
         let scan = Scan::new(&ctx, &counts, buckets as u32 + 1);
+        if let Some(e) = pollster::block_on(validation_scope.pop()) {
+            return Err(SolverError::Device(format!(
+                "the device rejected the solver's buffers or shaders: {e}"
+            )));
+        }
+        if let Some(e) = pollster::block_on(oom_scope.pop()) {
+            return Err(SolverError::Device(format!(
+                "out of device memory for {n} particles: {e}"
+            )));
+        }
         let keep = vec![mass, acc, bucket, sorted, table];
         let mut solver = Self {
             ctx,
