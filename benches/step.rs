@@ -28,6 +28,7 @@ fn bench_scene<const D: usize>(c: &mut Criterion, name: &str, sizes: &[u64]) {
         group.throughput(Throughput::Elements(particles));
         run::<D, _>(&mut group, &scene, Serial, particles);
         run::<D, _>(&mut group, &scene, Rayon::global(), particles);
+        run_gpu::<D>(&mut group, &scene, particles);
     }
     group.finish();
 }
@@ -45,6 +46,30 @@ fn run<const D: usize, X: Executor>(
         solver.step().unwrap_or_else(|e| panic!("{e}"));
     }
     group.bench_function(BenchmarkId::new(format!("{name}-f32"), particles), |b| {
+        b.iter(|| solver.step().unwrap_or_else(|e| panic!("{e}")));
+    });
+}
+
+/// The wgpu backend (lavapipe where there is no GPU: those figures say
+/// nothing about GPU speed). Without any Vulkan adapter it is left out,
+/// saying so.
+fn run_gpu<const D: usize>(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    scene: &Scene,
+    particles: u64,
+) {
+    let ctx = match sph::gpu::GpuContext::new() {
+        Ok(c) => std::sync::Arc::new(c),
+        Err(e) => {
+            eprintln!("gpu benchmarks left out: {e}");
+            return;
+        }
+    };
+    let mut solver = sph::gpu::GpuSolver::<D>::new(scene, ctx).unwrap_or_else(|e| panic!("{e}"));
+    for _ in 0..5 {
+        solver.step().unwrap_or_else(|e| panic!("{e}"));
+    }
+    group.bench_function(BenchmarkId::new("gpu-f32", particles), |b| {
         b.iter(|| solver.step().unwrap_or_else(|e| panic!("{e}")));
     });
 }
