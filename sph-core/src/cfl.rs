@@ -8,8 +8,9 @@ use crate::Real;
 ///
 /// # Example
 /// ```
-/// let dt = sph_core::cfl_time_step((0.4, 0.25, 0.125), 0.1_f64, 10.0, 0.0, 0.0, 0.0);
-/// assert_eq!(dt, Some(0.004));
+/// // Sound limits here: 0.4 * 0.1 / (10 + 0).
+/// let dt = sph_core::cfl_time_step((0.4, 0.25, 0.125), 0.1_f64, 10.0, 0.0, 0.0, 0.0).unwrap();
+/// assert!((dt - 0.004).abs() < 1e-15);
 /// ```
 #[must_use]
 pub fn cfl_time_step<T: Real>(

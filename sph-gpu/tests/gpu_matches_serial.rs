@@ -151,3 +151,149 @@ fn cfl_steps_agree_with_serial_f32() {
     eprintln!("dam-break-2d (CFL): after 20 steps max |dx| = {dx:.3e} h");
     assert!(dx < 1e-4, "{dx:e} h");
 }
+
+#[test]
+fn seed_1_divergence_over_200_steps_is_bounded() {
+    // Measured (llvmpipe): see the output. seed-1's chaotic collapse
+    // amplifies rounding (see the module docs), so after 200 steps the two
+    // f32 runs have decorrelated like f32 and f64 do on the CPU
+    // (tests/precision_divergence.rs: 4.3 h); bounded by the container,
+    // 2 R = 6.2 h (this fails only if a particle leaves it), and the mean
+    // density, a statistic of the settled clumps, must agree within 5 %
+    // (measured 2.1 %).
+    let scene = builtin("seed-1");
+    let mut cpu = CpuSolver::<f32, 2, Serial>::new(&scene, Serial).unwrap();
+    let mut gpu = GpuSolver::<2>::new(&scene, ctx()).unwrap();
+    for _ in 0..200 {
+        cpu.step().unwrap();
+        gpu.step().unwrap();
+    }
+    let (a, b) = (cpu.snapshot().unwrap(), gpu.snapshot().unwrap());
+    let h = scene.physics.smoothing_length;
+    let dx = (0..a.len())
+        .map(|k| (a.positions[k] - b.positions[k]).norm())
+        .fold(0.0, f64::max)
+        / h;
+    let mean = |s: &sph_core::Snapshot<2>| s.densities.iter().sum::<f64>() / s.len() as f64;
+    let drho = (mean(&a) - mean(&b)).abs() / mean(&a);
+    eprintln!(
+        "seed-1, 200 steps, gpu vs serial f32: max |dx| = {dx:.3e} h, mean density {drho:.3e}"
+    );
+    assert!(dx < 6.3, "{dx:e} h");
+    assert!(drho < 0.05, "{drho:e}");
+}
+
+mod random_scenes {
+    //! GPU against serial f32 on random small scenes covering every
+    //! physics choice (fixed dt: smooth short runs, 10 steps).
+    use super::*;
+    use proptest::prelude::*;
+    use sph_core::eos::EosSpec;
+    use sph_core::geometry::SdfSpec;
+    use sph_core::kernels::KernelKind;
+    use sph_core::scene::{BoundaryModel, Guard, PressureForm, ViscositySpec};
+
+    fn scene() -> impl Strategy<Value = Scene> {
+        let kernel = || {
+            prop::sample::select(vec![
+                KernelKind::Spiky,
+                KernelKind::Poly6,
+                KernelKind::CubicSpline,
+                KernelKind::WendlandC2,
+            ])
+        };
+        let lap = prop::sample::select(vec![
+            KernelKind::Viscosity,
+            KernelKind::Poly6,
+            KernelKind::CubicSpline,
+            KernelKind::WendlandC2,
+        ]);
+        let eos = prop_oneof![
+            (1.0..50.0f64, any::<bool>()).prop_map(|(stiffness, clamp_negative)| EosSpec::Linear {
+                stiffness,
+                clamp_negative
+            }),
+            (5.0..20.0f64, any::<bool>()).prop_map(|(sound_speed, clamp_negative)| EosSpec::Tait {
+                sound_speed,
+                gamma: 7.0,
+                clamp_negative
+            }),
+        ];
+        let visc = prop_oneof![
+            Just(ViscositySpec::None),
+            (0.0..0.05f64).prop_map(|mu| ViscositySpec::Mueller { mu }),
+            (0.0..0.1f64).prop_map(|alpha| ViscositySpec::Monaghan { alpha, beta: 0.0 }),
+        ];
+        let model = prop_oneof![
+            Just(BoundaryModel::None),
+            Just(BoundaryModel::Penalty {
+                stiffness: 100.0,
+                particle_radius: 0.02
+            }),
+            Just(BoundaryModel::DensityMap { resolution: 256 }),
+        ];
+        (
+            kernel(),
+            kernel(),
+            lap,
+            eos,
+            any::<bool>(),
+            visc,
+            model,
+            any::<bool>(),
+            2u64..8,
+            1.3..2.5f64,
+        )
+            .prop_map(|(kd, kp, kv, eos, sym, visc, model, guard, n, hf)| {
+                let text = std::fs::read_to_string(format!(
+                    "{}/../sph-core/tests/data/minimal_2d.toml",
+                    env!("CARGO_MANIFEST_DIR")
+                ))
+                .unwrap();
+                let mut s = Scene::from_toml_str(&text).unwrap();
+                s.fluid[0].counts = vec![n, n];
+                s.fluid[0].spacing = 0.05;
+                s.fluid[0].origin = vec![0.05, 0.05];
+                s.physics.smoothing_length = 0.05 * hf;
+                s.physics.kernels.density = kd;
+                s.physics.kernels.pressure = kp;
+                s.physics.kernels.viscosity = kv;
+                s.physics.eos = eos;
+                s.physics.pressure_form = if sym {
+                    PressureForm::Symmetric
+                } else {
+                    PressureForm::Seed
+                };
+                s.physics.viscosity = visc;
+                s.boundary.geometry = SdfSpec::InsideBox {
+                    center: vec![0.5, 0.5],
+                    half_extents: vec![0.5, 0.5],
+                };
+                s.boundary.model = model;
+                s.boundary.guard = guard.then_some(Guard { margin: 0.0 });
+                s.time.step = TimeStep::Fixed { dt: 1e-4 };
+                s
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+
+        #[test]
+        fn random_small_scenes_agree(scene in scene()) {
+            scene.validate().unwrap();
+            let mut cpu = CpuSolver::<f32, 2, Serial>::new(&scene, Serial).unwrap();
+            let mut gpu = GpuSolver::<2>::new(&scene, ctx()).unwrap();
+            prop_assert_eq!(cpu.stats().neighbours.max, gpu.stats().neighbours.max);
+            for _ in 0..10 {
+                cpu.step().unwrap();
+                gpu.step().unwrap();
+            }
+            let (a, b) = (cpu.snapshot().unwrap(), gpu.snapshot().unwrap());
+            let h = scene.physics.smoothing_length;
+            let dx = (0..a.len()).map(|k| (a.positions[k] - b.positions[k]).norm()).fold(0.0, f64::max) / h;
+            let drho = (0..a.len()).map(|k| ((a.densities[k] - b.densities[k]) / a.densities[k]).abs()).fold(0.0, f64::max);
+            prop_assert!(dx < 1e-4 && drho < 1e-4, "{:?}: {dx:e} h, {drho:e}", scene.physics);
+        }
+    }
+}
