@@ -142,30 +142,35 @@ impl View {
             let (x, y) = self.to_px(p);
             let c = range.colour(*v);
             paint.set_color_rgba8(c[0], c[1], c[2], 255);
-            if let Some(path) = PathBuilder::from_circle(x, y, self.radius_px) {
-                pixmap.fill_path(
-                    &path,
-                    &paint,
-                    FillRule::Winding,
-                    Transform::identity(),
-                    None,
-                );
-            }
+            fill_disc(&mut pixmap, &paint, x, y, self.radius_px);
         }
-        colour_bar(&mut pixmap, range, self.width, self.height);
-        draw_text(
-            &mut pixmap,
-            10.0,
-            8.0,
-            &format!("t={}", number(frame.time)),
-            2.0,
-            [0, 0, 0],
-        );
-        Ok(Image {
-            width: self.width,
-            height: self.height,
-            pixmap,
-        })
+        Ok(finish(pixmap, range, frame.time))
+    }
+}
+
+/// Fills a disc of radius `r` pixels at (x, y).
+pub fn fill_disc(pixmap: &mut Pixmap, paint: &Paint<'_>, x: f32, y: f32, r: f32) {
+    if let Some(path) = PathBuilder::from_circle(x, y, r) {
+        pixmap.fill_path(&path, paint, FillRule::Winding, Transform::identity(), None);
+    }
+}
+
+/// Adds the colour bar and the time, and wraps the image.
+pub fn finish(mut pixmap: Pixmap, range: &Range, time: f64) -> Image {
+    let (width, height) = (pixmap.width(), pixmap.height());
+    colour_bar(&mut pixmap, range, width, height);
+    draw_text(
+        &mut pixmap,
+        10.0,
+        8.0,
+        &format!("t={}", number(time)),
+        2.0,
+        [0, 0, 0],
+    );
+    Image {
+        width,
+        height,
+        pixmap,
     }
 }
 

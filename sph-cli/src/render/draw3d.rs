@@ -3,15 +3,14 @@
 use super::Image;
 use super::camera::Camera;
 use super::colour::Range;
-use super::draw2d::colour_bar;
-use super::font::{draw_text, number};
+use super::draw2d::{fill_disc, finish};
 use super::frames::Frame;
 use crate::cli::RenderArgs;
 use crate::error::{CliError, input};
 use nalgebra::Vector3;
 use sph::core::geometry::{Sdf, SdfTree};
 use sph::core::scene::Scene;
-use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Transform};
+use tiny_skia::{Color, Paint, Pixmap};
 
 /// The fixed framing of a 3D run.
 pub struct View {
@@ -121,15 +120,7 @@ impl View {
         };
         paint.set_color_rgba8(90, 90, 90, 70);
         for &(x, y) in &self.shell {
-            if let Some(path) = PathBuilder::from_circle(x, y, 1.2) {
-                pixmap.fill_path(
-                    &path,
-                    &paint,
-                    FillRule::Winding,
-                    Transform::identity(),
-                    None,
-                );
-            }
+            fill_disc(&mut pixmap, &paint, x, y, 1.2);
         }
         let mut order: Vec<(f32, f32, f64, usize)> = frame
             .positions
@@ -149,31 +140,10 @@ impl View {
                 (0.35 * r, shade(1.35), -0.3 * r),
             ] {
                 paint.set_color_rgba8(col[0], col[1], col[2], 255);
-                if let Some(path) = PathBuilder::from_circle(x + dx, y + dx, rr) {
-                    pixmap.fill_path(
-                        &path,
-                        &paint,
-                        FillRule::Winding,
-                        Transform::identity(),
-                        None,
-                    );
-                }
+                fill_disc(&mut pixmap, &paint, x + dx, y + dx, rr);
             }
         }
-        colour_bar(&mut pixmap, range, self.width, self.height);
-        draw_text(
-            &mut pixmap,
-            10.0,
-            8.0,
-            &format!("t={}", number(frame.time)),
-            2.0,
-            [0, 0, 0],
-        );
-        Ok(Image {
-            width: self.width,
-            height: self.height,
-            pixmap,
-        })
+        Ok(finish(pixmap, range, frame.time))
     }
 }
 
