@@ -8,18 +8,11 @@
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use sph_core::SolverError;
-use sph_core::scene::Scene;
 use sph_gpu::{GpuContext, GpuSolver};
-use std::sync::Arc;
 
-fn builtin(name: &str) -> Scene {
-    let text = std::fs::read_to_string(format!(
-        "{}/../scenes/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap();
-    Scene::from_toml_str(&text).unwrap()
-}
+mod common;
+use common::builtin;
+use std::sync::Arc;
 
 #[test]
 fn too_many_particles_for_the_device_says_how_many_fit() {

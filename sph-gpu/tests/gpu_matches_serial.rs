@@ -20,16 +20,10 @@
 use sph_core::Solver;
 use sph_core::scene::{Scene, TimeStep};
 use sph_cpu::{CpuSolver, Serial};
-use sph_gpu::{GpuContext, GpuSolver};
-use std::sync::{Arc, OnceLock};
+use sph_gpu::GpuSolver;
 
-fn ctx() -> Arc<GpuContext> {
-    static CTX: OnceLock<Arc<GpuContext>> = OnceLock::new();
-    CTX.get_or_init(|| {
-        Arc::new(GpuContext::new().unwrap_or_else(|e| panic!("GPU tests could not run: {e}")))
-    })
-    .clone()
-}
+mod common;
+use common::{builtin, ctx, differences};
 
 /// Max position difference (in h) and max relative density difference
 /// after `steps` steps.
@@ -57,28 +51,12 @@ fn compare<const D: usize>(scene: &Scene, steps: u64) -> (f64, f64) {
         gpu.step().unwrap();
     }
     let (a, b) = (cpu.snapshot().unwrap(), gpu.snapshot().unwrap());
-    let h = scene.physics.smoothing_length;
-    let dx = (0..a.len())
-        .map(|k| (a.positions[k] - b.positions[k]).norm())
-        .fold(0.0, f64::max)
-        / h;
-    let drho = (0..a.len())
-        .map(|k| ((a.densities[k] - b.densities[k]) / a.densities[k]).abs())
-        .fold(0.0, f64::max);
+    let (dx, drho) = differences(&a, &b, scene.physics.smoothing_length);
     eprintln!(
         "{}: after {steps} steps max |dx| = {dx:.3e} h, max density difference {drho:.3e}",
         scene.name
     );
     (dx, drho)
-}
-
-fn builtin(name: &str) -> Scene {
-    let text = std::fs::read_to_string(format!(
-        "{}/../scenes/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap();
-    Scene::from_toml_str(&text).unwrap()
 }
 
 fn with_fixed_dt(mut scene: Scene, dt: f64) -> Scene {
@@ -143,11 +121,7 @@ fn cfl_steps_agree_with_serial_f32() {
         );
     }
     let (a, b) = (cpu.snapshot().unwrap(), gpu.snapshot().unwrap());
-    let h = scene.physics.smoothing_length;
-    let dx = (0..a.len())
-        .map(|k| (a.positions[k] - b.positions[k]).norm())
-        .fold(0.0, f64::max)
-        / h;
+    let (dx, _) = differences(&a, &b, scene.physics.smoothing_length);
     eprintln!("dam-break-2d (CFL): after 20 steps max |dx| = {dx:.3e} h");
     assert!(dx < 1e-4, "{dx:e} h");
 }
@@ -169,11 +143,7 @@ fn seed_1_divergence_over_200_steps_is_bounded() {
         gpu.step().unwrap();
     }
     let (a, b) = (cpu.snapshot().unwrap(), gpu.snapshot().unwrap());
-    let h = scene.physics.smoothing_length;
-    let dx = (0..a.len())
-        .map(|k| (a.positions[k] - b.positions[k]).norm())
-        .fold(0.0, f64::max)
-        / h;
+    let (dx, _) = differences(&a, &b, scene.physics.smoothing_length);
     let mean = |s: &sph_core::Snapshot<2>| s.densities.iter().sum::<f64>() / s.len() as f64;
     let drho = (mean(&a) - mean(&b)).abs() / mean(&a);
     eprintln!(
@@ -290,9 +260,7 @@ mod random_scenes {
                 gpu.step().unwrap();
             }
             let (a, b) = (cpu.snapshot().unwrap(), gpu.snapshot().unwrap());
-            let h = scene.physics.smoothing_length;
-            let dx = (0..a.len()).map(|k| (a.positions[k] - b.positions[k]).norm()).fold(0.0, f64::max) / h;
-            let drho = (0..a.len()).map(|k| ((a.densities[k] - b.densities[k]) / a.densities[k]).abs()).fold(0.0, f64::max);
+            let (dx, drho) = differences(&a, &b, scene.physics.smoothing_length);
             prop_assert!(dx < 1e-4 && drho < 1e-4, "{:?}: {dx:e} h, {drho:e}", scene.physics);
         }
     }

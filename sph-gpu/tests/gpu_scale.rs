@@ -6,27 +6,12 @@
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use sph_core::Solver;
-use sph_core::scene::{Scene, TimeStep};
+use sph_core::scene::TimeStep;
 use sph_cpu::{CpuSolver, Serial};
-use sph_gpu::{GpuContext, GpuSolver};
-use std::sync::{Arc, OnceLock};
+use sph_gpu::GpuSolver;
 
-fn ctx() -> Arc<GpuContext> {
-    static CTX: OnceLock<Arc<GpuContext>> = OnceLock::new();
-    CTX.get_or_init(|| {
-        Arc::new(GpuContext::new().unwrap_or_else(|e| panic!("GPU tests could not run: {e}")))
-    })
-    .clone()
-}
-
-fn builtin(name: &str) -> Scene {
-    let text = std::fs::read_to_string(format!(
-        "{}/../scenes/{name}.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap();
-    Scene::from_toml_str(&text).unwrap()
-}
+mod common;
+use common::{builtin, ctx, differences};
 
 #[test]
 fn seed_40k_runs() {
@@ -82,13 +67,7 @@ fn many_particles_in_one_cell_agree_with_the_cpu() {
         gpu.step().unwrap();
     }
     let (a, b) = (cpu.snapshot().unwrap(), gpu.snapshot().unwrap());
-    let dx = (0..a.len())
-        .map(|k| (a.positions[k] - b.positions[k]).norm())
-        .fold(0.0, f64::max)
-        / scene.physics.smoothing_length;
-    let drho = (0..a.len())
-        .map(|k| ((a.densities[k] - b.densities[k]) / a.densities[k]).abs())
-        .fold(0.0, f64::max);
+    let (dx, drho) = differences(&a, &b, scene.physics.smoothing_length);
     // 400-term sums in another order: a few hundred ulps at most.
     assert!(dx < 1e-4 && drho < 1e-4, "{dx:e} h, {drho:e}");
 }
