@@ -36,6 +36,14 @@ pub fn cfl_time_step<T: Real>(
     dt
 }
 
+/// The CFL step as a run takes it: `cfl` (or `dt_max` where nothing limits
+/// the step) capped at `dt_max`; `Err(dt)` when that is below `dt_min`, which
+/// every backend reports as `Unstable` (a step collapsing is a blow-up).
+pub fn bounded_cfl_step(cfl: Option<f64>, dt_min: f64, dt_max: f64) -> Result<f64, f64> {
+    let dt = cfl.unwrap_or(dt_max).min(dt_max);
+    if dt < dt_min { Err(dt) } else { Ok(dt) }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -47,5 +55,12 @@ mod tests {
         let dt: f64 = cfl_time_step((0.4, 0.25, 0.125), 0.1, 10.0, 0.0, 1e6, 0.0).unwrap();
         assert!((dt - 0.25 * (0.1f64 / 1e6).sqrt()).abs() < 1e-15);
         assert!(cfl_time_step::<f64>((0.4, 0.25, 0.125), 0.1, 0.0, 0.0, 0.0, 0.0).is_none());
+    }
+
+    #[test]
+    fn bounded_step_caps_and_reports_collapse() {
+        assert_eq!(bounded_cfl_step(Some(0.5), 1e-3, 0.1), Ok(0.1));
+        assert_eq!(bounded_cfl_step(None, 1e-3, 0.1), Ok(0.1));
+        assert_eq!(bounded_cfl_step(Some(1e-4), 1e-3, 0.1), Err(1e-4));
     }
 }

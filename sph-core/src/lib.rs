@@ -23,7 +23,7 @@ mod snapshot;
 mod solver;
 mod stats;
 
-pub use cfl::cfl_time_step;
+pub use cfl::{bounded_cfl_step, cfl_time_step};
 pub use error::{ParameterError, SolverError};
 pub use real::Real;
 pub use snapshot::Snapshot;

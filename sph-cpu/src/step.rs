@@ -268,16 +268,17 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
                     amax,
                     m.kinematic_viscosity,
                 );
-                let dt = cfl.map_or(dt_max, Real::as_f64).min(dt_max);
-                if dt < dt_min {
-                    return Err(SolverError::Unstable {
-                        step,
-                        particle: self.argmax_acceleration(),
-                        quantity: "time step (CFL below dt_min)",
-                        value: dt,
-                    });
+                match sph_core::bounded_cfl_step(cfl.map(Real::as_f64), dt_min, dt_max) {
+                    Ok(dt) => T::of(dt),
+                    Err(dt) => {
+                        return Err(SolverError::Unstable {
+                            step,
+                            particle: self.argmax_acceleration(),
+                            quantity: "time step (CFL below dt_min)",
+                            value: dt,
+                        });
+                    }
                 }
-                T::of(dt)
             }
         };
         Ok(match max_dt {

@@ -485,15 +485,14 @@ impl<const D: usize> GpuSolver<D> {
                         amax,
                         self.nu,
                     );
-                    let dt = cfl.unwrap_or(dt_max).min(dt_max);
-                    if dt < dt_min {
-                        return Err(SolverError::Unstable {
+                    let dt = sph_core::bounded_cfl_step(cfl, dt_min, dt_max).map_err(|dt| {
+                        SolverError::Unstable {
                             step,
                             particle: 0,
                             quantity: "time step (CFL below dt_min)",
                             value: dt,
-                        });
-                    }
+                        }
+                    })?;
                     self.dt = max_dt.map_or(dt, |m| m.min(dt)) as f32;
                     self.ctx.queue.write_buffer(
                         &self.params,
