@@ -65,13 +65,17 @@ fn run_gpu<const D: usize>(
             return;
         }
     };
-    let mut solver = sph::gpu::GpuSolver::<D>::new(scene, ctx).unwrap_or_else(|e| panic!("{e}"));
-    for _ in 0..5 {
-        solver.step().unwrap_or_else(|e| panic!("{e}"));
+    for (label, mode) in [
+        ("gpu-f32", sph::gpu::NeighbourMode::Lists),
+        ("gpu-f32-on-the-fly", sph::gpu::NeighbourMode::OnTheFly),
+    ] {
+        let mut solver = sph::gpu::GpuSolver::<D>::with_mode(scene, ctx.clone(), mode)
+            .unwrap_or_else(|e| panic!("{e}"));
+        solver.steps(5, None).unwrap_or_else(|e| panic!("{e}"));
+        group.bench_function(BenchmarkId::new(label, particles), |b| {
+            b.iter(|| solver.step().unwrap_or_else(|e| panic!("{e}")));
+        });
     }
-    group.bench_function(BenchmarkId::new("gpu-f32", particles), |b| {
-        b.iter(|| solver.step().unwrap_or_else(|e| panic!("{e}")));
-    });
 }
 
 fn steps(c: &mut Criterion) {

@@ -115,6 +115,8 @@ pub struct SolverBuilder {
     pub precision: Precision,
     /// Rayon threads (`None`: one per core); must be `None` or 1 for serial.
     pub threads: Option<usize>,
+    /// How the GPU backend finds neighbours (ignored by the CPU backends).
+    pub gpu_neighbours: sph_gpu::NeighbourMode,
 }
 
 impl SolverBuilder {
@@ -125,6 +127,16 @@ impl SolverBuilder {
             backend,
             precision,
             threads: None,
+            gpu_neighbours: sph_gpu::NeighbourMode::default(),
+        }
+    }
+
+    /// With the GPU backend finding neighbours by `mode`.
+    #[must_use]
+    pub fn gpu_neighbours(self, mode: sph_gpu::NeighbourMode) -> Self {
+        Self {
+            gpu_neighbours: mode,
+            ..self
         }
     }
 
@@ -167,7 +179,11 @@ impl SolverBuilder {
             .into()),
             (Backend::Gpu, Precision::F32) => {
                 let ctx = std::sync::Arc::new(sph_gpu::GpuContext::new()?);
-                Ok(Box::new(sph_gpu::GpuSolver::<D>::new(scene, ctx)?))
+                Ok(Box::new(sph_gpu::GpuSolver::<D>::with_mode(
+                    scene,
+                    ctx,
+                    self.gpu_neighbours,
+                )?))
             }
         }
     }

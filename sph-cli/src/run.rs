@@ -209,6 +209,9 @@ impl Frames<'_> {
     }
 }
 
+/// Most steps the run loop asks for in one call.
+const BATCH: u64 = 64;
+
 fn done<const D: usize>(stop: Stop, solver: &dyn Solver<D>, steps: u64) -> bool {
     match stop {
         Stop::Steps(n) => steps >= n,
@@ -230,6 +233,7 @@ fn drive<const D: usize>(mut solver: Box<dyn Solver<D>>, ctx: &Context) -> Resul
     let n = solver.len() as f64;
     let mut stepping = Duration::ZERO;
     let mut steps = 0u64;
+    let mut last_step = 0u64;
     let mut failure: Option<SolverError> = None;
     let mut interrupted = false;
     while !done(ctx.stop, solver.as_ref(), steps) {
@@ -237,15 +241,24 @@ fn drive<const D: usize>(mut solver: Box<dyn Solver<D>>, ctx: &Context) -> Resul
             interrupted = true;
             break;
         }
+        // Steps up to the next frame (at most BATCH, so that progress and
+        // Ctrl-C are seen), in one call: the GPU runs them as one batch.
+        let batch = (every - last_step % every).min(BATCH);
         let t0 = Instant::now();
         let result = match ctx.stop {
-            Stop::Time(t) => solver.step_at_most(t - solver.time()),
-            Stop::Steps(_) => solver.step(),
+            Stop::Time(t) => solver.steps(batch, Some(t)),
+            Stop::Steps(total) => solver.steps(batch.min(total - steps), None),
         };
         stepping += t0.elapsed();
         match result {
             Ok(stats) => {
-                steps += 1;
+                if stats.step == last_step {
+                    // No step left to take (the end time is reached to
+                    // within the solver's tolerance).
+                    break;
+                }
+                steps += stats.step - last_step;
+                last_step = stats.step;
                 if stats.step.is_multiple_of(every) {
                     frames.write(solver.as_ref())?;
                 }

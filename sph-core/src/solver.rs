@@ -69,6 +69,28 @@ pub trait Solver<const D: usize>: Send {
         Ok(stats)
     }
 
+    /// Takes up to `steps` steps, stopping where the simulated time reaches
+    /// `until` (the last step shortened to land on it); returns the
+    /// statistics of the last step. An error leaves the last good state, as
+    /// `step` does. Backends that pay per step for talking to a device (the
+    /// GPU) run the steps in batches with one readback each; this default
+    /// steps one at a time.
+    fn steps(&mut self, steps: u64, until: Option<f64>) -> Result<StepStats, SolverError> {
+        let mut stats = self.stats();
+        for _ in 0..steps {
+            stats = match until {
+                Some(t) => {
+                    if self.time() >= t - 1e-6 * stats.dt.max(f64::MIN_POSITIVE) {
+                        break;
+                    }
+                    self.step_at_most(t - self.time())?
+                }
+                None => self.step()?,
+            };
+        }
+        Ok(stats)
+    }
+
     /// Simulated time.
     fn time(&self) -> f64;
 

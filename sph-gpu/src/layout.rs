@@ -11,8 +11,8 @@ pub struct Params {
     pub n: u32,
     /// Hash table size minus one (a power of two minus one).
     pub mask: u32,
-    /// Time step of this step.
-    pub dt: f32,
+    /// Capacity of each particle's neighbour list (lists mode).
+    pub cap: u32,
     /// Explicit padding to 16 bytes (uniform alignment).
     pub pad: u32,
 }
@@ -20,7 +20,7 @@ pub struct Params {
 const _: () = assert!(size_of::<Params>() == 16);
 
 /// The WGSL declaration matching [`Params`].
-pub const PARAMS_WGSL: &str = "struct Params { n: u32, mask: u32, dt: f32, pad: u32 }\n";
+pub const PARAMS_WGSL: &str = "struct Params { n: u32, mask: u32, cap: u32, pad: u32 }\n";
 
 /// Parameters of one level of the prefix scan (`struct ScanParams`).
 #[repr(C)]

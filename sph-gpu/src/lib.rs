@@ -9,25 +9,30 @@
 //! the last good state. Shaders are specialised per scene ([`step_wgsl`]).
 //! It agrees with `CpuSolver<f32, D, Serial>` (tests/gpu_matches_serial.rs).
 //!
-//! Not yet (issue 5 goes on): CFL steps on the device (fixed dt only; a CFL
-//! scene is refused with a clear error), precomputed neighbour lists with
-//! overflow-and-regrow (neighbours are found on the fly over the 3^D cells),
-//! periodic reordering, and benchmarks.
+//! Neighbours come from per-step lists with an overflow-and-regrow
+//! capacity, or from the 3^D cells on the fly ([`NeighbourMode`]); the
+//! particle arrays are reordered into bucket order every
+//! `numerics.reorder_every` steps; the CFL step is computed on the device,
+//! and steps run in batches with one status readback each.
 #![deny(missing_docs)]
 
+mod buffers;
 pub mod context;
 mod gpu_solver;
 pub mod kernels_wgsl;
 pub mod layout;
+pub mod passes;
 mod pipelines;
 mod readback;
 mod scan;
 pub mod sdf_eval;
 pub mod sdf_wgsl;
+mod status;
 pub mod step_wgsl;
 
 pub use context::GpuContext;
 pub use gpu_solver::GpuSolver;
+pub use passes::NeighbourMode;
 
 /// Threads per workgroup of every compute shader, injected into the WGSL
 /// (defined here only).

@@ -5,9 +5,11 @@
 use crate::WORKGROUP_SIZE;
 use crate::kernels_wgsl;
 use crate::layout::PARAMS_WGSL;
+use crate::passes::{self, NeighbourMode, Pass};
 use crate::sdf_wgsl::{self, lit};
+use crate::status;
 use sph_core::eos::EosSpec;
-use sph_core::scene::{BoundaryModel, PressureForm, Scene, ViscositySpec};
+use sph_core::scene::{BoundaryModel, PressureForm, Scene, TimeStep, ViscositySpec};
 
 /// Prelude shared by every pass: parameters, constants, kernels, SDF,
 /// hashing and the wall model.
@@ -58,6 +60,16 @@ fn prelude<const D: usize>(scene: &Scene) -> String {
         .guard
         .map_or((false, 0.0), |g| (true, g.margin));
     let speed_limit = scene.speed_limit();
+    let (cfl, dt_fixed, lv, lf, lnu, dt_min, dt_max) = match scene.time.step {
+        TimeStep::Fixed { dt } => (false, dt, 0.0, 0.0, 0.0, dt, dt),
+        TimeStep::Cfl {
+            lambda_v,
+            lambda_f,
+            lambda_nu,
+            dt_min,
+            dt_max,
+        } => (true, dt_max, lambda_v, lambda_f, lambda_nu, dt_min, dt_max),
+    };
     let stencil = 3u32.pow(D as u32);
     let vis_kernel = if visc == 1 {
         kernels_wgsl::emit::<D>("kv", ph.kernels.viscosity, h)
@@ -86,6 +98,14 @@ const GUARD: bool = {guard};
 const MARGIN: f32 = {margin};
 const SPEED_LIMIT: f32 = {speed_limit};
 const STENCIL: u32 = {stencil}u;
+const CFL: bool = {cfl};
+const DT_FIXED: f32 = {dt_fixed};
+const LAMBDA_V: f32 = {lv};
+const LAMBDA_F: f32 = {lf};
+const LAMBDA_NU: f32 = {lnu};
+const DT_MIN: f32 = {dt_min};
+const DT_MAX: f32 = {dt_max};
+const NU: f32 = {nu};
 {kd}{kp}{kv}{sdf}
 fn eos(rho: f32) -> f32 {{ {eos} }}
 fn pressure(rho: f32) -> f32 {{ let p = eos(rho); {clamp_line} }}
@@ -123,6 +143,13 @@ fn finite(x: f32) -> bool {{ return (bitcast<u32>(x) & 0x7f800000u) != 0x7f80000
         pen_r = lit(pen_r),
         margin = lit(margin),
         speed_limit = lit(speed_limit),
+        dt_fixed = lit(dt_fixed),
+        lv = lit(lv),
+        lf = lit(lf),
+        lnu = lit(lnu),
+        dt_min = lit(dt_min),
+        dt_max = lit(dt_max),
+        nu = lit(scene.kinematic_viscosity()),
         kd = kernels_wgsl::emit::<D>("kd", ph.kernels.density, h),
         kp = kernels_wgsl::emit::<D>("kp", ph.kernels.pressure, h),
         kv = vis_kernel,
@@ -165,43 +192,148 @@ fn dm_dfraction(phi: f32) -> f32 {
 }
 ";
 
-/// WGSL of one pass (`hash`, `scatter`, `density`, `forces`, `integrate`).
-pub fn pass<const D: usize>(scene: &Scene, name: &str) -> String {
-    let p = prelude::<D>(scene);
-    let header = "@compute @workgroup_size(WG)\nfn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nw: vec3<u32>) {\n  let i = gid.x + gid.y * nw.x * WG;\n  if (i >= params.n) { return; }\n";
-    // Iterates the neighbours j of particle i (at xi) over the 3^D stencil,
-    // visiting each bucket once; `BODY` sees j, xj, r (= xi - xj), d2.
-    let neighbours = |body: &str| {
-        format!(
-            "  let ci = cell_of(xi);\n  var seen: array<u32, 27>;\n  var nseen = 0u;\n  for (var k = 0u; k < STENCIL; k++) {{\n    let b = bucket_of(ci + stencil_offset(k), params.mask);\n    var dup = false;\n    for (var s = 0u; s < nseen; s++) {{ if (seen[s] == b) {{ dup = true; }} }}\n    if (dup) {{ continue; }}\n    seen[nseen] = b;\n    nseen++;\n    for (var t = offsets[b]; t < offsets[b + 1u]; t++) {{\n      let j = sorted[t];\n      let xj = pos_of(pos[j]);\n      let r = xi - xj;\n      let d2 = dot(r, r);\n      if (d2 >= H2) {{ continue; }}\n{body}\n    }}\n  }}\n"
-        )
-    };
-    match name {
-        "hash" => format!(
-            "{p}@group(0) @binding(0) var<uniform> params: Params;\n@group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;\n@group(0) @binding(2) var<storage, read_write> bucket: array<u32>;\n@group(0) @binding(3) var<storage, read_write> counts: array<atomic<u32>>;\n{header}  let b = bucket_of(cell_of(pos_of(pos[i])), params.mask);\n  bucket[i] = b;\n  atomicAdd(&counts[b], 1u);\n}}\n"
+/// Workgroup reductions (the passes reduce per workgroup and touch each
+/// status word once per workgroup) and the 64-bit counter.
+const REDUCE: &str = "
+var<workgroup> red: array<u32, WG>;
+fn wg_max(lid: u32, v: u32) -> u32 {
+  red[lid] = v;
+  workgroupBarrier();
+  for (var s = WG / 2u; s > 0u; s = s >> 1u) {
+    if (lid < s) { red[lid] = max(red[lid], red[lid + s]); }
+    workgroupBarrier();
+  }
+  let r = red[0];
+  workgroupBarrier();
+  return r;
+}
+fn wg_min(lid: u32, v: u32) -> u32 {
+  red[lid] = v;
+  workgroupBarrier();
+  for (var s = WG / 2u; s > 0u; s = s >> 1u) {
+    if (lid < s) { red[lid] = min(red[lid], red[lid + s]); }
+    workgroupBarrier();
+  }
+  let r = red[0];
+  workgroupBarrier();
+  return r;
+}
+fn wg_sum(lid: u32, v: u32) -> u32 {
+  red[lid] = v;
+  workgroupBarrier();
+  for (var s = WG / 2u; s > 0u; s = s >> 1u) {
+    if (lid < s) { red[lid] = red[lid] + red[lid + s]; }
+    workgroupBarrier();
+  }
+  let r = red[0];
+  workgroupBarrier();
+  return r;
+}
+fn add64(k: u32, x: u32) {
+  let old = atomicAdd(&status[k], x);
+  if (old + x < old) { atomicAdd(&status[k + 1u], 1u); }
+}
+";
+
+/// The neighbour loop of a pass: `body` sees `j`, `xj`, `r` (= xi - xj)
+/// and `d2`, for every j within h of `xi` (i itself included).
+fn neighbour_loop(mode: NeighbourMode, body: &str) -> String {
+    match mode {
+        NeighbourMode::Lists => format!(
+            "  let nk = min(nbr_count[i], params.cap);\n  for (var k = 0u; k < nk; k++) {{\n    let j = nbr_list[k * params.n + i];\n    let xj = pos_of(pos[j]);\n    let r = xi - xj;\n    let d2 = dot(r, r);\n{body}\n  }}\n"
         ),
-        "scatter" => format!(
-            "{p}@group(0) @binding(0) var<uniform> params: Params;\n@group(0) @binding(1) var<storage, read> bucket: array<u32>;\n@group(0) @binding(2) var<storage, read> offsets: array<u32>;\n@group(0) @binding(3) var<storage, read_write> cursor: array<atomic<u32>>;\n@group(0) @binding(4) var<storage, read_write> sorted: array<u32>;\n{header}  let b = bucket[i];\n  sorted[offsets[b] + atomicAdd(&cursor[b], 1u)] = i;\n}}\n"
-        ),
-        "density" => format!(
-            "{p}@group(0) @binding(0) var<uniform> params: Params;\n@group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;\n@group(0) @binding(2) var<storage, read> mass: array<f32>;\n@group(0) @binding(3) var<storage, read> offsets: array<u32>;\n@group(0) @binding(4) var<storage, read> sorted: array<u32>;\n@group(0) @binding(5) var<storage, read> table: array<vec2<f32>>;\n@group(0) @binding(6) var<storage, read_write> rho: array<f32>;\n@group(0) @binding(7) var<storage, read_write> prs: array<f32>;\n@group(0) @binding(8) var<storage, read_write> status: array<atomic<u32>>;\n{DENSITY_MAP}{header}  let xi = pos_of(pos[i]);\n  var sum = 0.0;\n  var count = 0u;\n{loop}  if (WALL == 2u) {{ sum += RHO0 * dm_fraction(sdf(xi).phi); }}\n  rho[i] = sum;\n  prs[i] = pressure(sum);\n  atomicMax(&status[4], count);\n  atomicMin(&status[5], count);\n  atomicAdd(&status[6], count);\n  atomicMax(&status[3], bitcast<u32>(abs(sum - RHO0) / RHO0));\n  if (!finite(sum) || sum <= 0.0) {{ atomicMin(&status[1], i * 4u + 3u); }}\n}}\n",
-            loop = neighbours("      sum += mass[j] * kd_w(sqrt(d2));\n      count++;")
-        ),
-        "forces" => format!(
-            "{p}@group(0) @binding(0) var<uniform> params: Params;\n@group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;\n@group(0) @binding(2) var<storage, read> vel: array<vec4<f32>>;\n@group(0) @binding(3) var<storage, read> mass: array<f32>;\n@group(0) @binding(4) var<storage, read> rho: array<f32>;\n@group(0) @binding(5) var<storage, read> prs: array<f32>;\n@group(0) @binding(6) var<storage, read> offsets: array<u32>;\n@group(0) @binding(7) var<storage, read> sorted: array<u32>;\n@group(0) @binding(8) var<storage, read> table: array<vec2<f32>>;\n@group(0) @binding(9) var<storage, read_write> acc: array<vec4<f32>>;\n@group(0) @binding(10) var<storage, read_write> status: array<atomic<u32>>;\n{DENSITY_MAP}{header}  let xi = pos_of(pos[i]);\n  let vi = pos_of(vel[i]);\n  let rhoi = rho[i];\n  let pi = prs[i];\n  let pr2i = pi / (rhoi * rhoi);\n  var sum_p = vec{D}<f32>(0.0);\n  var sum_v = vec{D}<f32>(0.0);\n{loop}  var a: vec{D}<f32>;\n  if (SYMMETRIC) {{ a = -sum_p; }} else {{ a = sum_p * (-0.5 / rhoi); }}\n  if (VISC == 1u) {{ a += sum_v * (MU / rhoi); }}\n  if (VISC == 2u) {{ a += sum_v; }}\n  a += GRAVITY;\n  if (WALL != 0u) {{\n    let e = sdf(xi);\n    if (WALL == 1u && e.phi < PEN_R) {{ a += e.grad * (PEN_K * (PEN_R - e.phi)); }}\n    if (WALL == 2u && e.phi < H) {{\n      let pw = max(pi, 0.0);\n      var f: f32;\n      if (SYMMETRIC) {{ f = (pw / (rhoi * rhoi) + pw / (RHO0 * RHO0)) * RHO0; }} else {{ f = pw / rhoi; }}\n      a += e.grad * (-f * dm_dfraction(e.phi));\n    }}\n  }}\n  var o = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ o[k] = a[k]; }}\n  acc[i] = o;\n  atomicMax(&status[7], bitcast<u32>(length(a)));\n}}\n",
-            loop = neighbours(&format!(
-                "      if (j == i) {{ continue; }}\n      let d = sqrt(d2);\n      let gf = kp_gf(d);\n      let rhoj = rho[j];\n      if (SYMMETRIC) {{ sum_p += r * (mass[j] * (pr2i + prs[j] / (rhoj * rhoj)) * gf); }}\n      else {{ sum_p += r * ((pi + prs[j]) * (mass[j] / rhoj) * gf); }}\n{}",
-                match ph_visc(scene) {
-                    1 => "      sum_v += (pos_of(vel[j]) - vi) * (mass[j] / rhoj * kv_lap(d));",
-                    2 => "      let vr = min(dot(vi - pos_of(vel[j]), r), 0.0);\n      let rho_bar = (rhoi + rhoj) * 0.5;\n      let inv = 1.0 / ((d2 + 0.01 * H * H) * rho_bar);\n      let mu = H * vr * rho_bar * inv;\n      let pij = H * vr * inv * (BETA * mu - ALPHA * C0);\n      sum_v -= r * (mass[j] * pij * gf);",
-                    _ => "",
-                }
-            ))
-        ),
-        _ => format!(
-            "{p}@group(0) @binding(0) var<uniform> params: Params;\n@group(0) @binding(1) var<storage, read> pos: array<vec4<f32>>;\n@group(0) @binding(2) var<storage, read> vel: array<vec4<f32>>;\n@group(0) @binding(3) var<storage, read> acc: array<vec4<f32>>;\n@group(0) @binding(4) var<storage, read_write> pos_out: array<vec4<f32>>;\n@group(0) @binding(5) var<storage, read_write> vel_out: array<vec4<f32>>;\n@group(0) @binding(6) var<storage, read_write> status: array<atomic<u32>>;\n{header}  var v = pos_of(vel[i]) + pos_of(acc[i]) * params.dt;\n  var x = pos_of(pos[i]) + v * params.dt;\n  if (GUARD) {{\n    var e = sdf(x);\n    if (e.phi < MARGIN) {{\n      atomicAdd(&status[0], 1u);\n      for (var it = 0u; it < 4u; it++) {{\n        x += e.grad * (MARGIN - e.phi);\n        e = sdf(x);\n        if (e.phi >= MARGIN) {{ break; }}\n      }}\n      let vn = dot(v, e.grad);\n      if (vn < 0.0) {{ v -= e.grad * vn; }}\n    }}\n  }}\n  var ok_x = true;\n  for (var k = 0u; k < {D}u; k++) {{ ok_x = ok_x && finite(x[k]); }}\n  let speed = length(v);\n  if (!ok_x) {{ atomicMin(&status[1], i * 4u + 1u); }}\n  else if (!finite(speed) || speed > SPEED_LIMIT) {{ atomicMin(&status[1], i * 4u + 2u); }}\n  atomicMax(&status[2], bitcast<u32>(speed));\n  var px = vec4<f32>(0.0);\n  var pv = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ px[k] = x[k]; pv[k] = v[k]; }}\n  pos_out[i] = px;\n  vel_out[i] = pv;\n}}\n"
-        ),
+        NeighbourMode::OnTheFly => cell_loop(body),
     }
+}
+
+/// Iterates the 3^D stencil of cells around `xi`, visiting each bucket once;
+/// `body` as in [`neighbour_loop`].
+fn cell_loop(body: &str) -> String {
+    format!(
+        "  let ci = cell_of(xi);\n  var seen: array<u32, 27>;\n  var nseen = 0u;\n  for (var c = 0u; c < STENCIL; c++) {{\n    let b = bucket_of(ci + stencil_offset(c), params.mask);\n    var dup = false;\n    for (var s = 0u; s < nseen; s++) {{ if (seen[s] == b) {{ dup = true; }} }}\n    if (dup) {{ continue; }}\n    seen[nseen] = b;\n    nseen++;\n    for (var t = offsets[b]; t < offsets[b + 1u]; t++) {{\n      let j = sorted[t];\n      let xj = pos_of(pos[j]);\n      let r = xi - xj;\n      let d2 = dot(r, r);\n      if (d2 >= H2) {{ continue; }}\n{body}\n    }}\n  }}\n"
+    )
+}
+
+/// Neighbour statistics of one particle reduced into the status words
+/// (`count` is 0 and `have` false for inactive threads).
+const NEIGHBOUR_STATS: &str = "  let nmax = wg_max(lid, count);\n  var nmin_in = 0xffffffffu;\n  if (have) { nmin_in = count; }\n  let nmin = wg_min(lid, nmin_in);\n  let nsum = wg_sum(lid, count);\n  if (lid == 0u) {\n    atomicMax(&status[S_NBR_MAX], nmax);\n    atomicMin(&status[S_NBR_MIN], nmin);\n    add64(S_NBR_SUM, nsum);\n  }\n";
+
+/// WGSL of one pass of the step for `scene`, finding neighbours by `mode`.
+pub fn pass<const D: usize>(scene: &Scene, pass: Pass, mode: NeighbourMode) -> String {
+    let decl = passes::declarations(&passes::bindings(pass, mode));
+    let head = format!("{}{}{decl}", prelude::<D>(scene), status::wgsl());
+    // Per-particle passes: `live` says whether thread i has a particle and
+    // the batch is still running; passes with reductions keep every thread
+    // to the end (barriers need uniform control flow).
+    let header = "@compute @workgroup_size(WG)\nfn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nw: vec3<u32>, @builtin(local_invocation_index) lid: u32) {\n  let i = gid.x + gid.y * nw.x * WG;\n  let live = i < params.n && atomicLoad(&status[S_HALT]) == 0u;\n";
+    let single = "@compute @workgroup_size(1)\nfn main() {\n  if (atomicLoad(&status[S_HALT]) != 0u) { return; }\n";
+    let body = match pass {
+        Pass::Begin => format!(
+            "{single}  atomicStore(&status[S_PREV_SPEED], atomicLoad(&status[S_MAX_SPEED]));\n  atomicStore(&status[S_MAX_SPEED], 0u);\n  atomicStore(&status[S_FAIL], NO_FAILURE);\n  atomicStore(&status[S_MAX_DERR], 0u);\n  atomicStore(&status[S_NBR_MAX], 0u);\n  atomicStore(&status[S_NBR_MIN], 0xffffffffu);\n  atomicStore(&status[S_NBR_SUM], 0u);\n  atomicStore(&status[S_NBR_SUM + 1u], 0u);\n  atomicStore(&status[S_MAX_ACC], 0u);\n  atomicStore(&status[S_DERR_SUM], 0u);\n  atomicStore(&status[S_DERR_SUM + 1u], 0u);\n  atomicStore(&status[S_LANDED], 0u);\n}}\n"
+        ),
+        Pass::Hash => format!(
+            "{header}  if (!live) {{ return; }}\n  let b = bucket_of(cell_of(pos_of(pos[i])), params.mask);\n  bucket[i] = b;\n  atomicAdd(&counts[b], 1u);\n}}\n"
+        ),
+        Pass::Scatter => format!(
+            "{header}  if (!live) {{ return; }}\n  let b = bucket[i];\n  sorted[offsets[b] + atomicAdd(&cursor[b], 1u)] = i;\n}}\n"
+        ),
+        Pass::Reorder => format!(
+            "{header}  if (!live) {{ return; }}\n  let s = sorted[i];\n  pos_out[i] = pos[s];\n  vel_out[i] = vel[s];\n  mass_out[i] = mass[s];\n  ids_out[i] = ids[s];\n}}\n"
+        ),
+        Pass::Commit => format!(
+            "{header}  if (!live) {{ return; }}\n  pos[i] = pos_in[i];\n  vel[i] = vel_in[i];\n  mass[i] = mass_in[i];\n  ids[i] = ids_in[i];\n  sorted[i] = i;\n}}\n"
+        ),
+        Pass::Neighbours => format!(
+            "{REDUCE}{header}  var count = 0u;\n  let have = live;\n  if (live) {{\n  let xi = pos_of(pos[i]);\n{loop_}  nbr_count[i] = count;\n  }}\n{NEIGHBOUR_STATS}}}\n",
+            loop_ = cell_loop(
+                "      if (count < params.cap) { nbr_list[count * params.n + i] = j; }\n      count++;"
+            )
+        ),
+        Pass::Density => {
+            let (count_line, stats) = match mode {
+                NeighbourMode::Lists => ("", ""),
+                NeighbourMode::OnTheFly => ("      count++;", NEIGHBOUR_STATS),
+            };
+            format!(
+                "{REDUCE}{DENSITY_MAP}{header}  var count = 0u;\n  let have = live;\n  var err = 0.0;\n  if (live) {{\n  let xi = pos_of(pos[i]);\n  var sum = 0.0;\n{loop_}  if (WALL == 2u) {{ sum += RHO0 * dm_fraction(sdf(xi).phi); }}\n  rho[i] = sum;\n  prs[i] = pressure(sum);\n  err = abs(sum - RHO0) / RHO0;\n  if (!finite(sum) || sum <= 0.0) {{ atomicMin(&status[S_FAIL], i * 4u + 3u); err = 1.0; }}\n  }}\n{stats}  let emax = wg_max(lid, bitcast<u32>(err));\n  let esum = wg_sum(lid, u32(min(err, 1.0) * DERR_SCALE));\n  if (lid == 0u) {{\n    atomicMax(&status[S_MAX_DERR], emax);\n    add64(S_DERR_SUM, esum);\n  }}\n}}\n",
+                loop_ = neighbour_loop(
+                    mode,
+                    &format!("      sum += mass[j] * kd_w(sqrt(d2));\n{count_line}")
+                )
+            )
+        }
+        Pass::Forces => format!(
+            "{REDUCE}{DENSITY_MAP}{header}  var amag = 0.0;\n  if (live) {{\n  let xi = pos_of(pos[i]);\n  let vi = pos_of(vel[i]);\n  let rhoi = rho[i];\n  let pi = prs[i];\n  let pr2i = pi / (rhoi * rhoi);\n  var sum_p = vec{D}<f32>(0.0);\n  var sum_v = vec{D}<f32>(0.0);\n{loop_}  var a: vec{D}<f32>;\n  if (SYMMETRIC) {{ a = -sum_p; }} else {{ a = sum_p * (-0.5 / rhoi); }}\n  if (VISC == 1u) {{ a += sum_v * (MU / rhoi); }}\n  if (VISC == 2u) {{ a += sum_v; }}\n  a += GRAVITY;\n  if (WALL != 0u) {{\n    let e = sdf(xi);\n    if (WALL == 1u && e.phi < PEN_R) {{ a += e.grad * (PEN_K * (PEN_R - e.phi)); }}\n    if (WALL == 2u && e.phi < H) {{\n      let pw = max(pi, 0.0);\n      var f: f32;\n      if (SYMMETRIC) {{ f = (pw / (rhoi * rhoi) + pw / (RHO0 * RHO0)) * RHO0; }} else {{ f = pw / rhoi; }}\n      a += e.grad * (-f * dm_dfraction(e.phi));\n    }}\n  }}\n  var o = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ o[k] = a[k]; }}\n  acc[i] = o;\n  amag = length(a);\n  if (!finite(amag)) {{ amag = bitcast<f32>(0x7f800000u); }}\n  }}\n  let amax = wg_max(lid, bitcast<u32>(amag));\n  if (lid == 0u) {{ atomicMax(&status[S_MAX_ACC], amax); }}\n}}\n",
+            loop_ = neighbour_loop(
+                mode,
+                &format!(
+                    "      if (j == i || d2 >= H2) {{ continue; }}\n      let d = sqrt(d2);\n      let gf = kp_gf(d);\n      let rhoj = rho[j];\n      if (SYMMETRIC) {{ sum_p += r * (mass[j] * (pr2i + prs[j] / (rhoj * rhoj)) * gf); }}\n      else {{ sum_p += r * ((pi + prs[j]) * (mass[j] / rhoj) * gf); }}\n{}",
+                    match ph_visc(scene) {
+                        1 => "      sum_v += (pos_of(vel[j]) - vi) * (mass[j] / rhoj * kv_lap(d));",
+                        2 =>
+                            "      let vr = min(dot(vi - pos_of(vel[j]), r), 0.0);\n      let rho_bar = (rhoi + rhoj) * 0.5;\n      let inv = 1.0 / ((d2 + 0.01 * H * H) * rho_bar);\n      let mu = H * vr * rho_bar * inv;\n      let pij = H * vr * inv * (BETA * mu - ALPHA * C0);\n      sum_v -= r * (mass[j] * pij * gf);",
+                        _ => "",
+                    }
+                )
+            )
+        ),
+        Pass::Control => format!(
+            "{single}  if (atomicLoad(&status[S_NBR_MAX]) > params.cap) {{ atomicStore(&status[S_HALT], HALT_OVERFLOW); return; }}\n  if (atomicLoad(&status[S_FAIL]) != NO_FAILURE) {{ atomicStore(&status[S_HALT], HALT_FAILED); return; }}\n  var dt = DT_FIXED;\n  if (CFL) {{\n    let vmax = bitcast<f32>(atomicLoad(&status[S_PREV_SPEED]));\n    let amax = bitcast<f32>(atomicLoad(&status[S_MAX_ACC]));\n    dt = DT_MAX;\n    if (C0 + vmax > 0.0) {{ dt = min(dt, LAMBDA_V * H / (C0 + vmax)); }}\n    if (amax > 0.0 && finite(amax)) {{ dt = min(dt, LAMBDA_F * sqrt(H / amax)); }}\n{nu_line}    if (dt < DT_MIN) {{\n      atomicStore(&status[S_FAILED_DT], bitcast<u32>(dt));\n      atomicStore(&status[S_HALT], HALT_DT);\n      return;\n    }}\n  }}\n  let rem = bitcast<f32>(atomicLoad(&status[S_REMAINING]));\n  if (dt >= rem) {{ dt = rem; atomicStore(&status[S_LANDED], 1u); }}\n  atomicStore(&status[S_DT], bitcast<u32>(dt));\n}}\n",
+            // A constant expression dividing by NU = 0 would not compile.
+            nu_line = if scene.kinematic_viscosity() > 0.0 {
+                "    dt = min(dt, LAMBDA_NU * H * H / NU);\n"
+            } else {
+                ""
+            }
+        ),
+        Pass::Integrate => format!(
+            "{REDUCE}{header}  var speed = 0.0;\n  var guarded = 0u;\n  if (live) {{\n  let dt = bitcast<f32>(atomicLoad(&status[S_DT]));\n  var v = pos_of(vel[i]) + pos_of(acc[i]) * dt;\n  var x = pos_of(pos[i]) + v * dt;\n  if (GUARD) {{\n    var e = sdf(x);\n    if (e.phi < MARGIN) {{\n      guarded = 1u;\n      for (var it = 0u; it < 4u; it++) {{\n        x += e.grad * (MARGIN - e.phi);\n        e = sdf(x);\n        if (e.phi >= MARGIN) {{ break; }}\n      }}\n      let vn = dot(v, e.grad);\n      if (vn < 0.0) {{ v -= e.grad * vn; }}\n    }}\n  }}\n  var ok_x = true;\n  for (var k = 0u; k < {D}u; k++) {{ ok_x = ok_x && finite(x[k]); }}\n  speed = length(v);\n  if (!ok_x) {{ atomicMin(&status[S_FAIL], i * 4u + 1u); }}\n  else if (!finite(speed) || speed > SPEED_LIMIT) {{ atomicMin(&status[S_FAIL], i * 4u + 2u); }}\n  if (!finite(speed)) {{ speed = bitcast<f32>(0x7f800000u); }}\n  var px = vec4<f32>(0.0);\n  var pv = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ px[k] = x[k]; pv[k] = v[k]; }}\n  pos_out[i] = px;\n  vel_out[i] = pv;\n  }}\n  let smax = wg_max(lid, bitcast<u32>(speed));\n  let gsum = wg_sum(lid, guarded);\n  if (lid == 0u) {{\n    atomicMax(&status[S_MAX_SPEED], smax);\n    if (gsum > 0u) {{ atomicAdd(&status[S_GUARD], gsum); }}\n  }}\n}}\n"
+        ),
+        Pass::End => format!(
+            "{single}  if (atomicLoad(&status[S_FAIL]) != NO_FAILURE) {{ atomicStore(&status[S_HALT], HALT_FAILED); return; }}\n  let dt = atomicLoad(&status[S_DT]);\n  let k = atomicLoad(&status[S_STEPS]);\n  atomicStore(&status[S_WORDS + k], dt);\n  atomicStore(&status[S_STEPS], k + 1u);\n  let rem = bitcast<f32>(atomicLoad(&status[S_REMAINING])) - bitcast<f32>(dt);\n  atomicStore(&status[S_REMAINING], bitcast<u32>(rem));\n  if (atomicLoad(&status[S_LANDED]) != 0u) {{ atomicStore(&status[S_HALT], HALT_LANDED); }}\n}}\n"
+        ),
+    };
+    format!("{head}{body}")
 }
 
 fn ph_visc(scene: &Scene) -> u32 {

@@ -20,16 +20,28 @@
 use sph_core::Solver;
 use sph_core::scene::{Scene, TimeStep};
 use sph_cpu::{CpuSolver, Serial};
-use sph_gpu::GpuSolver;
+use sph_gpu::{GpuSolver, NeighbourMode};
 
 mod common;
 use common::{builtin, ctx, differences};
 
+/// Both ways the GPU finds neighbours; every conformance test runs both.
+const MODES: [NeighbourMode; 2] = [NeighbourMode::Lists, NeighbourMode::OnTheFly];
+
 /// Max position difference (in h) and max relative density difference
-/// after `steps` steps.
+/// after `steps` steps, the worse of the two neighbour modes.
 fn compare<const D: usize>(scene: &Scene, steps: u64) -> (f64, f64) {
+    MODES
+        .iter()
+        .map(|&mode| compare_in::<D>(scene, steps, mode))
+        .fold((0.0, 0.0), |(a, b), (x, y)| {
+            (f64::max(a, x), f64::max(b, y))
+        })
+}
+
+fn compare_in<const D: usize>(scene: &Scene, steps: u64, mode: NeighbourMode) -> (f64, f64) {
     let mut cpu = CpuSolver::<f32, D, Serial>::new(scene, Serial).unwrap();
-    let mut gpu = GpuSolver::<D>::new(scene, ctx()).unwrap();
+    let mut gpu = GpuSolver::<D>::with_mode(scene, ctx(), mode).unwrap();
     if steps == 0 {
         let (a, b) = (cpu.stats().neighbours, gpu.stats().neighbours);
         assert_eq!(
@@ -53,7 +65,7 @@ fn compare<const D: usize>(scene: &Scene, steps: u64) -> (f64, f64) {
     let (a, b) = (cpu.snapshot().unwrap(), gpu.snapshot().unwrap());
     let (dx, drho) = differences(&a, &b, scene.physics.smoothing_length);
     eprintln!(
-        "{}: after {steps} steps max |dx| = {dx:.3e} h, max density difference {drho:.3e}",
+        "{} ({mode:?}): after {steps} steps max |dx| = {dx:.3e} h, max density difference {drho:.3e}",
         scene.name
     );
     (dx, drho)
@@ -109,21 +121,23 @@ fn cfl_steps_agree_with_serial_f32() {
     // dam-break-2d as shipped: CFL steps chosen from the same speeds and
     // accelerations (up to f32 rounding) as the CPU's.
     let scene = builtin("dam-break-2d");
-    let mut cpu = CpuSolver::<f32, 2, Serial>::new(&scene, Serial).unwrap();
-    let mut gpu = GpuSolver::<2>::new(&scene, ctx()).unwrap();
-    for _ in 0..20 {
-        let (a, b) = (cpu.step().unwrap(), gpu.step().unwrap());
-        assert!(
-            (a.dt - b.dt).abs() <= 1e-4 * a.dt,
-            "dt {} vs {}",
-            a.dt,
-            b.dt
-        );
+    for mode in MODES {
+        let mut cpu = CpuSolver::<f32, 2, Serial>::new(&scene, Serial).unwrap();
+        let mut gpu = GpuSolver::<2>::with_mode(&scene, ctx(), mode).unwrap();
+        for _ in 0..20 {
+            let (a, b) = (cpu.step().unwrap(), gpu.step().unwrap());
+            assert!(
+                (a.dt - b.dt).abs() <= 1e-4 * a.dt,
+                "dt {} vs {}",
+                a.dt,
+                b.dt
+            );
+        }
+        let (a, b) = (cpu.snapshot().unwrap(), gpu.snapshot().unwrap());
+        let (dx, _) = differences(&a, &b, scene.physics.smoothing_length);
+        eprintln!("dam-break-2d (CFL, {mode:?}): after 20 steps max |dx| = {dx:.3e} h");
+        assert!(dx < 1e-4, "{dx:e} h");
     }
-    let (a, b) = (cpu.snapshot().unwrap(), gpu.snapshot().unwrap());
-    let (dx, _) = differences(&a, &b, scene.physics.smoothing_length);
-    eprintln!("dam-break-2d (CFL): after 20 steps max |dx| = {dx:.3e} h");
-    assert!(dx < 1e-4, "{dx:e} h");
 }
 
 #[test]
@@ -253,15 +267,21 @@ mod random_scenes {
         fn random_small_scenes_agree(scene in scene()) {
             scene.validate().unwrap();
             let mut cpu = CpuSolver::<f32, 2, Serial>::new(&scene, Serial).unwrap();
-            let mut gpu = GpuSolver::<2>::new(&scene, ctx()).unwrap();
-            prop_assert_eq!(cpu.stats().neighbours.max, gpu.stats().neighbours.max);
             for _ in 0..10 {
                 cpu.step().unwrap();
-                gpu.step().unwrap();
             }
-            let (a, b) = (cpu.snapshot().unwrap(), gpu.snapshot().unwrap());
-            let (dx, drho) = differences(&a, &b, scene.physics.smoothing_length);
-            prop_assert!(dx < 1e-4 && drho < 1e-4, "{:?}: {dx:e} h, {drho:e}", scene.physics);
+            let a = cpu.snapshot().unwrap();
+            for mode in MODES {
+                let mut gpu = GpuSolver::<2>::with_mode(&scene, ctx(), mode).unwrap();
+                prop_assert_eq!(
+                    CpuSolver::<f32, 2, Serial>::new(&scene, Serial).unwrap().stats().neighbours.max,
+                    gpu.stats().neighbours.max
+                );
+                gpu.steps(10, None).unwrap();
+                let b = gpu.snapshot().unwrap();
+                let (dx, drho) = differences(&a, &b, scene.physics.smoothing_length);
+                prop_assert!(dx < 1e-4 && drho < 1e-4, "{:?} {mode:?}: {dx:e} h, {drho:e}", scene.physics);
+            }
         }
     }
 }

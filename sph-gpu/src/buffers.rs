@@ -1,0 +1,210 @@
+//! The solver's device buffers, labelled, and the lookup the bind groups
+//! are built from.
+
+use crate::context::GpuContext;
+use crate::layout::Params;
+use crate::passes::{Buf, Side};
+use crate::status;
+use nalgebra::SVector;
+use sph_boundaries::DensityMap;
+use sph_core::SolverError;
+use sph_core::kernels::AnyKernel;
+use sph_core::scene::{BoundaryModel, Scene};
+use wgpu::util::DeviceExt;
+
+/// Every buffer of one solver.
+pub struct Buffers {
+    /// Particles.
+    pub n: u32,
+    /// Hash table size (a power of two >= 2n).
+    pub buckets: u32,
+    /// Positions, ping-pong.
+    pub pos: [wgpu::Buffer; 2],
+    /// Velocities, ping-pong.
+    pub vel: [wgpu::Buffer; 2],
+    mass: wgpu::Buffer,
+    mass_tmp: wgpu::Buffer,
+    /// Original id of each slot.
+    pub ids: wgpu::Buffer,
+    ids_tmp: wgpu::Buffer,
+    /// Densities.
+    pub rho: wgpu::Buffer,
+    /// Pressures.
+    pub prs: wgpu::Buffer,
+    acc: wgpu::Buffer,
+    bucket: wgpu::Buffer,
+    /// Bucket counts, then offsets.
+    pub counts: wgpu::Buffer,
+    /// Scatter cursors.
+    pub cursor: wgpu::Buffer,
+    sorted: wgpu::Buffer,
+    table: wgpu::Buffer,
+    /// Status words.
+    pub status: wgpu::Buffer,
+    /// Step parameters.
+    pub params: wgpu::Buffer,
+    nbr_count: wgpu::Buffer,
+    nbr_list: wgpu::Buffer,
+}
+
+const STORAGE: wgpu::BufferUsages = wgpu::BufferUsages::STORAGE
+    .union(wgpu::BufferUsages::COPY_SRC)
+    .union(wgpu::BufferUsages::COPY_DST);
+
+fn zeros(device: &wgpu::Device, label: &str, bytes: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: bytes.max(16),
+        usage: STORAGE,
+        mapped_at_creation: false,
+    })
+}
+
+fn init(device: &wgpu::Device, label: &str, bytes: &[u8]) -> wgpu::Buffer {
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: bytes,
+        usage: STORAGE,
+    })
+}
+
+/// The largest buffer the device binds, in bytes.
+fn max_binding(ctx: &GpuContext) -> u64 {
+    let limits = ctx.device.limits();
+    limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size)
+}
+
+impl Buffers {
+    /// The buffers for `scene`'s particles (lists empty until
+    /// [`resize_lists`](Self::resize_lists)), or a capacity error naming the
+    /// most particles the device can hold.
+    pub fn new<const D: usize>(ctx: &GpuContext, scene: &Scene) -> Result<Self, SolverError> {
+        let particles = scene.particles::<f32, D>();
+        let n = particles.positions.len();
+        let buckets = (2 * n.max(1)).next_power_of_two();
+        let per_particle = 16u64;
+        let max = max_binding(ctx);
+        if (n as u64) * per_particle > max || (buckets as u64 + 1) * 4 > max {
+            return Err(SolverError::Capacity {
+                what: "particles on this GPU".into(),
+                needed: n as u64,
+                limit: max / per_particle,
+                hint: format!(
+                    "the device binds at most {max} bytes per buffer; use fewer particles or a CPU backend"
+                ),
+            });
+        }
+        let device = &ctx.device;
+        let vec4 = |v: &[SVector<f32, D>]| -> Vec<[f32; 4]> {
+            v.iter()
+                .map(|x| std::array::from_fn(|k| if k < D { x[k] } else { 0.0 }))
+                .collect()
+        };
+        let p0 = vec4(&particles.positions);
+        let v0 = vec4(&particles.velocities);
+        let ids: Vec<u32> = (0..n as u32).collect();
+        let table_data: Vec<[f32; 2]> = match scene.boundary.model {
+            BoundaryModel::DensityMap { resolution } => {
+                let k = AnyKernel::<f64, D>::new(
+                    scene.physics.kernels.density,
+                    scene.physics.smoothing_length,
+                )?;
+                let map = DensityMap::<f64, D>::new(&k, scene.physics.rest_density, resolution)?;
+                (0..=resolution)
+                    .map(|i| {
+                        let (g, s) = map.table_entry(i);
+                        [g as f32, s as f32]
+                    })
+                    .collect()
+            }
+            _ => vec![[0.0, 0.0]; 2],
+        };
+        let nb = n as u64;
+        Ok(Self {
+            n: n as u32,
+            buckets: buckets as u32,
+            pos: [
+                init(device, "positions a", bytemuck::cast_slice(&p0)),
+                init(device, "positions b", bytemuck::cast_slice(&p0)),
+            ],
+            vel: [
+                init(device, "velocities a", bytemuck::cast_slice(&v0)),
+                init(device, "velocities b", bytemuck::cast_slice(&v0)),
+            ],
+            mass: init(device, "masses", bytemuck::cast_slice(&particles.masses)),
+            mass_tmp: zeros(device, "masses in bucket order", nb * 4),
+            ids: init(device, "ids", bytemuck::cast_slice(&ids)),
+            ids_tmp: zeros(device, "ids in bucket order", nb * 4),
+            rho: zeros(device, "densities", nb * 4),
+            prs: zeros(device, "pressures", nb * 4),
+            acc: zeros(device, "accelerations", nb * 16),
+            bucket: zeros(device, "bucket of particle", nb * 4),
+            counts: zeros(
+                device,
+                "bucket counts, then offsets",
+                (buckets as u64 + 1) * 4,
+            ),
+            cursor: zeros(device, "scatter cursors", buckets as u64 * 4),
+            sorted: zeros(device, "particles by bucket", nb * 4),
+            table: init(
+                device,
+                "density map table",
+                bytemuck::cast_slice(&table_data),
+            ),
+            status: zeros(device, "status", (status::LEN * 4) as u64),
+            params: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("step params"),
+                size: size_of::<Params>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            nbr_count: zeros(device, "neighbour counts", nb * 4),
+            nbr_list: zeros(device, "neighbour lists", 16),
+        })
+    }
+
+    /// Makes room for `cap` neighbours per particle; `false` (nothing
+    /// changed) where such lists exceed the device's buffer limits.
+    pub fn resize_lists(&mut self, ctx: &GpuContext, cap: u32) -> Result<bool, SolverError> {
+        let bytes = u64::from(self.n) * u64::from(cap) * 4;
+        if bytes > max_binding(ctx) {
+            return Ok(false);
+        }
+        let scope = ctx.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let list = zeros(&ctx.device, "neighbour lists", bytes);
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(SolverError::Device(format!(
+                "out of device memory for neighbour lists of {cap} entries per particle: {e}"
+            )));
+        }
+        self.nbr_list = list;
+        Ok(true)
+    }
+
+    /// The buffer `buf` for ping-pong parity `c`.
+    pub fn get(&self, buf: Buf, c: usize) -> &wgpu::Buffer {
+        let side = |s: Side| if s == Side::Cur { c } else { 1 - c };
+        match buf {
+            Buf::Params => &self.params,
+            Buf::Pos(s) => &self.pos[side(s)],
+            Buf::Vel(s) => &self.vel[side(s)],
+            Buf::Mass => &self.mass,
+            Buf::MassTmp => &self.mass_tmp,
+            Buf::Ids => &self.ids,
+            Buf::IdsTmp => &self.ids_tmp,
+            Buf::Rho => &self.rho,
+            Buf::Prs => &self.prs,
+            Buf::Acc => &self.acc,
+            Buf::Bucket => &self.bucket,
+            Buf::Counts => &self.counts,
+            Buf::Cursor => &self.cursor,
+            Buf::Sorted => &self.sorted,
+            Buf::Table => &self.table,
+            Buf::Status => &self.status,
+            Buf::NbrCount => &self.nbr_count,
+            Buf::NbrList => &self.nbr_list,
+        }
+    }
+}
