@@ -92,6 +92,12 @@ fn no_adapter_message(cause: &str) -> String {
             format!("{} on {:?}", i.name, i.backend)
         })
         .collect();
+    no_adapter_text(cause, &others)
+}
+
+/// The message of [`no_adapter_message`] for the adapters `others` found on
+/// other backends.
+fn no_adapter_text(cause: &str, others: &[String]) -> String {
     let found = if others.is_empty() {
         "no adapter on any backend".to_owned()
     } else {
@@ -101,4 +107,24 @@ fn no_adapter_message(cause: &str) -> String {
         "no Vulkan adapter ({cause}; {found}). The GPU backend runs on Vulkan only; install a Vulkan \
          driver, or Mesa's software one (Debian: apt-get install mesa-vulkan-drivers libvulkan1)"
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::no_adapter_text;
+
+    #[test]
+    fn a_gl_only_machine_is_told_what_it_has_and_what_to_install() {
+        let m = no_adapter_text("no adapter found", &["llvmpipe on Gl".to_owned()]);
+        assert!(
+            m.contains("only non-Vulkan adapters: llvmpipe on Gl"),
+            "{m}"
+        );
+        assert!(
+            m.contains("Vulkan only") && m.contains("mesa-vulkan-drivers"),
+            "{m}"
+        );
+        let none = no_adapter_text("no adapter found", &[]);
+        assert!(none.contains("no adapter on any backend"), "{none}");
+    }
 }

@@ -3,7 +3,7 @@
 use crate::buffers::Buffers;
 use crate::context::GpuContext;
 use crate::layout::Params;
-use crate::passes::{self, NeighbourMode, Pass};
+use crate::passes::{self, Buf, NeighbourMode, Pass};
 use crate::pipelines::{compute_pipeline, dispatch_size};
 use crate::scan::Scan;
 use crate::status::{self as st, f32_at, u64_at};
@@ -479,6 +479,35 @@ impl<const D: usize> GpuSolver<D> {
             },
             value: f64::NAN,
         }
+    }
+
+    /// The neighbours of every particle (itself included), by original id,
+    /// each list sorted: the lists the density and force passes read.
+    /// Lists mode only (`Unsupported` on the fly, where none are stored).
+    pub fn neighbour_sets(&self) -> Result<Vec<Vec<u32>>, SolverError> {
+        if self.mode != NeighbourMode::Lists {
+            return Err(SolverError::Unsupported(
+                "neighbour sets: on-the-fly neighbours are not stored".into(),
+            ));
+        }
+        let n = u64::from(self.n);
+        let ids = readback::read::<u32>(&self.ctx, &self.bufs.ids, n * 4)?;
+        let count = readback::read::<u32>(&self.ctx, self.bufs.get(Buf::NbrCount, 0), n * 4)?;
+        let list = readback::read::<u32>(
+            &self.ctx,
+            self.bufs.get(Buf::NbrList, 0),
+            n * u64::from(self.cap) * 4,
+        )?;
+        let mut sets = vec![Vec::new(); self.n as usize];
+        for (slot, &id) in ids.iter().enumerate() {
+            let k = count[slot].min(self.cap) as usize;
+            let mut set: Vec<u32> = (0..k)
+                .map(|e| ids[list[e * self.n as usize + slot] as usize])
+                .collect();
+            set.sort_unstable();
+            sets[id as usize] = set;
+        }
+        Ok(sets)
     }
 
     fn read_vec(&self, buf: &wgpu::Buffer) -> Result<Vec<SVector<f64, D>>, SolverError> {

@@ -1,7 +1,9 @@
 //! Contract: the GPU solver's state agrees with `CpuSolver<f32, D, Serial>`
-//! on the same scene: the same neighbour counts (min, mean, max) and
-//! densities to 1e-4 relative at step 0, and after 20 steps positions
-//! within 1e-4 h and densities to 1e-4 relative.
+//! on the same scene, in both neighbour modes: identical neighbour sets
+//! (lists mode; counts min, mean and max in both) and densities to 1e-4
+//! relative at step 0, and after 20 steps positions within 1e-4 h and
+//! densities to 1e-4 relative; random small 2D and 3D scenes over every
+//! physics choice likewise after 10 steps.
 //!
 //! Why these tolerances: both compute in f32, but the device sums
 //! neighbours in another order (atomics fill the cells) and may fuse
@@ -42,6 +44,14 @@ fn compare<const D: usize>(scene: &Scene, steps: u64) -> (f64, f64) {
 fn compare_in<const D: usize>(scene: &Scene, steps: u64, mode: NeighbourMode) -> (f64, f64) {
     let mut cpu = CpuSolver::<f32, D, Serial>::new(scene, Serial).unwrap();
     let mut gpu = GpuSolver::<D>::with_mode(scene, ctx(), mode).unwrap();
+    if steps == 0 && mode == NeighbourMode::Lists {
+        assert_eq!(
+            cpu_neighbour_sets(&cpu),
+            gpu.neighbour_sets().unwrap(),
+            "{}: neighbour sets differ at step 0",
+            scene.name
+        );
+    }
     if steps == 0 {
         let (a, b) = (cpu.stats().neighbours, gpu.stats().neighbours);
         assert_eq!(
@@ -69,6 +79,23 @@ fn compare_in<const D: usize>(scene: &Scene, steps: u64, mode: NeighbourMode) ->
         scene.name
     );
     (dx, drho)
+}
+
+/// The CPU's neighbours of every particle, by id, each list sorted.
+fn cpu_neighbour_sets<const D: usize>(cpu: &CpuSolver<f32, D, Serial>) -> Vec<Vec<u32>> {
+    let ids = cpu.ids();
+    let mut sets = vec![Vec::new(); ids.len()];
+    for (slot, &id) in ids.iter().enumerate() {
+        let mut set: Vec<u32> = cpu
+            .neighbours()
+            .of(slot)
+            .iter()
+            .map(|&j| ids[j as usize])
+            .collect();
+        set.sort_unstable();
+        sets[id as usize] = set;
+    }
+    sets
 }
 
 fn with_fixed_dt(mut scene: Scene, dt: f64) -> Scene {
@@ -260,28 +287,57 @@ mod random_scenes {
             })
     }
 
+    /// The 2D scene as a 3D one: a cube of particles in a cube box, gravity
+    /// along -y.
+    fn to_3d(mut s: Scene) -> Scene {
+        let n = s.fluid[0].counts[0].min(5);
+        s.dimension = 3;
+        s.fluid[0].counts = vec![n, n, n];
+        s.fluid[0].origin = vec![0.05, 0.05, 0.05];
+        s.physics.gravity = vec![0.0, -9.81, 0.0];
+        s.boundary.geometry = SdfSpec::InsideBox {
+            center: vec![0.5, 0.5, 0.5],
+            half_extents: vec![0.5, 0.5, 0.5],
+        };
+        s
+    }
+
+    /// Serial f32 against the GPU in both neighbour modes, 10 steps.
+    fn agree<const D: usize>(scene: &Scene) -> Result<(), TestCaseError> {
+        scene.validate().unwrap();
+        let mut cpu = CpuSolver::<f32, D, Serial>::new(scene, Serial).unwrap();
+        let max0 = cpu.stats().neighbours.max;
+        for _ in 0..10 {
+            cpu.step().unwrap();
+        }
+        let a = cpu.snapshot().unwrap();
+        for mode in MODES {
+            let mut gpu = GpuSolver::<D>::with_mode(scene, ctx(), mode).unwrap();
+            prop_assert_eq!(max0, gpu.stats().neighbours.max);
+            gpu.steps(10, None).unwrap();
+            let b = gpu.snapshot().unwrap();
+            let (dx, drho) = differences(&a, &b, scene.physics.smoothing_length);
+            prop_assert!(
+                dx < 1e-4 && drho < 1e-4,
+                "{}D {:?} {mode:?}: {dx:e} h, {drho:e}",
+                D,
+                scene.physics
+            );
+        }
+        Ok(())
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(24))]
 
         #[test]
-        fn random_small_scenes_agree(scene in scene()) {
-            scene.validate().unwrap();
-            let mut cpu = CpuSolver::<f32, 2, Serial>::new(&scene, Serial).unwrap();
-            for _ in 0..10 {
-                cpu.step().unwrap();
-            }
-            let a = cpu.snapshot().unwrap();
-            for mode in MODES {
-                let mut gpu = GpuSolver::<2>::with_mode(&scene, ctx(), mode).unwrap();
-                prop_assert_eq!(
-                    CpuSolver::<f32, 2, Serial>::new(&scene, Serial).unwrap().stats().neighbours.max,
-                    gpu.stats().neighbours.max
-                );
-                gpu.steps(10, None).unwrap();
-                let b = gpu.snapshot().unwrap();
-                let (dx, drho) = differences(&a, &b, scene.physics.smoothing_length);
-                prop_assert!(dx < 1e-4 && drho < 1e-4, "{:?} {mode:?}: {dx:e} h, {drho:e}", scene.physics);
-            }
+        fn random_small_2d_scenes_agree(scene in scene()) {
+            agree::<2>(&scene)?;
+        }
+
+        #[test]
+        fn random_small_3d_scenes_agree(scene in scene().prop_map(to_3d)) {
+            agree::<3>(&scene)?;
         }
     }
 }
