@@ -36,6 +36,10 @@ pub struct DensityMap<T, const D: usize> {
     gamma: Vec<T>,
     /// -dGamma/ds at s_k (s = phi / h), which is >= 0.
     slope: Vec<T>,
+    /// Hydrostatic moments at s_k: normal and tangential
+    /// (see [`hydrostatic_moments`](Self::hydrostatic_moments)).
+    moment_n: Vec<T>,
+    moment_t: Vec<T>,
 }
 
 impl<T: Real, const D: usize> DensityMap<T, D> {
@@ -83,6 +87,9 @@ impl<T: Real, const D: usize> DensityMap<T, D> {
             // -dGamma/ds = h * A(s h).
             *s = h * plane(k as f64 / n as f64 * h);
         }
+        let (moment_n, moment_t): (Vec<f64>, Vec<f64>) = (0..=n)
+            .map(|k| moments::<K, D>(kernel, k as f64 / n as f64 * h))
+            .unzip();
         Ok(Self {
             h: T::of(h),
             inv_h: T::of(1.0 / h),
@@ -90,6 +97,8 @@ impl<T: Real, const D: usize> DensityMap<T, D> {
             intervals: n,
             gamma: gamma.into_iter().map(T::of).collect(),
             slope: slope.into_iter().map(T::of).collect(),
+            moment_n: moment_n.into_iter().map(T::of).collect(),
+            moment_t: moment_t.into_iter().map(T::of).collect(),
         })
     }
 
@@ -102,6 +111,67 @@ impl<T: Real, const D: usize> DensityMap<T, D> {
             self.gamma[k.min(self.intervals)],
             self.slope[k.min(self.intervals)],
         )
+    }
+
+    /// Sample `k` of the hydrostatic moments (normal, tangential), for
+    /// backends that interpolate the table themselves.
+    #[must_use]
+    pub fn moment_entry(&self, k: usize) -> (T, T) {
+        (
+            self.moment_n[k.min(self.intervals)],
+            self.moment_t[k.min(self.intervals)],
+        )
+    }
+
+    /// The hydrostatic moments of the solid at distance `phi`,
+    ///
+    /// `A_n = int_solid (r.n)^2 W'(|r|)/|r| dr`, `A_t = int_solid (r.t)^2 W'(|r|)/|r| dr`
+    ///
+    /// (r from a solid point to the particle, n the wall normal, t a unit
+    /// tangent): 0 beyond h, -1/2 on the wall, -1 deep inside (linear
+    /// interpolation of the table; `A(-phi) = -1 - A(phi)`).
+    #[inline]
+    pub fn hydrostatic_moments(&self, phi: T) -> (T, T) {
+        let s = phi * self.inv_h;
+        if s >= T::one() {
+            return (T::zero(), T::zero());
+        }
+        if s <= -T::one() {
+            return (-T::one(), -T::one());
+        }
+        let (k, u) = self.locate(s.abs());
+        let lerp = |t: &[T]| t[k] * (T::one() - u) + t[k + 1] * u;
+        let (an, at) = (lerp(&self.moment_n), lerp(&self.moment_t));
+        if s >= T::zero() {
+            (an, at)
+        } else {
+            (-T::one() - an, -T::one() - at)
+        }
+    }
+
+    /// The acceleration the wall adds when its fluid is taken at the
+    /// particle's pressure plus the hydrostatic pressure of gravity `g`
+    /// across it, `p_w(y) = p_i + rho0 g.(y - x_i)` (Adami, Hu & Adams 2012,
+    /// "A generalized wall boundary condition for smoothed particle
+    /// hydrodynamics", J. Comput. Phys. 231, eq. 27, carried to the
+    /// density map's continuum wall): `J = g_n A_n n + A_t g_t` for the
+    /// symmetric form (times `rho0 / (2 rho)` for the seed form), returned
+    /// as its normal and tangential parts. The normal part acts only where
+    /// gravity points into the wall (a ceiling does not pull). Without it,
+    /// fluid beside a wall lacks the half of its buoyancy that the missing
+    /// neighbours would give and sinks along the wall, and a floor carries
+    /// the column's weight only with a pressure excess of order rho0 g h.
+    #[inline]
+    pub fn hydrostatic_acceleration(
+        &self,
+        phi: T,
+        normal: &SVector<T, D>,
+        gravity: &SVector<T, D>,
+    ) -> (SVector<T, D>, SVector<T, D>) {
+        let (an, at) = self.hydrostatic_moments(phi);
+        let gn = gravity.dot(normal);
+        let gt = gravity - normal * gn;
+        (normal * (gn.min(T::zero()) * an), gt * at)
     }
 
     /// The support h: the wall does nothing for `phi >= h`.
@@ -188,8 +258,26 @@ impl<T: Real, const D: usize> DensityMap<T, D> {
         rho: T,
         form: PressureForm,
     ) -> SVector<T, D> {
+        self.share_pressure_acceleration(
+            &(grad * self.volume_fraction_derivative(phi)),
+            p,
+            rho,
+            form,
+        )
+    }
+
+    /// As [`pressure_acceleration`](Self::pressure_acceleration), from the
+    /// gradient of the solid's share of the kernel, `grad Gamma` (for
+    /// several walls: [`solid_share`](crate::solid_share)).
+    #[inline]
+    pub fn share_pressure_acceleration(
+        &self,
+        share_grad: &SVector<T, D>,
+        p: T,
+        rho: T,
+        form: PressureForm,
+    ) -> SVector<T, D> {
         let pw = p.max(T::zero());
-        let dg = self.volume_fraction_derivative(phi);
         let factor = match form {
             PressureForm::Symmetric => {
                 (pw / (rho * rho) + pw / (self.rest_density * self.rest_density))
@@ -197,7 +285,12 @@ impl<T: Real, const D: usize> DensityMap<T, D> {
             }
             PressureForm::Seed => pw / rho,
         };
-        grad * (-factor * dg)
+        share_grad * (-factor)
+    }
+
+    /// Rest density rho0.
+    pub fn rest_density(&self) -> T {
+        self.rest_density
     }
 }
 
@@ -254,6 +347,35 @@ fn integrate(f: &impl Fn(f64) -> f64, a: f64, b: f64, kink: f64, pieces: usize) 
                 .sum::<f64>()
         })
         .sum()
+}
+
+/// The hydrostatic moments (normal, tangential) of the half-space beyond a
+/// plane at distance `t >= 0`: `int_t^h W'(r) r^D a(t / r) dr` with the
+/// angular integrals of `cos^2` and of one tangent's `sin^2` over the cap
+/// `cos theta > t / r`, in closed form.
+fn moments<K: Kernel<f64, D>, const D: usize>(kernel: &K, t: f64) -> (f64, f64) {
+    let h = kernel.support();
+    if t >= h {
+        return (0.0, 0.0);
+    }
+    let angular = |c: f64| -> (f64, f64) {
+        let c = c.clamp(-1.0, 1.0);
+        if D == 3 {
+            let n = 2.0 * std::f64::consts::PI * (1.0 - c * c * c) / 3.0;
+            let t = std::f64::consts::PI * ((1.0 - c) - (1.0 - c * c * c) / 3.0);
+            (n, t)
+        } else {
+            let a = c.acos();
+            let sc = c * (1.0 - c * c).sqrt();
+            (a + sc, a - sc)
+        }
+    };
+    let radial = |r: f64, pick: fn((f64, f64)) -> f64| {
+        kernel.dw_dr(r) * r.powi(D as i32) * pick(angular(t / r))
+    };
+    let n = integrate(&|r| radial(r, |a| a.0), t, h, 0.5 * h, 8);
+    let tt = integrate(&|r| radial(r, |a| a.1), t, h, 0.5 * h, 8);
+    (n, tt)
 }
 
 /// Integral of W over the plane (line in 2D) at distance `t` from the

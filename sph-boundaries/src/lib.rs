@@ -12,9 +12,11 @@
 mod koschier2017_density_map;
 mod non_penetration_guard;
 mod penalty;
+mod wall_terms;
 mod walls;
 
 pub use koschier2017_density_map::DensityMap;
 pub use non_penetration_guard::NonPenetrationGuard;
 pub use penalty::Penalty;
+pub use wall_terms::{WallTerms, for_each_face, wall_terms};
 pub use walls::{WallModel, WallSample, Walls};

@@ -1,6 +1,6 @@
 //! A scene's walls: geometry, boundary model and guard, ready per particle.
 
-use crate::{DensityMap, NonPenetrationGuard, Penalty};
+use crate::{DensityMap, NonPenetrationGuard, Penalty, wall_terms};
 use nalgebra::SVector;
 use sph_core::geometry::{Sdf, SdfTree};
 use sph_core::kernels::AnyKernel;
@@ -18,13 +18,18 @@ pub enum WallModel<T, const D: usize> {
     DensityMap(DensityMap<T, D>),
 }
 
-/// The wall as one particle sees it: distance and gradient of the SDF.
+/// The wall as one particle sees it: distance and gradient of the SDF, and
+/// (density map) the solid's share of the kernel over every wall within h.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WallSample<T, const D: usize> {
     /// Signed distance (positive in the fluid).
     pub phi: T,
     /// Unit gradient, pointing into the fluid.
     pub grad: SVector<T, D>,
+    /// The solid's share of the kernel, Gamma, its gradient and the
+    /// hydrostatic wall term ([`wall_terms`](crate::wall_terms); zero for
+    /// the other models).
+    pub terms: crate::WallTerms<T, D>,
 }
 
 /// Everything a backend needs to apply a scene's boundary to one particle.
@@ -50,6 +55,9 @@ pub struct Walls<T: Real, const D: usize> {
     pub guard: Option<NonPenetrationGuard<T>>,
     form: PressureForm,
     range: T,
+    gravity: SVector<T, D>,
+    /// rho0 |g| h: the hydrostatic pressure one support below a surface.
+    surface_pressure: T,
 }
 
 impl<T: Real, const D: usize> Walls<T, D> {
@@ -88,6 +96,21 @@ impl<T: Real, const D: usize> Walls<T, D> {
             guard,
             form: scene.physics.pressure_form,
             range,
+            gravity: SVector::from_fn(|k, _| {
+                T::of(scene.physics.gravity.get(k).copied().unwrap_or(0.0))
+            }),
+            surface_pressure: T::of(
+                (scene.physics.rest_density
+                    * scene
+                        .physics
+                        .gravity
+                        .iter()
+                        .map(|g| g * g)
+                        .sum::<f64>()
+                        .sqrt()
+                    * h)
+                    .max(f64::MIN_POSITIVE),
+            ),
         })
     }
 
@@ -104,14 +127,26 @@ impl<T: Real, const D: usize> Walls<T, D> {
             return None;
         }
         let (phi, grad) = self.sdf.distance_and_gradient(x);
-        (phi < self.range).then_some(WallSample { phi, grad })
+        if phi >= self.range {
+            return None;
+        }
+        let terms = match &self.model {
+            WallModel::DensityMap(m) => wall_terms(m, &self.sdf, x, &self.gravity),
+            _ => crate::WallTerms {
+                share: T::zero(),
+                share_grad: SVector::zeros(),
+                hydrostatic_normal: SVector::zeros(),
+                hydrostatic_tangential: SVector::zeros(),
+            },
+        };
+        Some(WallSample { phi, grad, terms })
     }
 
     /// The wall's contribution to density (density map only).
     #[inline]
     pub fn density(&self, s: &WallSample<T, D>) -> T {
         match &self.model {
-            WallModel::DensityMap(m) => m.density(s.phi),
+            WallModel::DensityMap(m) => m.rest_density() * s.terms.share,
             _ => T::zero(),
         }
     }
@@ -123,7 +158,18 @@ impl<T: Real, const D: usize> Walls<T, D> {
         match &self.model {
             WallModel::None => SVector::zeros(),
             WallModel::Penalty(w) => w.acceleration(s.phi, &s.grad),
-            WallModel::DensityMap(m) => m.pressure_acceleration(s.phi, &s.grad, p, rho, self.form),
+            WallModel::DensityMap(m) => {
+                // Near a free surface (p below rho0 |g| h) the wall's
+                // pressure above the particle would be negative: the
+                // buoyancy along the wall is scaled by p / (rho0 |g| h).
+                let scale = (p.max(T::zero()) / self.surface_pressure).min(T::one());
+                let j = s.terms.hydrostatic_normal + s.terms.hydrostatic_tangential * scale;
+                let hydro = match self.form {
+                    PressureForm::Symmetric => j,
+                    PressureForm::Seed => j * (m.rest_density() / (T::of(2.0) * rho)),
+                };
+                m.share_pressure_acceleration(&s.terms.share_grad, p, rho, self.form) + hydro
+            }
         }
     }
 

@@ -192,3 +192,93 @@ fn walls_at_a_planar_floor_give_the_tabulated_density() {
     let floor = HalfSpace::new(Vector2::new(0.0, 1.0), Vector2::zeros()).unwrap();
     assert!((floor.distance(&Vector2::new(1.0, 0.05)) - s.phi).abs() < 1e-12);
 }
+
+/// Brute force in 2D: `weight(x, y)` integrated over the part of the
+/// support with `y < y_hi` and `x < x_hi` (Cartesian Gauss-Legendre whose
+/// limits follow the region's edges, so the integrand is smooth).
+fn brute_force_quadrant_2d(h: f64, y_hi: f64, x_hi: f64, weight: impl Fn(f64, f64) -> f64) -> f64 {
+    let top = y_hi.min(h);
+    if top <= -h {
+        return 0.0;
+    }
+    integrate(
+        |y| {
+            let x_max = (h * h - y * y).max(0.0).sqrt();
+            let right = x_hi.min(x_max);
+            if right <= -x_max {
+                0.0
+            } else {
+                integrate(|x| weight(x, y), -x_max, right, 48)
+            }
+        },
+        -h,
+        top,
+        48,
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// In a box corner the walls' share (product of the faces' fluid
+    /// shares) is within 2e-3 of the quadrature over the L-shaped solid,
+    /// where the nearest wall alone is off by up to 1/4.
+    #[test]
+    fn corner_share_matches_quadrature(a in 0.0..1.0f64, b in 0.0..1.0f64) {
+        let h = 0.1;
+        let k = AnyKernel::<f64, 2>::new(KernelKind::WendlandC2, h).unwrap();
+        let map = DensityMap::<f64, 2>::new(&k, 1000.0, 1024).unwrap();
+        // A tank [0, 1]^2; the particle at (a h, b h) from the corner.
+        let tank = sph_core::geometry::SdfSpec::InsideBox {
+            center: vec![0.5, 0.5],
+            half_extents: vec![0.5, 0.5],
+        }
+        .build::<f64, 2>()
+        .unwrap();
+        let x = Vector2::new(a * h, b * h);
+        let terms = sph_boundaries::wall_terms(&map, &tank, &x, &Vector2::zeros());
+        // Solid relative to the particle: x' < -a h or y' < -b h, by
+        // inclusion-exclusion of the two half-planes and their quadrant.
+        let w = |px: f64, py: f64| k.w((px * px + py * py).sqrt());
+        let exact = brute_force_2d(&k, a * h) + brute_force_2d(&k, b * h)
+            - brute_force_quadrant_2d(h, -b * h, -a * h, w);
+        prop_assert!((terms.share - exact).abs() < 2e-3, "share {} vs {exact}", terms.share);
+    }
+
+    /// The hydrostatic moments equal their defining integrals over the solid
+    /// half-space (r = particle - solid point; here the solid is y' < -phi):
+    /// `A_n = int r_n^2 W'/|r|`, `A_t = int r_t^2 W'/|r|`.
+    #[test]
+    fn hydrostatic_moments_match_quadrature(kind in density_kernels(), s in -1.0..1.0f64) {
+        let h = 0.1;
+        let k = AnyKernel::<f64, 2>::new(kind, h).unwrap();
+        let map = DensityMap::<f64, 2>::new(&k, 1000.0, 1024).unwrap();
+        let phi = s * h;
+        let (an, at) = map.hydrostatic_moments(phi);
+        let dw = |px: f64, py: f64| {
+            let r = (px * px + py * py).sqrt();
+            if r > 0.0 { k.dw_dr(r) / r } else { 0.0 }
+        };
+        let en = brute_force_quadrant_2d(h, -phi, h, |px, py| py * py * dw(px, py));
+        let et = brute_force_quadrant_2d(h, -phi, h, |px, py| px * px * dw(px, py));
+        prop_assert!((an - en).abs() < 1e-4 && (at - et).abs() < 1e-4, "{kind:?} s {s}: ({an}, {at}) vs ({en}, {et})");
+    }
+}
+
+#[test]
+fn hydrostatic_moments_are_minus_one_half_on_the_wall_and_minus_one_inside() {
+    for kind in [KernelKind::WendlandC2, KernelKind::CubicSpline] {
+        let k2 = AnyKernel::<f64, 2>::new(kind, 0.1).unwrap();
+        let k3 = AnyKernel::<f64, 3>::new(kind, 0.1).unwrap();
+        let m2 = DensityMap::<f64, 2>::new(&k2, 1000.0, 512).unwrap();
+        let m3 = DensityMap::<f64, 3>::new(&k3, 1000.0, 512).unwrap();
+        for (an, at) in [m2.hydrostatic_moments(0.0), m3.hydrostatic_moments(0.0)] {
+            assert!(
+                (an + 0.5).abs() < 1e-6 && (at + 0.5).abs() < 1e-6,
+                "{an} {at}"
+            );
+        }
+        assert_eq!(m3.hydrostatic_moments(-0.1), (-1.0, -1.0));
+        assert_eq!(m3.hydrostatic_moments(0.1), (0.0, 0.0));
+    }
+}

@@ -4,7 +4,7 @@ use nalgebra::SVector;
 use sph_boundaries::{WallModel, Walls};
 use sph_core::eos::Eos;
 use sph_core::kernels::{AnyKernel, AnyLaplacianKernel};
-use sph_core::scene::{PressureForm, Scene, TimeStep, ViscositySpec};
+use sph_core::scene::{Damping, PressureForm, Scene, TimeStep, ViscositySpec};
 use sph_core::{ParameterError, Real, SolverError};
 
 /// The viscosity term, if any.
@@ -57,6 +57,8 @@ pub struct Model<T: Real, const D: usize> {
     pub kinematic_viscosity: T,
     /// Rest density.
     pub rest_density: T,
+    /// Dynamic relaxation of the settling phase, if any.
+    pub damping: Option<Damping>,
 }
 
 impl<T: Real, const D: usize> Model<T, D> {
@@ -108,6 +110,7 @@ impl<T: Real, const D: usize> Model<T, D> {
             sound_speed,
             kinematic_viscosity: T::of(scene.kinematic_viscosity()),
             rest_density: T::of(ph.rest_density),
+            damping: ph.damping,
         })
     }
 }

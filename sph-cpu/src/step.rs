@@ -172,6 +172,11 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         let dt = self.time_step(max_dt, step)?;
         let (x, v, a, ids) = (&self.x, &self.v, &self.a, &self.id);
         let limit2 = model.speed_limit * model.speed_limit;
+        // Dynamic relaxation (settling phase): v <- (v + a dt) / (1 + rate dt).
+        let relax = match model.damping {
+            Some(d) if self.time < d.until => T::of(1.0 / (1.0 + d.rate * dt.as_f64())),
+            _ => T::one(),
+        };
         let results = self
             .exec
             .for_chunks2(&mut self.x_new, &mut self.v_new, |start, xs, vs| {
@@ -180,7 +185,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
                 let mut vmax2 = T::zero();
                 for k in 0..xs.len() {
                     let i = start + k;
-                    let mut vn = v[i] + a[i] * dt;
+                    let mut vn = (v[i] + a[i] * dt) * relax;
                     let mut xn = x[i] + vn * dt;
                     if model.walls.guard(&mut xn, &mut vn) {
                         guarded += 1;

@@ -105,7 +105,7 @@ impl Buffers {
         let p0 = vec4(&particles.positions);
         let v0 = vec4(&particles.velocities);
         let ids: Vec<u32> = (0..n as u32).collect();
-        let table_data: Vec<[f32; 2]> = match scene.boundary.model {
+        let table_data: Vec<[f32; 4]> = match scene.boundary.model {
             BoundaryModel::DensityMap { resolution } => {
                 let k = AnyKernel::<f64, D>::new(
                     scene.physics.kernels.density,
@@ -115,11 +115,12 @@ impl Buffers {
                 (0..=resolution)
                     .map(|i| {
                         let (g, s) = map.table_entry(i);
-                        [g as f32, s as f32]
+                        let (an, at) = map.moment_entry(i);
+                        [g as f32, s as f32, an as f32, at as f32]
                     })
                     .collect()
             }
-            _ => vec![[0.0, 0.0]; 2],
+            _ => vec![[0.0; 4]; 2],
         };
         let nb = n as u64;
         Ok(Self {

@@ -316,7 +316,7 @@ impl<const D: usize> GpuSolver<D> {
         self.ctx.queue.write_buffer(
             &self.bufs.status,
             0,
-            bytemuck::cast_slice(&st::initial(f32::INFINITY, 0)),
+            bytemuck::cast_slice(&st::initial(f32::INFINITY, 0, 0.0)),
         );
         let mut enc = self.encoder();
         self.record_step(&mut enc, self.parity, false, false);
@@ -329,7 +329,14 @@ impl<const D: usize> GpuSolver<D> {
         self.ctx.queue.write_buffer(
             &self.bufs.status,
             0,
-            bytemuck::cast_slice(&st::initial(remaining, self.speed_bits)),
+            bytemuck::cast_slice(&st::initial(
+                remaining,
+                self.speed_bits,
+                self.scene
+                    .physics
+                    .damping
+                    .map_or(0.0, |d| (d.until - self.time) as f32),
+            )),
         );
         let every = self.scene.numerics.reorder_every.max(1);
         let mut enc = self.encoder();

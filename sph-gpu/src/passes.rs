@@ -223,7 +223,7 @@ pub fn bindings(pass: Pass, mode: NeighbourMode) -> Vec<Bind> {
             v.push(b(Buf::Pos(Cur), "pos", VEC4S, R));
             v.push(b(Buf::Mass, "mass", F32S, R));
             finder(&mut v);
-            v.push(b(Buf::Table, "table", "array<vec2<f32>>", R));
+            v.push(b(Buf::Table, "table", VEC4S, R));
             v.push(b(Buf::Rho, "rho", F32S, S));
             v.push(b(Buf::Prs, "prs", F32S, S));
         }
@@ -234,7 +234,7 @@ pub fn bindings(pass: Pass, mode: NeighbourMode) -> Vec<Bind> {
             v.push(b(Buf::Rho, "rho", F32S, R));
             v.push(b(Buf::Prs, "prs", F32S, R));
             finder(&mut v);
-            v.push(b(Buf::Table, "table", "array<vec2<f32>>", R));
+            v.push(b(Buf::Table, "table", VEC4S, R));
             v.push(b(Buf::Acc, "acc", VEC4S, S));
         }
         Pass::Integrate => {

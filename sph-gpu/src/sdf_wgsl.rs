@@ -29,7 +29,7 @@ pub fn emit<const D: usize>(spec: &SdfSpec) -> String {
          fn sdf_solid_box(p: vec{D}<f32>, c: vec{D}<f32>, hext: vec{D}<f32>) -> SdfEval {{\n  let rel = p - c;\n  let q = abs(rel) - hext;\n  let o = max(q, vec{D}<f32>(0.0));\n  let d = length(o);\n  var s = vec{D}<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ s[k] = sdf_sign(rel[k]); }}\n  if (d > 0.0) {{ return SdfEval(d, o / d * s); }}\n  var best = 0u;\n  for (var k = 1u; k < {D}u; k++) {{ if (q[k] > q[best]) {{ best = k; }} }}\n  return SdfEval(q[best], sdf_axis(best) * s[best]);\n}}\n"
     );
     let mut counter = 0usize;
-    let root = node::<D>(spec, &mut out, &mut counter);
+    let root = node::<D>(spec, "sdf_node", &mut out, &mut counter);
     let _ = writeln!(
         out,
         "fn sdf(p: vec{D}<f32>) -> SdfEval {{ return {root}(p); }}"
@@ -38,7 +38,12 @@ pub fn emit<const D: usize>(spec: &SdfSpec) -> String {
 }
 
 /// Emits the function for `spec` and returns its name.
-fn node<const D: usize>(spec: &SdfSpec, out: &mut String, counter: &mut usize) -> String {
+fn node<const D: usize>(
+    spec: &SdfSpec,
+    prefix: &str,
+    out: &mut String,
+    counter: &mut usize,
+) -> String {
     let body = match spec {
         SdfSpec::HalfSpace { normal, point } => {
             let n = normal.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -114,7 +119,10 @@ fn node<const D: usize>(spec: &SdfSpec, out: &mut String, counter: &mut usize) -
         ),
         SdfSpec::Union { of } | SdfSpec::Intersection { of } => {
             let union = matches!(spec, SdfSpec::Union { .. });
-            let names: Vec<String> = of.iter().map(|s| node::<D>(s, out, counter)).collect();
+            let names: Vec<String> = of
+                .iter()
+                .map(|s| node::<D>(s, prefix, out, counter))
+                .collect();
             let mut b = format!("  var e = {}(p);\n", names[0]);
             for n in &names[1..] {
                 let cmp = if union { ">" } else { "<" };
@@ -127,19 +135,89 @@ fn node<const D: usize>(spec: &SdfSpec, out: &mut String, counter: &mut usize) -
             b
         }
         SdfSpec::Difference { from, subtract } => {
-            let a = node::<D>(from, out, counter);
-            let s = node::<D>(subtract, out, counter);
+            let a = node::<D>(from, prefix, out, counter);
+            let s = node::<D>(subtract, prefix, out, counter);
             format!(
                 "  let a = {a}(p);\n  let b = {s}(p);\n  if (-b.phi < a.phi) {{ return SdfEval(-b.phi, -b.grad); }}\n  return a;"
             )
         }
         SdfSpec::Translate { offset, shape } => {
-            let inner = node::<D>(shape, out, counter);
+            let inner = node::<D>(shape, prefix, out, counter);
             format!("  return {inner}(p - {});", vecd::<D>(offset))
         }
     };
-    let name = format!("sdf_node_{counter}");
+    let name = format!("{prefix}_{counter}");
     *counter += 1;
     let _ = write!(out, "fn {name}(p: vec{D}<f32>) -> SdfEval {{\n{body}\n}}\n");
     name
+}
+
+/// WGSL source defining `struct WallTerms { share, share_grad, hydro_n,
+/// hydro_t, weight }`
+/// and `fn wall_terms(p: vecD<f32>) -> WallTerms` for the tree `spec`, after
+/// `sph_boundaries::wall_terms`: the faces of `spec` (a box's planes, the
+/// parts of an intersection, any other shape's own distance) flattened at
+/// emission, the fluid shares multiplied, the hydrostatic terms added. Needs
+/// `H`, `GRAVITY`, `dm_fraction`, `dm_dfraction` and `dm_moments` (the
+/// density-map table) and the definitions of [`emit`].
+#[must_use]
+pub fn emit_wall_terms<const D: usize>(spec: &SdfSpec) -> String {
+    let mut out = format!(
+        "struct WallTerms {{ share: f32, share_grad: vec{D}<f32>, hydro_n: vec{D}<f32>, hydro_t: vec{D}<f32>, weight: f32 }}\n\
+         fn wall_face(acc: WallTerms, phi: f32, n: vec{D}<f32>) -> WallTerms {{\n  if (phi >= H) {{ return acc; }}\n  let gamma = dm_fraction(phi);\n  let fk = 1.0 - gamma;\n  let gk = n * (-dm_dfraction(phi));\n  let wk = 1.0 - 0.5 * gamma;\n  let m = dm_moments(phi);\n  let gn = dot(GRAVITY, n);\n  let gt = GRAVITY - n * gn;\n  return WallTerms(acc.share * fk, acc.share_grad * fk + gk * acc.share, acc.hydro_n + n * (min(gn, 0.0) * m.x) / wk, acc.hydro_t + gt * m.y / wk, acc.weight * wk);\n}}\n"
+    );
+    let mut body = format!(
+        "  var a = WallTerms(1.0, vec{D}<f32>(0.0), vec{D}<f32>(0.0), vec{D}<f32>(0.0), 1.0);\n"
+    );
+    let mut counter = 0usize;
+    faces::<D>(spec, &vec![0.0; D], &mut out, &mut body, &mut counter);
+    let _ = writeln!(
+        out,
+        "fn wall_terms(p: vec{D}<f32>) -> WallTerms {{\n{body}  return WallTerms(1.0 - a.share, -a.share_grad, a.hydro_n * a.weight, a.hydro_t * a.weight, 1.0);\n}}"
+    );
+    out
+}
+
+/// Appends to `body` one `wall_face` call per face of `spec` (moved by
+/// `shift`); leaf shapes' distance functions go to `out`.
+fn faces<const D: usize>(
+    spec: &SdfSpec,
+    shift: &[f64],
+    out: &mut String,
+    body: &mut String,
+    counter: &mut usize,
+) {
+    match spec {
+        SdfSpec::InsideBox {
+            center,
+            half_extents,
+        } => {
+            for k in 0..D {
+                let c = center[k] + shift[k];
+                let _ = writeln!(
+                    body,
+                    "  a = wall_face(a, p[{k}] - {}, sdf_axis({k}u));\n  a = wall_face(a, {} - p[{k}], -sdf_axis({k}u));",
+                    lit(c - half_extents[k]),
+                    lit(c + half_extents[k])
+                );
+            }
+        }
+        SdfSpec::Intersection { of } => {
+            for s in of {
+                faces::<D>(s, shift, out, body, counter);
+            }
+        }
+        SdfSpec::Translate { offset, shape } => {
+            let moved: Vec<f64> = (0..D).map(|k| shift[k] + offset[k]).collect();
+            faces::<D>(shape, &moved, out, body, counter);
+        }
+        other => {
+            let leaf = node::<D>(other, "wall_leaf", out, counter);
+            let _ = writeln!(
+                body,
+                "  {{ let e = {leaf}(p - {}); a = wall_face(a, e.phi, e.grad); }}",
+                vecd::<D>(shift)
+            );
+        }
+    }
 }

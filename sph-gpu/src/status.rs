@@ -42,6 +42,9 @@ pub const DERR_SUM: usize = 14;
 pub const LANDED: usize = 16;
 /// The dt that fell below `dt_min` (f32 bits), with [`HALT_DT`].
 pub const FAILED_DT: usize = 17;
+/// Batch: simulated time left in the damping phase (f32 bits; <= 0 when
+/// over or without damping).
+pub const DAMP_LEFT: usize = 18;
 /// Words before the dt log.
 pub const WORDS: usize = 20;
 /// Most steps in one batch; the dt of completed step `k` is word
@@ -83,6 +86,7 @@ const S_PREV_SPEED: u32 = {PREV_SPEED}u;
 const S_DERR_SUM: u32 = {DERR_SUM}u;
 const S_LANDED: u32 = {LANDED}u;
 const S_FAILED_DT: u32 = {FAILED_DT}u;
+const S_DAMP_LEFT: u32 = {DAMP_LEFT}u;
 const S_WORDS: u32 = {WORDS}u;
 const NO_FAILURE: u32 = {NO_FAILURE}u;
 const HALT_FAILED: u32 = {HALT_FAILED}u;
@@ -105,13 +109,15 @@ pub fn u64_at(words: &[u32], k: usize) -> u64 {
 }
 
 /// The status words a batch starts from: nothing halted, no step taken,
-/// `remaining` simulated time allowed, and `speed` (f32 bits) as the last
-/// completed step's largest speed.
-pub fn initial(remaining: f32, speed: u32) -> Vec<u32> {
+/// `remaining` simulated time allowed, `speed` (f32 bits) as the last
+/// completed step's largest speed, and `damping` simulated time left in the
+/// damping phase.
+pub fn initial(remaining: f32, speed: u32, damping: f32) -> Vec<u32> {
     let mut w = vec![0u32; LEN];
     w[FAIL] = NO_FAILURE;
     w[NBR_MIN] = u32::MAX;
     w[REMAINING] = remaining.to_bits();
     w[MAX_SPEED] = speed;
+    w[DAMP_LEFT] = damping.to_bits();
     w
 }

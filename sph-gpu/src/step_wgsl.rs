@@ -106,6 +106,9 @@ const LAMBDA_NU: f32 = {lnu};
 const DT_MIN: f32 = {dt_min};
 const DT_MAX: f32 = {dt_max};
 const NU: f32 = {nu};
+const DAMPING: bool = {damping};
+const SURFACE_P: f32 = {surface_p};
+const DAMP_RATE: f32 = {damp_rate};
 {kd}{kp}{kv}{sdf}
 fn eos(rho: f32) -> f32 {{ {eos} }}
 fn pressure(rho: f32) -> f32 {{ let p = eos(rho); {clamp_line} }}
@@ -150,6 +153,12 @@ fn finite(x: f32) -> bool {{ return (bitcast<u32>(x) & 0x7f800000u) != 0x7f80000
         dt_min = lit(dt_min),
         dt_max = lit(dt_max),
         nu = lit(scene.kinematic_viscosity()),
+        damping = ph.damping.is_some(),
+        surface_p = lit((ph.rest_density
+            * ph.gravity.iter().map(|g| g * g).sum::<f64>().sqrt()
+            * h)
+            .max(f64::from(f32::MIN_POSITIVE))),
+        damp_rate = lit(ph.damping.map_or(0.0, |d| d.rate)),
         kd = kernels_wgsl::emit::<D>("kd", ph.kernels.density, h),
         kp = kernels_wgsl::emit::<D>("kp", ph.kernels.pressure, h),
         kv = vis_kernel,
@@ -181,6 +190,17 @@ fn dm_fraction(phi: f32) -> f32 {
   if (s <= -1.0) { return 1.0; }
   if (s >= 0.0) { return dm_gamma(s); }
   return 1.0 - dm_gamma(-s);
+}
+fn dm_moments(phi: f32) -> vec2<f32> {
+  let s = phi * INV_H;
+  if (s >= 1.0) { return vec2<f32>(0.0); }
+  if (s <= -1.0) { return vec2<f32>(-1.0); }
+  let x = abs(s) * f32(DM_N);
+  let k = min(u32(floor(x)), DM_N - 1u);
+  let u = x - f32(k);
+  let m = table[k].zw * (1.0 - u) + table[k + 1u].zw * u;
+  if (s >= 0.0) { return m; }
+  return vec2<f32>(-1.0) - m;
 }
 fn dm_dfraction(phi: f32) -> f32 {
   let s = abs(phi) * INV_H;
@@ -295,15 +315,16 @@ pub fn pass<const D: usize>(scene: &Scene, pass: Pass, mode: NeighbourMode) -> S
                 NeighbourMode::OnTheFly => ("      count++;", NEIGHBOUR_STATS),
             };
             format!(
-                "{REDUCE}{DENSITY_MAP}{header}  var count = 0u;\n  let have = live;\n  var err = 0.0;\n  if (live) {{\n  let xi = pos_of(pos[i]);\n  var sum = 0.0;\n{loop_}  if (WALL == 2u) {{ sum += RHO0 * dm_fraction(sdf(xi).phi); }}\n  rho[i] = sum;\n  prs[i] = pressure(sum);\n  err = abs(sum - RHO0) / RHO0;\n  if (!finite(sum) || sum <= 0.0) {{ atomicMin(&status[S_FAIL], i * 4u + 3u); err = 1.0; }}\n  }}\n{stats}  let emax = wg_max(lid, bitcast<u32>(err));\n  let esum = wg_sum(lid, u32(min(err, 1.0) * DERR_SCALE));\n  if (lid == 0u) {{\n    atomicMax(&status[S_MAX_DERR], emax);\n    add64(S_DERR_SUM, esum);\n  }}\n}}\n",
+                "{REDUCE}{DENSITY_MAP}{share}{header}  var count = 0u;\n  let have = live;\n  var err = 0.0;\n  if (live) {{\n  let xi = pos_of(pos[i]);\n  var sum = 0.0;\n{loop_}  if (WALL == 2u && sdf(xi).phi < H) {{ sum += RHO0 * wall_terms(xi).share; }}\n  rho[i] = sum;\n  prs[i] = pressure(sum);\n  err = abs(sum - RHO0) / RHO0;\n  if (!finite(sum) || sum <= 0.0) {{ atomicMin(&status[S_FAIL], i * 4u + 3u); err = 1.0; }}\n  }}\n{stats}  let emax = wg_max(lid, bitcast<u32>(err));\n  let esum = wg_sum(lid, u32(min(err, 1.0) * DERR_SCALE));\n  if (lid == 0u) {{\n    atomicMax(&status[S_MAX_DERR], emax);\n    add64(S_DERR_SUM, esum);\n  }}\n}}\n",
                 loop_ = neighbour_loop(
                     mode,
                     &format!("      sum += mass[j] * kd_w(sqrt(d2));\n{count_line}")
-                )
+                ),
+                share = sdf_wgsl::emit_wall_terms::<D>(&scene.boundary.geometry)
             )
         }
         Pass::Forces => format!(
-            "{REDUCE}{DENSITY_MAP}{header}  var amag = 0.0;\n  if (live) {{\n  let xi = pos_of(pos[i]);\n  let vi = pos_of(vel[i]);\n  let rhoi = rho[i];\n  let pi = prs[i];\n  let pr2i = pi / (rhoi * rhoi);\n  var sum_p = vec{D}<f32>(0.0);\n  var sum_v = vec{D}<f32>(0.0);\n{loop_}  var a: vec{D}<f32>;\n  if (SYMMETRIC) {{ a = -sum_p; }} else {{ a = sum_p * (-0.5 / rhoi); }}\n  if (VISC == 1u) {{ a += sum_v * (MU / rhoi); }}\n  if (VISC == 2u) {{ a += sum_v; }}\n  a += GRAVITY;\n  if (WALL != 0u) {{\n    let e = sdf(xi);\n    if (WALL == 1u && e.phi < PEN_R) {{ a += e.grad * (PEN_K * (PEN_R - e.phi)); }}\n    if (WALL == 2u && e.phi < H) {{\n      let pw = max(pi, 0.0);\n      var f: f32;\n      if (SYMMETRIC) {{ f = (pw / (rhoi * rhoi) + pw / (RHO0 * RHO0)) * RHO0; }} else {{ f = pw / rhoi; }}\n      a += e.grad * (-f * dm_dfraction(e.phi));\n    }}\n  }}\n  var o = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ o[k] = a[k]; }}\n  acc[i] = o;\n  amag = length(a);\n  if (!finite(amag)) {{ amag = bitcast<f32>(0x7f800000u); }}\n  }}\n  let amax = wg_max(lid, bitcast<u32>(amag));\n  if (lid == 0u) {{ atomicMax(&status[S_MAX_ACC], amax); }}\n}}\n",
+            "{REDUCE}{DENSITY_MAP}{share}{header}  var amag = 0.0;\n  if (live) {{\n  let xi = pos_of(pos[i]);\n  let vi = pos_of(vel[i]);\n  let rhoi = rho[i];\n  let pi = prs[i];\n  let pr2i = pi / (rhoi * rhoi);\n  var sum_p = vec{D}<f32>(0.0);\n  var sum_v = vec{D}<f32>(0.0);\n{loop_}  var a: vec{D}<f32>;\n  if (SYMMETRIC) {{ a = -sum_p; }} else {{ a = sum_p * (-0.5 / rhoi); }}\n  if (VISC == 1u) {{ a += sum_v * (MU / rhoi); }}\n  if (VISC == 2u) {{ a += sum_v; }}\n  a += GRAVITY;\n  if (WALL != 0u) {{\n    let e = sdf(xi);\n    if (WALL == 1u && e.phi < PEN_R) {{ a += e.grad * (PEN_K * (PEN_R - e.phi)); }}\n    if (WALL == 2u && e.phi < H) {{\n      let pw = max(pi, 0.0);\n      var f: f32;\n      if (SYMMETRIC) {{ f = (pw / (rhoi * rhoi) + pw / (RHO0 * RHO0)) * RHO0; }} else {{ f = pw / rhoi; }}\n      let wt = wall_terms(xi);\n      a += wt.share_grad * (-f);\n      let j = wt.hydro_n + wt.hydro_t * min(pw / SURFACE_P, 1.0);\n      if (SYMMETRIC) {{ a += j; }} else {{ a += j * (RHO0 / (2.0 * rhoi)); }}\n    }}\n  }}\n  var o = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ o[k] = a[k]; }}\n  acc[i] = o;\n  amag = length(a);\n  if (!finite(amag)) {{ amag = bitcast<f32>(0x7f800000u); }}\n  }}\n  let amax = wg_max(lid, bitcast<u32>(amag));\n  if (lid == 0u) {{ atomicMax(&status[S_MAX_ACC], amax); }}\n}}\n",
             loop_ = neighbour_loop(
                 mode,
                 &format!(
@@ -315,7 +336,8 @@ pub fn pass<const D: usize>(scene: &Scene, pass: Pass, mode: NeighbourMode) -> S
                         _ => "",
                     }
                 )
-            )
+            ),
+            share = sdf_wgsl::emit_wall_terms::<D>(&scene.boundary.geometry)
         ),
         Pass::Control => format!(
             "{single}  if (atomicLoad(&status[S_NBR_MAX]) > params.cap) {{ atomicStore(&status[S_HALT], HALT_OVERFLOW); return; }}\n  if (atomicLoad(&status[S_FAIL]) != NO_FAILURE) {{ atomicStore(&status[S_HALT], HALT_FAILED); return; }}\n  var dt = DT_FIXED;\n  if (CFL) {{\n    let vmax = bitcast<f32>(atomicLoad(&status[S_PREV_SPEED]));\n    let amax = bitcast<f32>(atomicLoad(&status[S_MAX_ACC]));\n    dt = DT_MAX;\n    if (C0 + vmax > 0.0) {{ dt = min(dt, LAMBDA_V * H / (C0 + vmax)); }}\n    if (amax > 0.0 && finite(amax)) {{ dt = min(dt, LAMBDA_F * sqrt(H / amax)); }}\n{nu_line}    if (dt < DT_MIN) {{\n      atomicStore(&status[S_FAILED_DT], bitcast<u32>(dt));\n      atomicStore(&status[S_HALT], HALT_DT);\n      return;\n    }}\n  }}\n  let rem = bitcast<f32>(atomicLoad(&status[S_REMAINING]));\n  if (dt >= rem) {{ dt = rem; atomicStore(&status[S_LANDED], 1u); }}\n  atomicStore(&status[S_DT], bitcast<u32>(dt));\n}}\n",
@@ -327,10 +349,10 @@ pub fn pass<const D: usize>(scene: &Scene, pass: Pass, mode: NeighbourMode) -> S
             }
         ),
         Pass::Integrate => format!(
-            "{REDUCE}{header}  var speed = 0.0;\n  var guarded = 0u;\n  if (live) {{\n  let dt = bitcast<f32>(atomicLoad(&status[S_DT]));\n  var v = pos_of(vel[i]) + pos_of(acc[i]) * dt;\n  var x = pos_of(pos[i]) + v * dt;\n  if (GUARD) {{\n    var e = sdf(x);\n    if (e.phi < MARGIN) {{\n      guarded = 1u;\n      for (var it = 0u; it < 4u; it++) {{\n        x += e.grad * (MARGIN - e.phi);\n        e = sdf(x);\n        if (e.phi >= MARGIN) {{ break; }}\n      }}\n      let vn = dot(v, e.grad);\n      if (vn < 0.0) {{ v -= e.grad * vn; }}\n    }}\n  }}\n  var ok_x = true;\n  for (var k = 0u; k < {D}u; k++) {{ ok_x = ok_x && finite(x[k]); }}\n  speed = length(v);\n  if (!ok_x) {{ atomicMin(&status[S_FAIL], i * 4u + 1u); }}\n  else if (!finite(speed) || speed > SPEED_LIMIT) {{ atomicMin(&status[S_FAIL], i * 4u + 2u); }}\n  if (!finite(speed)) {{ speed = bitcast<f32>(0x7f800000u); }}\n  var px = vec4<f32>(0.0);\n  var pv = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ px[k] = x[k]; pv[k] = v[k]; }}\n  pos_out[i] = px;\n  vel_out[i] = pv;\n  }}\n  let smax = wg_max(lid, bitcast<u32>(speed));\n  let gsum = wg_sum(lid, guarded);\n  if (lid == 0u) {{\n    atomicMax(&status[S_MAX_SPEED], smax);\n    if (gsum > 0u) {{ atomicAdd(&status[S_GUARD], gsum); }}\n  }}\n}}\n"
+            "{REDUCE}{header}  var speed = 0.0;\n  var guarded = 0u;\n  if (live) {{\n  let dt = bitcast<f32>(atomicLoad(&status[S_DT]));\n  var v = pos_of(vel[i]) + pos_of(acc[i]) * dt;\n  if (DAMPING && bitcast<f32>(atomicLoad(&status[S_DAMP_LEFT])) > 0.0) {{ v = v * (1.0 / (1.0 + DAMP_RATE * dt)); }}\n  var x = pos_of(pos[i]) + v * dt;\n  if (GUARD) {{\n    var e = sdf(x);\n    if (e.phi < MARGIN) {{\n      guarded = 1u;\n      for (var it = 0u; it < 4u; it++) {{\n        x += e.grad * (MARGIN - e.phi);\n        e = sdf(x);\n        if (e.phi >= MARGIN) {{ break; }}\n      }}\n      let vn = dot(v, e.grad);\n      if (vn < 0.0) {{ v -= e.grad * vn; }}\n    }}\n  }}\n  var ok_x = true;\n  for (var k = 0u; k < {D}u; k++) {{ ok_x = ok_x && finite(x[k]); }}\n  speed = length(v);\n  if (!ok_x) {{ atomicMin(&status[S_FAIL], i * 4u + 1u); }}\n  else if (!finite(speed) || speed > SPEED_LIMIT) {{ atomicMin(&status[S_FAIL], i * 4u + 2u); }}\n  if (!finite(speed)) {{ speed = bitcast<f32>(0x7f800000u); }}\n  var px = vec4<f32>(0.0);\n  var pv = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ px[k] = x[k]; pv[k] = v[k]; }}\n  pos_out[i] = px;\n  vel_out[i] = pv;\n  }}\n  let smax = wg_max(lid, bitcast<u32>(speed));\n  let gsum = wg_sum(lid, guarded);\n  if (lid == 0u) {{\n    atomicMax(&status[S_MAX_SPEED], smax);\n    if (gsum > 0u) {{ atomicAdd(&status[S_GUARD], gsum); }}\n  }}\n}}\n"
         ),
         Pass::End => format!(
-            "{single}  if (atomicLoad(&status[S_FAIL]) != NO_FAILURE) {{ atomicStore(&status[S_HALT], HALT_FAILED); return; }}\n  let dt = atomicLoad(&status[S_DT]);\n  let k = atomicLoad(&status[S_STEPS]);\n  atomicStore(&status[S_WORDS + k], dt);\n  atomicStore(&status[S_STEPS], k + 1u);\n  let rem = bitcast<f32>(atomicLoad(&status[S_REMAINING])) - bitcast<f32>(dt);\n  atomicStore(&status[S_REMAINING], bitcast<u32>(rem));\n  if (atomicLoad(&status[S_LANDED]) != 0u) {{ atomicStore(&status[S_HALT], HALT_LANDED); }}\n}}\n"
+            "{single}  if (atomicLoad(&status[S_FAIL]) != NO_FAILURE) {{ atomicStore(&status[S_HALT], HALT_FAILED); return; }}\n  let dt = atomicLoad(&status[S_DT]);\n  let k = atomicLoad(&status[S_STEPS]);\n  atomicStore(&status[S_WORDS + k], dt);\n  atomicStore(&status[S_STEPS], k + 1u);\n  let rem = bitcast<f32>(atomicLoad(&status[S_REMAINING])) - bitcast<f32>(dt);\n  atomicStore(&status[S_REMAINING], bitcast<u32>(rem));\n  atomicStore(&status[S_DAMP_LEFT], bitcast<u32>(bitcast<f32>(atomicLoad(&status[S_DAMP_LEFT])) - bitcast<f32>(dt)));\n  if (atomicLoad(&status[S_LANDED]) != 0u) {{ atomicStore(&status[S_HALT], HALT_LANDED); }}\n}}\n"
         ),
     };
     format!("{head}{body}")

@@ -18,6 +18,16 @@ impl<T: Real, const D: usize> InsideBox<T, D> {
             shape: SolidBox::new(center, half)?,
         })
     }
+
+    /// The tank's centre.
+    pub fn center(&self) -> &SVector<T, D> {
+        &self.shape.center
+    }
+
+    /// The tank's half-extents.
+    pub fn half_extents(&self) -> &SVector<T, D> {
+        &self.shape.half
+    }
 }
 
 impl<T: Real, const D: usize> Sdf<T, D> for InsideBox<T, D> {

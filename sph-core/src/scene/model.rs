@@ -101,6 +101,23 @@ pub struct Physics {
     pub pressure_form: PressureForm,
     /// Viscosity model.
     pub viscosity: ViscositySpec,
+    /// Dynamic relaxation for a settling phase (none by default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<Damping>,
+}
+
+/// Dynamic relaxation: while the simulated time is below `until`, every
+/// velocity relaxes at `rate`, integrated implicitly
+/// (`v <- (v + a dt) / (1 + rate dt)`, stable for any dt). A tank brought to
+/// rest this way reaches its hydrostatic state in a few `1/rate` instead of
+/// ringing with its acoustic modes; after `until` the physics is undamped.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Damping {
+    /// Relaxation rate in 1/s, > 0.
+    pub rate: f64,
+    /// Simulated time at which damping ends, > 0.
+    pub until: f64,
 }
 
 /// The kernel used in each role.

@@ -155,6 +155,10 @@ impl Scene {
                 p.non_negative("physics.viscosity.beta", beta);
             }
         }
+        if let Some(d) = ph.damping {
+            p.positive("physics.damping.rate", d.rate);
+            p.positive("physics.damping.until", d.until);
+        }
     }
 
     fn validate_boundary(&self, dim: usize, p: &mut Problems) {
