@@ -1,0 +1,164 @@
+//! Contract: numerically hard scenes end well. Each runs on serial f64 and
+//! rayon f32 and asserts, at every sampled state, that every value is
+//! finite and no particle is outside the container (f32: by more than
+//! 1e-6 m, the resolution of its distances), or that the solver
+//! stops with its own `Unstable` error where one is due (never a NaN in a
+//! snapshot): stiff Tait (gamma 7, c0 = 20 sqrt(g H)) with CFL steps;
+//! coincident particles at the start; all particles in one cell; the dam
+//! break's impact on the far wall with the density-map and the penalty
+//! walls; a particle far from the others' bounding box; bowl-3d. seed-3 is
+//! in tests/seed_scenes_stay_in_container.rs, a fixed dt far too large in
+//! tests/stability_guard.rs.
+
+#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
+
+use sph::boundaries::Walls;
+use sph::core::eos::EosSpec;
+use sph::core::geometry::Sdf;
+use sph::core::scene::{BoundaryModel, FluidBlock, Scene, TimeStep};
+use sph::core::{Snapshot, Solver, SolverError};
+use sph::{Backend, Precision, SolverBuilder};
+
+fn builtin(name: &str) -> Scene {
+    Scene::from_toml_str(sph::scenes::builtin(name).unwrap()).unwrap()
+}
+
+/// Every value finite and every particle inside the container, to within
+/// `tolerance` (the resolution of the arithmetic: an f32 box distance near
+/// a wall 0.4 m from the box centre is exact to 3e-8 m only).
+fn sound<const D: usize>(scene: &Scene, s: &Snapshot<D>, tolerance: f64, what: &str) {
+    let walls = Walls::<f64, D>::from_scene(scene).unwrap();
+    for i in 0..s.len() {
+        let finite = s.positions[i]
+            .iter()
+            .chain(s.velocities[i].iter())
+            .all(|c| c.is_finite())
+            && s.densities[i].is_finite()
+            && s.pressures[i].is_finite();
+        assert!(
+            finite,
+            "{what}: particle {i} is not finite at t = {}",
+            s.time
+        );
+        assert!(
+            walls.sdf.distance(&s.positions[i]) >= -tolerance,
+            "{what}: particle {i} left the container at t = {}: {:?}",
+            s.time,
+            s.positions[i].as_slice()
+        );
+    }
+}
+
+/// Runs `scene` to `until` in `samples` stages on serial f64 and rayon f32,
+/// checking each stage.
+fn runs_soundly<const D: usize>(scene: &Scene, until: f64, samples: u32, what: &str) {
+    for (backend, precision) in [
+        (Backend::Serial, Precision::F64),
+        (Backend::Rayon, Precision::F32),
+    ] {
+        let mut s = SolverBuilder::new(backend, precision)
+            .build::<D>(scene)
+            .unwrap();
+        let label = format!("{what} ({backend:?} {precision:?})");
+        let tolerance = if precision == Precision::F32 {
+            1e-6
+        } else {
+            0.0
+        };
+        sound(scene, &s.snapshot().unwrap(), tolerance, &label);
+        for k in 1..=samples {
+            s.advance_to(until * f64::from(k) / f64::from(samples))
+                .unwrap_or_else(|e| panic!("{label}: {e}"));
+            sound(scene, &s.snapshot().unwrap(), tolerance, &label);
+        }
+    }
+}
+
+#[test]
+fn stiff_tait_with_cfl_steps() {
+    // dam-break-2d with c0 = 20 sqrt(g H), H = 2a = 0.2 m: 28 m/s.
+    let mut scene = builtin("dam-break-2d");
+    scene.physics.eos = EosSpec::Tait {
+        sound_speed: 20.0 * (9.81f64 * 0.2).sqrt(),
+        gamma: 7.0,
+        clamp_negative: true,
+    };
+    runs_soundly::<2>(&scene, 0.05, 5, "stiff Tait");
+}
+
+#[test]
+fn coincident_particles_at_the_start() {
+    // Two identical blocks: every particle has a twin at distance 0.
+    let mut scene = builtin("dam-break-2d");
+    scene.fluid[0].counts = vec![10, 10];
+    scene.fluid.push(scene.fluid[0].clone());
+    runs_soundly::<2>(&scene, 0.05, 5, "coincident particles");
+}
+
+#[test]
+fn all_particles_in_one_cell() {
+    // 20 x 20 particles h / 40 apart in seed-1's circle.
+    let mut scene = builtin("seed-1");
+    scene.fluid[0].counts = vec![20, 20];
+    scene.fluid[0].spacing = 0.02;
+    scene.fluid[0].origin = vec![1.4, 1.4];
+    scene.time.step = TimeStep::Fixed { dt: 1e-3 };
+    runs_soundly::<2>(&scene, 0.2, 4, "one cell");
+}
+
+#[test]
+fn dam_break_impact_on_the_far_wall_with_both_wall_models() {
+    // The surge reaches the far wall (x = 8 a) at T ~ 5.5, t ~ 0.39 s.
+    let density_map = builtin("dam-break-2d");
+    runs_soundly::<2>(&density_map, 0.5, 5, "impact, density map");
+    let mut penalty = density_map.clone();
+    penalty.boundary.model = BoundaryModel::Penalty {
+        stiffness: 1.0e5,
+        particle_radius: 0.00125,
+    };
+    runs_soundly::<2>(&penalty, 0.5, 5, "impact, penalty");
+}
+
+#[test]
+fn a_particle_far_from_the_others() {
+    // One particle 1e4 h away in a tank that holds both: the hash grid has
+    // no bounds to overflow.
+    let mut scene = builtin("dam-break-2d");
+    scene.fluid[0].counts = vec![10, 10];
+    scene.boundary.geometry = sph::core::geometry::SdfSpec::InsideBox {
+        center: vec![50.0, 50.0],
+        half_extents: vec![50.0, 50.0],
+    };
+    scene.fluid.push(FluidBlock {
+        origin: vec![65.0, 70.0],
+        counts: vec![1, 1],
+        ..scene.fluid[0].clone()
+    });
+    runs_soundly::<2>(&scene, 0.05, 5, "far particle");
+}
+
+#[test]
+fn bowl_3d_runs_soundly() {
+    runs_soundly::<3>(&builtin("bowl-3d"), 0.05, 5, "bowl-3d");
+}
+
+#[test]
+fn a_blow_up_is_the_solvers_error_not_a_nan() {
+    // dam-break-2d at a fixed dt 50 times its CFL step.
+    let mut scene = builtin("dam-break-2d");
+    scene.time.step = TimeStep::Fixed { dt: 6e-3 };
+    for precision in [Precision::F32, Precision::F64] {
+        let mut s = SolverBuilder::new(Backend::Rayon, precision)
+            .build::<2>(&scene)
+            .unwrap();
+        let err = s.steps(100, None).unwrap_err();
+        assert!(matches!(err, SolverError::Unstable { .. }), "{err}");
+        let snap = s.snapshot().unwrap();
+        assert!(
+            snap.positions
+                .iter()
+                .chain(&snap.velocities)
+                .all(|x| x.iter().all(|c| c.is_finite()))
+        );
+    }
+}
