@@ -16,7 +16,7 @@ use sph::boundaries::Walls;
 use sph::core::eos::EosSpec;
 use sph::core::geometry::Sdf;
 use sph::core::scene::{BoundaryModel, FluidBlock, Scene, TimeStep};
-use sph::core::{Snapshot, Solver, SolverError};
+use sph::core::{Snapshot, SolverError};
 use sph::{Backend, Precision, SolverBuilder};
 
 fn builtin(name: &str) -> Scene {
