@@ -254,8 +254,9 @@ mod random_scenes {
             any::<bool>(),
             2u64..8,
             1.3..2.5f64,
+            0..3usize,
         )
-            .prop_map(|(kd, kp, kv, eos, sym, visc, model, guard, n, hf)| {
+            .prop_map(|(kd, kp, kv, eos, sym, visc, model, guard, n, hf, shape)| {
                 let text = std::fs::read_to_string(format!(
                     "{}/../sph-core/tests/data/minimal_2d.toml",
                     env!("CARGO_MANIFEST_DIR")
@@ -276,9 +277,30 @@ mod random_scenes {
                     PressureForm::Seed
                 };
                 s.physics.viscosity = visc;
-                s.boundary.geometry = SdfSpec::InsideBox {
+                // The tank [0, 1]^2 as a box, a moved box, or a box cut by
+                // a circle: the walls' faces are flattened three ways.
+                let tank = SdfSpec::InsideBox {
                     center: vec![0.5, 0.5],
                     half_extents: vec![0.5, 0.5],
+                };
+                s.boundary.geometry = match shape {
+                    0 => tank,
+                    1 => SdfSpec::Translate {
+                        offset: vec![0.1, 0.1],
+                        shape: Box::new(SdfSpec::InsideBox {
+                            center: vec![0.4, 0.4],
+                            half_extents: vec![0.5, 0.5],
+                        }),
+                    },
+                    _ => SdfSpec::Intersection {
+                        of: vec![
+                            tank,
+                            SdfSpec::InsideSphere {
+                                center: vec![0.5, 0.5],
+                                radius: 0.75,
+                            },
+                        ],
+                    },
                 };
                 s.boundary.model = model;
                 s.boundary.guard = guard.then_some(Guard { margin: 0.0 });
