@@ -10,7 +10,7 @@
 //! about 0.1 a from the start (T = 0.8) and then runs at the experiment's
 //! speed (slope 1.35 against 1.37 between T = 1.6 and 3). The shipped scene
 //! (h = 2.6 spacings, uncalibrated mass: a lattice 1 % over rho0 whose
-//! pressure pushes the front out) gives 18 %. The bound below holds the
+//! pressure pushes the front out) gives 18 % and 20 %. The bound below holds the
 //! measured figures against regression; the 8 % is not met yet.
 //!
 //! The front is the largest x of a fluid particle with more than 4 other
