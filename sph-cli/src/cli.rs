@@ -28,6 +28,49 @@ pub enum Command {
     ///
     /// Example: sph render runs/dam-break-2d --out docs/dam-break-2d.gif --color speed
     Render(RenderArgs),
+    /// Time steps against particle count and against number of steps, for
+    /// chosen scenes and backends: CSV, SVG plots and bench.md.
+    ///
+    /// Example: sph bench --scene dam-break-2d --backend serial,rayon --particles 1e3,1e4,1e5
+    Bench(BenchArgs),
+}
+
+/// `sph bench` arguments.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Scenes (built-in names or TOML files), comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "dam-break-2d")]
+    pub scene: Vec<String>,
+    /// Backends, comma separated.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "serial,rayon"
+    )]
+    pub backend: Vec<BackendArg>,
+    /// Precision of the CPU backends (the GPU computes in f32).
+    #[arg(long, value_enum, default_value = "f64")]
+    pub precision: PrecisionArg,
+    /// Particle counts of the size sweep (each scene resized), comma
+    /// separated.
+    #[arg(long, value_delimiter = ',', default_value = "1e3,3e3,1e4,3e4,1e5,3e5")]
+    pub particles: Vec<f64>,
+    /// Step counts of the step sweep (at the middle particle count).
+    #[arg(long, value_delimiter = ',', default_value = "10,20,40,80")]
+    pub steps: Vec<u64>,
+    /// Steps timed at each particle count.
+    #[arg(long, default_value_t = 20)]
+    pub measure_steps: u64,
+    /// Rayon threads (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output directory.
+    #[arg(long, default_value = "runs/bench")]
+    pub out: PathBuf,
+    /// No progress lines or summary on the terminal.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// What colours the particles.
@@ -74,7 +117,7 @@ pub enum BackendArg {
     Serial,
     /// All cores (or --threads).
     Rayon,
-    /// wgpu (not in this build yet).
+    /// wgpu on Vulkan (f32).
     Gpu,
 }
 
@@ -144,6 +187,7 @@ impl Command {
             }
             Command::Run(args) => crate::run::run(&args),
             Command::Render(args) => crate::render::render(&args),
+            Command::Bench(args) => crate::bench::bench(&args),
         }
     }
 }

@@ -6,6 +6,7 @@
 //! Exit codes: 0 success, 2 invalid input, 1 a run that failed, 130
 //! interrupted.
 
+mod bench;
 mod cli;
 mod error;
 mod locate;

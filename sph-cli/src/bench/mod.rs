@@ -1,0 +1,299 @@
+//! `sph bench`: time against particle count and against number of steps
+//! (the write-up's two figures), for chosen scenes and backends; CSV, SVG
+//! plots and a Markdown summary with the log-log slope, particle-steps/s
+//! and rayon efficiency.
+
+mod plot;
+mod summary;
+
+use crate::cli::{BackendArg, BenchArgs, PrecisionArg};
+use crate::error::{CliError, input};
+use crate::output::write_atomic;
+use crate::scene_source::load;
+use sph::core::scene::Scene;
+use sph::{AnySolver, Backend, Precision, SolverBuilder};
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+/// One timing of the particle sweep.
+#[derive(Clone, Debug)]
+pub struct SizePoint {
+    /// Scene name.
+    pub scene: String,
+    /// Backend label (`serial`, `rayon`, `gpu`).
+    pub backend: &'static str,
+    /// Particles actually placed.
+    pub particles: u64,
+    /// Timed steps.
+    pub steps: u64,
+    /// Wall time of the timed steps (s).
+    pub wall_s: f64,
+}
+
+impl SizePoint {
+    /// Milliseconds per step.
+    pub fn ms_per_step(&self) -> f64 {
+        1e3 * self.wall_s / self.steps as f64
+    }
+
+    /// Particle-steps per second.
+    pub fn throughput(&self) -> f64 {
+        self.particles as f64 * self.steps as f64 / self.wall_s
+    }
+}
+
+/// One timing of the step sweep: building the solver and taking `steps`.
+#[derive(Clone, Debug)]
+pub struct StepPoint {
+    /// Scene name.
+    pub scene: String,
+    /// Backend label.
+    pub backend: &'static str,
+    /// Particles.
+    pub particles: u64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Wall time, building included (s).
+    pub wall_s: f64,
+}
+
+/// What a bench ran with, for the report.
+pub struct Setup {
+    /// Precision of the CPU backends.
+    pub precision: Precision,
+    /// Rayon threads.
+    pub threads: usize,
+    /// Steps timed per size.
+    pub measure_steps: u64,
+}
+
+/// Runs `sph bench`.
+pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
+    let scenes: Vec<Scene> = args
+        .scene
+        .iter()
+        .map(|s| load(s, &[]).map(|l| l.scene))
+        .collect::<Result<_, _>>()?;
+    if let Some(&bad) = args
+        .particles
+        .iter()
+        .find(|&&n| !(n >= 1.0 && n.is_finite()))
+    {
+        return Err(input(format!("--particles: each must be >= 1, got {bad}")));
+    }
+    if args.steps.contains(&0) {
+        return Err(input("--steps: each must be >= 1, got 0"));
+    }
+    if args.measure_steps == 0 {
+        return Err(input("--measure-steps: must be >= 1, got 0"));
+    }
+    if args.threads == Some(0) {
+        return Err(input("--threads: must be >= 1, got 0"));
+    }
+    let precision = match args.precision {
+        PrecisionArg::F32 => Precision::F32,
+        PrecisionArg::F64 => Precision::F64,
+    };
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    let mut backends = args.backend.clone();
+    backends.dedup();
+    std::fs::create_dir_all(&args.out).map_err(|e| {
+        input(format!(
+            "--out {}: cannot create the directory: {e}",
+            args.out.display()
+        ))
+    })?;
+    let mut sizes = Vec::new();
+    let mut steps = Vec::new();
+    for scene in &scenes {
+        for &b in &backends {
+            let builder = builder(b, precision, args.threads)?;
+            for &n in &args.particles {
+                let s = sph::scenes::resized(scene, n as u64);
+                let point = time_size(&builder, &s, args.measure_steps)?;
+                if !args.quiet {
+                    eprintln!(
+                        "{} {} {:>9} particles: {:9.3} ms/step, {:.3e} particle-steps/s",
+                        point.scene,
+                        point.backend,
+                        point.particles,
+                        point.ms_per_step(),
+                        point.throughput()
+                    );
+                }
+                sizes.push(point);
+            }
+            let middle = args.particles[args.particles.len() / 2] as u64;
+            let s = sph::scenes::resized(scene, middle);
+            for &k in &args.steps {
+                let point = time_steps(&builder, &s, k)?;
+                if !args.quiet {
+                    eprintln!(
+                        "{} {} {:>9} particles, {k:>5} steps: {:.3} s",
+                        point.scene, point.backend, point.particles, point.wall_s
+                    );
+                }
+                steps.push(point);
+            }
+        }
+    }
+    let setup = Setup {
+        precision,
+        threads,
+        measure_steps: args.measure_steps,
+    };
+    write_outputs(&args.out, &sizes, &steps, &setup)?;
+    let report = summary::markdown(&sizes, &steps, &setup);
+    if !args.quiet {
+        #[allow(clippy::print_stdout)] // the command's output
+        {
+            println!("{report}");
+        }
+    }
+    Ok(())
+}
+
+fn builder(
+    b: BackendArg,
+    precision: Precision,
+    threads: Option<usize>,
+) -> Result<SolverBuilder, CliError> {
+    let (backend, precision) = match b {
+        BackendArg::Serial => (Backend::Serial, precision),
+        BackendArg::Rayon => (Backend::Rayon, precision),
+        BackendArg::Gpu => (Backend::Gpu, Precision::F32),
+    };
+    let mut builder = SolverBuilder::new(backend, precision);
+    if let (Some(t), Backend::Rayon) = (threads, backend) {
+        builder = builder.threads(t);
+    }
+    Ok(builder)
+}
+
+/// Steps `k` times a solver for `scene` (2D or 3D).
+fn solve(
+    builder: &SolverBuilder,
+    scene: &Scene,
+    warm: u64,
+    k: u64,
+) -> Result<(String, &'static str, u64, f64), CliError> {
+    let failed = |e: sph::core::SolverError| {
+        CliError::Run(format!(
+            "bench of {} on {}: {e}",
+            scene.name, builder.backend
+        ))
+    };
+    let mut solver = builder.build_any(scene).map_err(failed)?;
+    let (backend, n, wall) = match &mut solver {
+        AnySolver::D2(s) => {
+            s.steps(warm, None).map_err(failed)?;
+            let t0 = Instant::now();
+            s.steps(k, None).map_err(failed)?;
+            (s.backend(), s.len() as u64, t0.elapsed().as_secs_f64())
+        }
+        AnySolver::D3(s) => {
+            s.steps(warm, None).map_err(failed)?;
+            let t0 = Instant::now();
+            s.steps(k, None).map_err(failed)?;
+            (s.backend(), s.len() as u64, t0.elapsed().as_secs_f64())
+        }
+    };
+    Ok((scene.name.clone(), backend, n, wall.max(1e-9)))
+}
+
+fn time_size(builder: &SolverBuilder, scene: &Scene, k: u64) -> Result<SizePoint, CliError> {
+    let (name, backend, particles, wall_s) = solve(builder, scene, 2, k)?;
+    Ok(SizePoint {
+        scene: name,
+        backend,
+        particles,
+        steps: k,
+        wall_s,
+    })
+}
+
+fn time_steps(builder: &SolverBuilder, scene: &Scene, k: u64) -> Result<StepPoint, CliError> {
+    let t0 = Instant::now();
+    let (name, backend, particles, _) = solve(builder, scene, 0, k)?;
+    Ok(StepPoint {
+        scene: name,
+        backend,
+        particles,
+        steps: k,
+        wall_s: t0.elapsed().as_secs_f64(),
+    })
+}
+
+fn write_outputs(
+    out: &Path,
+    sizes: &[SizePoint],
+    steps: &[StepPoint],
+    setup: &Setup,
+) -> Result<(), CliError> {
+    let write = |name: &str, bytes: &[u8]| {
+        let path = out.join(name);
+        write_atomic(&path, bytes)
+            .map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))
+    };
+    let mut csv = String::from(
+        "scene,backend,precision,threads,particles,steps,wall_s,ms_per_step,particle_steps_per_s\n",
+    );
+    for p in sizes {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{:.6e},{:.6e},{:.6e}",
+            p.scene,
+            p.backend,
+            precision_of(p.backend, setup.precision),
+            threads_of(p.backend, setup.threads),
+            p.particles,
+            p.steps,
+            p.wall_s,
+            p.ms_per_step(),
+            p.throughput()
+        );
+    }
+    write("particles.csv", csv.as_bytes())?;
+    let mut csv = String::from("scene,backend,precision,threads,particles,steps,wall_s\n");
+    for p in steps {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{:.6e}",
+            p.scene,
+            p.backend,
+            precision_of(p.backend, setup.precision),
+            threads_of(p.backend, setup.threads),
+            p.particles,
+            p.steps,
+            p.wall_s
+        );
+    }
+    write("steps.csv", csv.as_bytes())?;
+    write("particles.svg", plot::particles(sizes).as_bytes())?;
+    write("steps.svg", plot::steps(steps).as_bytes())?;
+    write(
+        "bench.md",
+        summary::markdown(sizes, steps, setup).as_bytes(),
+    )?;
+    Ok(())
+}
+
+/// The precision a backend ran in.
+pub fn precision_of(backend: &str, cpu: Precision) -> &'static str {
+    match (backend, cpu) {
+        ("gpu", _) | (_, Precision::F32) => "f32",
+        _ => "f64",
+    }
+}
+
+/// The threads a backend ran on (the GPU: 0, not a thread count).
+pub fn threads_of(backend: &str, threads: usize) -> usize {
+    match backend {
+        "serial" => 1,
+        "rayon" => threads,
+        _ => 0,
+    }
+}

@@ -1,0 +1,129 @@
+//! The bench's Markdown summary: throughput table, log-log slopes, rayon
+//! efficiency, and the step sweep's fitted setup and per-step times.
+
+use super::{Setup, SizePoint, StepPoint, precision_of};
+use std::fmt::Write as _;
+
+/// Least-squares slope and intercept of `y` against `x`.
+pub fn fit(points: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let n = points.len() as f64;
+    if points.len() < 2 {
+        return None;
+    }
+    let (sx, sy) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+    let (mx, my) = (sx / n, sy / n);
+    let sxx: f64 = points.iter().map(|(x, _)| (x - mx).powi(2)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let sxy: f64 = points.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
+    let slope = sxy / sxx;
+    Some((slope, my - slope * mx))
+}
+
+/// Distinct (scene, backend) pairs in first-seen order.
+fn series<'a>(keys: impl Iterator<Item = (&'a str, &'static str)>) -> Vec<(String, &'static str)> {
+    let mut out: Vec<(String, &'static str)> = Vec::new();
+    for (s, b) in keys {
+        if !out.iter().any(|(x, y)| x == s && *y == b) {
+            out.push((s.to_owned(), b));
+        }
+    }
+    out
+}
+
+/// The summary as Markdown.
+pub fn markdown(sizes: &[SizePoint], steps: &[StepPoint], setup: &Setup) -> String {
+    let mut md = String::from("# sph bench\n\n");
+    let _ = writeln!(
+        md,
+        "CPU precision {:?}, rayon threads {}, {} timed steps per size after 2 warm-up steps. Plots: particles.svg (time per step against particles, log-log), steps.svg (wall time against steps, building included).\n",
+        setup.precision, setup.threads, setup.measure_steps
+    );
+    md.push_str("| scene | backend | precision | particles | ms / step | particle-steps/s |\n|---|---|---|---:|---:|---:|\n");
+    for p in sizes {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {:.3} | {:.3e} |",
+            p.scene,
+            p.backend,
+            precision_of(p.backend, setup.precision),
+            p.particles,
+            p.ms_per_step(),
+            p.throughput()
+        );
+    }
+    md.push_str(
+        "\n| scene | backend | slope of log(time/step) on log(particles) |\n|---|---|---:|\n",
+    );
+    for (scene, backend) in series(sizes.iter().map(|p| (p.scene.as_str(), p.backend))) {
+        let pts: Vec<(f64, f64)> = sizes
+            .iter()
+            .filter(|p| p.scene == scene && p.backend == backend)
+            .map(|p| ((p.particles as f64).ln(), p.ms_per_step().ln()))
+            .collect();
+        let slope = fit(&pts).map_or("-".to_owned(), |(s, _)| format!("{s:.3}"));
+        let _ = writeln!(md, "| {scene} | {backend} | {slope} |");
+    }
+    let pairs: Vec<(&SizePoint, &SizePoint)> = sizes
+        .iter()
+        .filter(|p| p.backend == "serial")
+        .filter_map(|s| {
+            sizes
+                .iter()
+                .find(|r| r.backend == "rayon" && r.scene == s.scene && r.particles == s.particles)
+                .map(|r| (s, r))
+        })
+        .collect();
+    if !pairs.is_empty() {
+        let _ = writeln!(
+            md,
+            "\n| scene | particles | rayon speed-up | efficiency ({} threads) |\n|---|---:|---:|---:|",
+            setup.threads
+        );
+        for (s, r) in pairs {
+            let speedup = s.ms_per_step() / r.ms_per_step();
+            let _ = writeln!(
+                md,
+                "| {} | {} | {:.2} | {:.0} % |",
+                s.scene,
+                s.particles,
+                speedup,
+                100.0 * speedup / setup.threads as f64
+            );
+        }
+    }
+    md.push_str("\n| scene | backend | particles | fitted setup (s) | fitted time per step (ms) |\n|---|---|---:|---:|---:|\n");
+    for (scene, backend) in series(steps.iter().map(|p| (p.scene.as_str(), p.backend))) {
+        let of: Vec<&StepPoint> = steps
+            .iter()
+            .filter(|p| p.scene == scene && p.backend == backend)
+            .collect();
+        let pts: Vec<(f64, f64)> = of.iter().map(|p| (p.steps as f64, p.wall_s)).collect();
+        let (per, setup_s) = fit(&pts).unwrap_or((f64::NAN, f64::NAN));
+        let _ = writeln!(
+            md,
+            "| {scene} | {backend} | {} | {setup_s:.4} | {:.3} |",
+            of.first().map_or(0, |p| p.particles),
+            1e3 * per
+        );
+    }
+    md
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fit;
+
+    #[test]
+    fn fit_recovers_a_line() {
+        let pts: Vec<(f64, f64)> = (0..5)
+            .map(|i| (f64::from(i), 2.0 * f64::from(i) + 1.0))
+            .collect();
+        let (s, c) = fit(&pts).unwrap();
+        assert!((s - 2.0).abs() < 1e-12 && (c - 1.0).abs() < 1e-12);
+        assert!(fit(&pts[..1]).is_none());
+    }
+}

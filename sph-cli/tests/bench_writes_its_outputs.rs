@@ -1,0 +1,72 @@
+//! Contract: `sph bench` writes particles.csv, steps.csv, particles.svg,
+//! steps.svg and bench.md with one row per timing, the log-log slope and
+//! the rayon efficiency; bad arguments are input errors (exit 2) naming
+//! the argument.
+
+#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
+
+use std::process::Command;
+
+fn sph() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_sph"))
+}
+
+#[test]
+fn bench_writes_csv_plots_and_summary() {
+    let out = std::env::temp_dir().join(format!("sph-bench-{}", std::process::id()));
+    let o = sph()
+        .args([
+            "bench",
+            "--scene",
+            "seed-1,bowl-3d",
+            "--backend",
+            "serial,rayon",
+            "--particles",
+            "100,400",
+            "--steps",
+            "2,4",
+            "--measure-steps",
+            "2",
+            "--threads",
+            "2",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let sizes = std::fs::read_to_string(out.join("particles.csv")).unwrap();
+    let mut lines = sizes.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "scene,backend,precision,threads,particles,steps,wall_s,ms_per_step,particle_steps_per_s"
+    );
+    // 2 scenes x 2 backends x 2 sizes.
+    assert_eq!(lines.count(), 8, "{sizes}");
+    let steps = std::fs::read_to_string(out.join("steps.csv")).unwrap();
+    assert_eq!(steps.lines().count(), 1 + 2 * 2 * 2, "{steps}");
+    for svg in ["particles.svg", "steps.svg"] {
+        let text = std::fs::read_to_string(out.join(svg)).unwrap();
+        assert!(text.starts_with("<svg") && text.contains("seed-1 serial"), "{svg}");
+    }
+    let md = std::fs::read_to_string(out.join("bench.md")).unwrap();
+    assert!(md.contains("slope of log(time/step)") && md.contains("efficiency (2 threads)"), "{md}");
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn bad_bench_arguments_are_input_errors() {
+    for (args, word) in [
+        (vec!["--particles", "0"], "--particles"),
+        (vec!["--steps", "0"], "--steps"),
+        (vec!["--measure-steps", "0"], "--measure-steps"),
+        (vec!["--scene", "no-such-scene"], "unknown scene"),
+        (vec!["--threads", "0"], "--threads"),
+    ] {
+        let o = sph().arg("bench").args(&args).arg("--quiet").output().unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(e.contains(word), "{args:?}: {e}");
+    }
+}
