@@ -5,7 +5,8 @@
 //! [`Solver`](core::Solver) trait), [`boundaries`] (how fluid meets walls)
 //! [`cpu`] (serial and rayon solvers) and [`gpu`] (wgpu), and turns a scene into a solver
 //! by [`Backend`] and [`Precision`] with [`SolverBuilder`]. The built-in
-//! scenes are in [`scenes`].
+//! scenes are in [`scenes`]; error measures against exact and experimental
+//! results in [`validation`].
 //!
 //! # Example
 //! ```
@@ -19,6 +20,7 @@
 
 mod backend;
 pub mod scenes;
+pub mod validation;
 
 pub use backend::{AnySolver, Backend, Precision, SolverBuilder};
 pub use sph_boundaries as boundaries;

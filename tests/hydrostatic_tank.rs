@@ -21,138 +21,20 @@
 
 #![allow(clippy::unwrap_used, clippy::print_stderr)] // a test reports
 
-use sph::core::Snapshot;
-use sph::core::eos::EosSpec;
-use sph::core::geometry::SdfSpec;
 use sph::core::scene::{BoundaryModel, Scene};
+use sph::validation::{Hydrostatic, hydrostatic_error};
 use sph::{Backend, Precision, SolverBuilder};
-
-/// What one settled tank measured.
-#[derive(Debug)]
-struct Measured {
-    /// Relative L2 pressure error below h of the surface.
-    l2_deep: f64,
-    /// Relative L2 pressure error over every particle.
-    l2_all: f64,
-    /// Relative L2 pressure error below 2 h of the surface.
-    l2_2h: f64,
-    /// Bottom layer: relative pressure error.
-    bottom: f64,
-    /// Largest |rho - rho_hydrostatic| / rho0 below h of the surface.
-    density: f64,
-    /// Relative growth of the total energy over the undamped part.
-    energy_growth: f64,
-    /// Particles outside the tank at the end.
-    outside: u64,
-}
 
 fn builtin(name: &str) -> Scene {
     Scene::from_toml_str(sph::scenes::builtin(name).unwrap()).unwrap()
 }
 
-/// Kinetic, potential and internal (Tait, clamped) energy.
-fn energy<const D: usize>(scene: &Scene, masses: &[f64], s: &Snapshot<D>) -> f64 {
-    let ph = &scene.physics;
-    let rho0 = ph.rest_density;
-    let EosSpec::Tait {
-        sound_speed, gamma, ..
-    } = ph.eos
-    else {
-        panic!("the hydrostatic scenes use Tait");
-    };
-    let b = rho0 * sound_speed * sound_speed / gamma;
-    // u(rho) = int_rho0^rho p / rho'^2 drho', zero below rho0 (p clamped).
-    let internal = |rho: f64| {
-        if rho <= rho0 {
-            0.0
-        } else {
-            b / (rho0.powf(gamma) * (gamma - 1.0))
-                * (rho.powf(gamma - 1.0) - rho0.powf(gamma - 1.0))
-                + b * (1.0 / rho - 1.0 / rho0)
-        }
-    };
-    (0..s.len())
-        .map(|i| {
-            let g: f64 = (0..D).map(|k| ph.gravity[k] * s.positions[i][k]).sum();
-            masses[i] * (0.5 * s.velocities[i].norm_squared() - g + internal(s.densities[i]))
-        })
-        .sum()
-}
-
-fn measure<const D: usize>(scene: &Scene) -> Measured {
+fn measure<const D: usize>(scene: &Scene) -> Hydrostatic {
     // Rayon is bitwise equal to serial (tests/parallel_path_parity.rs).
     let mut solver = SolverBuilder::new(Backend::Rayon, Precision::F64)
         .build::<D>(scene)
         .unwrap();
-    let ph = &scene.physics;
-    let (rho0, g, h) = (ph.rest_density, -ph.gravity[1], ph.smoothing_length);
-    let SdfSpec::InsideBox { half_extents, .. } = &scene.boundary.geometry else {
-        panic!("the hydrostatic scenes are boxes");
-    };
-    let base: f64 = (0..D)
-        .filter(|&k| k != 1)
-        .map(|k| 2.0 * half_extents[k])
-        .product();
-    let masses = scene.particles::<f64, D>().masses;
-    let depth = masses.iter().sum::<f64>() / (rho0 * base);
-    let EosSpec::Tait {
-        sound_speed, gamma, ..
-    } = ph.eos
-    else {
-        panic!("the hydrostatic scenes use Tait");
-    };
-    let b = rho0 * sound_speed * sound_speed / gamma;
-    let damped_until = ph.damping.map_or(0.0, |d| d.until);
-    let end = scene.time.duration;
-    let window = 0.25;
-    solver.advance_to(damped_until).unwrap();
-    let e0 = energy(scene, &masses, &solver.snapshot().unwrap());
-    solver.advance_to(end - window).unwrap();
-    let n = solver.len();
-    let (mut p, mut y, mut rho) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    let samples = 20;
-    let mut growth: f64 = 0.0;
-    for k in 1..=samples {
-        solver
-            .advance_to(end - window + window * f64::from(k) / f64::from(samples))
-            .unwrap();
-        let s = solver.snapshot().unwrap();
-        growth = growth.max((energy(scene, &masses, &s) - e0) / e0.abs());
-        for i in 0..n {
-            p[i] += s.pressures[i] / f64::from(samples);
-            y[i] += s.positions[i][1] / f64::from(samples);
-            rho[i] += s.densities[i] / f64::from(samples);
-        }
-    }
-    let exact = |y: f64| rho0 * g * (depth - y).max(0.0);
-    let l2 = |keep: &dyn Fn(usize) -> bool| {
-        let (num, den) = (0..n).filter(|&i| keep(i)).fold((0.0, 0.0), |(a, b), i| {
-            let e = exact(y[i]);
-            (a + (p[i] - e).powi(2), b + e * e)
-        });
-        (num / den).sqrt()
-    };
-    let deep = |i: usize| y[i] < depth - h;
-    let dx = scene.fluid[0].spacing;
-    let bottom: Vec<usize> = (0..n).filter(|&i| y[i] < dx).collect();
-    let pb = bottom.iter().map(|&i| p[i]).sum::<f64>();
-    let pe = bottom.iter().map(|&i| exact(y[i])).sum::<f64>();
-    let density = (0..n)
-        .filter(|&i| deep(i))
-        .map(|i| {
-            let hydrostatic = rho0 * (1.0 + exact(y[i]) / b).powf(1.0 / gamma);
-            ((rho[i] - hydrostatic) / rho0).abs()
-        })
-        .fold(0.0, f64::max);
-    Measured {
-        l2_deep: l2(&deep),
-        l2_all: l2(&|_| true),
-        l2_2h: l2(&|i| y[i] < depth - 2.0 * h),
-        bottom: (pb - pe) / pe,
-        density,
-        energy_growth: growth,
-        outside: solver.stats().particles_outside,
-    }
+    hydrostatic_error(solver.as_mut(), scene, 0.25).unwrap()
 }
 
 /// Bounds on one tank.
@@ -163,11 +45,8 @@ struct Bounds {
     energy: f64,
 }
 
-fn check(name: &str, m: &Measured, b: &Bounds) {
-    eprintln!(
-        "{name} (density map): L2 below h of the surface {:.4}, {m:?}",
-        m.l2_deep
-    );
+fn check(name: &str, m: &Hydrostatic, b: &Bounds) {
+    eprintln!("{name} (density map): {m:?}");
     assert_eq!(m.outside, 0, "{name}: particles left the tank");
     assert!(m.l2_2h <= b.l2, "{name}: L2 pressure error {}", m.l2_2h);
     assert!(

@@ -48,10 +48,16 @@ fn bench_writes_csv_plots_and_summary() {
     assert_eq!(steps.lines().count(), 1 + 2 * 2 * 2, "{steps}");
     for svg in ["particles.svg", "steps.svg"] {
         let text = std::fs::read_to_string(out.join(svg)).unwrap();
-        assert!(text.starts_with("<svg") && text.contains("seed-1 serial"), "{svg}");
+        assert!(
+            text.starts_with("<svg") && text.contains("seed-1 serial"),
+            "{svg}"
+        );
     }
     let md = std::fs::read_to_string(out.join("bench.md")).unwrap();
-    assert!(md.contains("slope of log(time/step)") && md.contains("efficiency (2 threads)"), "{md}");
+    assert!(
+        md.contains("slope of log(time/step)") && md.contains("efficiency (2 threads)"),
+        "{md}"
+    );
     std::fs::remove_dir_all(&out).unwrap();
 }
 
@@ -64,7 +70,12 @@ fn bad_bench_arguments_are_input_errors() {
         (vec!["--scene", "no-such-scene"], "unknown scene"),
         (vec!["--threads", "0"], "--threads"),
     ] {
-        let o = sph().arg("bench").args(&args).arg("--quiet").output().unwrap();
+        let o = sph()
+            .arg("bench")
+            .args(&args)
+            .arg("--quiet")
+            .output()
+            .unwrap();
         let e = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
         assert!(e.contains(word), "{args:?}: {e}");

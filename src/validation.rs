@@ -1,0 +1,279 @@
+//! Error measures against exact and experimental results, shared by the
+//! validation tests (tests/hydrostatic_tank.rs, tests/dam_break_front.rs)
+//! and `sph report`.
+//!
+//! - [`surge_front_error`]: the dam break's surge front against Martin &
+//!   Moyce (1952), both of their series.
+//! - [`hydrostatic_error`]: a settled tank's pressure against
+//!   `p = rho0 |g| (H - y)`.
+
+use crate::core::eos::EosSpec;
+use crate::core::geometry::SdfSpec;
+use crate::core::scene::Scene;
+use crate::core::{Snapshot, Solver, SolverError};
+use nalgebra::SVector;
+use std::collections::HashMap;
+
+/// Martin, J.C. & Moyce, W.J. (1952), "An experimental study of the collapse
+/// of liquid columns on a rigid horizontal plane", Phil. Trans. R. Soc. A
+/// 244: surge front Z = x / a against T = t sqrt(2 g / a) for a column of
+/// width a and height 2a, two column sizes (digitised points as distributed
+/// with PySPH).
+pub const MARTIN_MOYCE_CSV: &str = include_str!("../data/martin_moyce_1952_n2_surge_front.csv");
+
+/// One measured point of a series.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SurgePoint {
+    /// The series (`a=1.125in`, `a=2.25in`).
+    pub series: String,
+    /// Dimensionless time T.
+    pub t: f64,
+    /// Dimensionless front position Z.
+    pub z: f64,
+}
+
+/// Martin & Moyce's points.
+#[must_use]
+pub fn martin_moyce() -> Vec<SurgePoint> {
+    MARTIN_MOYCE_CSV
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("series") && !l.trim().is_empty())
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            Some(SurgePoint {
+                series: f.first()?.to_string(),
+                t: f.get(1)?.parse().ok()?,
+                z: f.get(2)?.parse().ok()?,
+            })
+        })
+        .collect()
+}
+
+/// The largest x of a particle with more than `min` others within `h`
+/// (the surge's leading particles, not a droplet thrown ahead), by a cell
+/// grid of side h.
+#[must_use]
+pub fn surge_front(positions: &[SVector<f64, 2>], h: f64, min: usize) -> f64 {
+    let cell = |x: &SVector<f64, 2>| ((x[0] / h).floor() as i64, (x[1] / h).floor() as i64);
+    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    for (i, x) in positions.iter().enumerate() {
+        grid.entry(cell(x)).or_default().push(i);
+    }
+    let h2 = h * h;
+    positions
+        .iter()
+        .filter(|x| {
+            let (cx, cy) = cell(x);
+            let mut count = 0;
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    if let Some(list) = grid.get(&(cx + dx, cy + dy)) {
+                        count += list
+                            .iter()
+                            .filter(|&&j| (*x - positions[j]).norm_squared() < h2)
+                            .count();
+                    }
+                }
+            }
+            count > min + 1 // itself included
+        })
+        .map(|x| x[0])
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Runs the dam break `solver` of `scene` (a column of width
+/// `fluid[0].counts[0] * spacing` from x = 0) through Martin & Moyce's times
+/// in `0.8 <= T <= 3` and returns, per series, the mean relative error of
+/// the surge front (more than 4 neighbours within h), and the simulated
+/// (T, Z) at each time.
+pub fn surge_front_error(
+    solver: &mut dyn Solver<2>,
+    scene: &Scene,
+) -> Result<(Vec<(String, f64)>, Vec<(f64, f64)>), SolverError> {
+    let a = scene.fluid[0].counts[0] as f64 * scene.fluid[0].spacing;
+    let g = -scene.physics.gravity[1];
+    let scale = (2.0 * g / a).sqrt();
+    let h = scene.physics.smoothing_length;
+    let mut points: Vec<SurgePoint> = martin_moyce()
+        .into_iter()
+        .filter(|p| (0.8..=3.0).contains(&p.t))
+        .collect();
+    points.sort_by(|p, q| p.t.total_cmp(&q.t));
+    let mut errors: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut simulated = Vec::new();
+    for p in &points {
+        solver.advance_to(p.t / scale)?;
+        let z = surge_front(&solver.snapshot()?.positions, h, 4) / a;
+        simulated.push((p.t, z));
+        let e = (z - p.z).abs() / p.z;
+        match errors.iter_mut().find(|(s, _)| *s == p.series) {
+            Some((_, v)) => v.push(e),
+            None => errors.push((p.series.clone(), vec![e])),
+        }
+    }
+    Ok((
+        errors
+            .into_iter()
+            .map(|(s, e)| (s, e.iter().sum::<f64>() / e.len() as f64))
+            .collect(),
+        simulated,
+    ))
+}
+
+/// What a settled tank measured against `p = rho0 |g| (H - y)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Hydrostatic {
+    /// Relative L2 error of the time-averaged pressure below 2 h of the
+    /// free surface.
+    pub l2_2h: f64,
+    /// The same below h.
+    pub l2_deep: f64,
+    /// The same over every particle.
+    pub l2_all: f64,
+    /// The bottom layer's relative pressure error.
+    pub bottom: f64,
+    /// Largest |rho - rho_hydrostatic| / rho0 below h of the surface.
+    pub density: f64,
+    /// Largest relative growth of the total energy after the damping phase.
+    pub energy_growth: f64,
+    /// Particles outside the tank at the end.
+    pub outside: u64,
+}
+
+/// Kinetic, potential and internal (Tait, clamped) energy of `s`.
+fn energy<const D: usize>(scene: &Scene, masses: &[f64], s: &Snapshot<D>) -> f64 {
+    let ph = &scene.physics;
+    let rho0 = ph.rest_density;
+    let internal = |rho: f64| match ph.eos {
+        EosSpec::Tait {
+            sound_speed, gamma, ..
+        } if rho > rho0 => {
+            let b = rho0 * sound_speed * sound_speed / gamma;
+            b / (rho0.powf(gamma) * (gamma - 1.0))
+                * (rho.powf(gamma - 1.0) - rho0.powf(gamma - 1.0))
+                + b * (1.0 / rho - 1.0 / rho0)
+        }
+        EosSpec::Linear { stiffness, .. } if rho > rho0 => {
+            // p = k (rho - rho0): u = k (ln(rho/rho0) + rho0/rho - 1).
+            stiffness * ((rho / rho0).ln() + rho0 / rho - 1.0)
+        }
+        _ => 0.0,
+    };
+    (0..s.len())
+        .map(|i| {
+            let g: f64 = (0..D).map(|k| ph.gravity[k] * s.positions[i][k]).sum();
+            masses[i] * (0.5 * s.velocities[i].norm_squared() - g + internal(s.densities[i]))
+        })
+        .sum()
+}
+
+/// Runs the tank `solver` of `scene` (an `inside-box` tank, gravity along
+/// -y, optional damping) to its duration, averages each particle's
+/// pressure, height and density over the last `window` seconds (20
+/// samples), and compares with the exact hydrostatic state; H is the depth
+/// the fluid's mass fills at rest density.
+pub fn hydrostatic_error<const D: usize>(
+    solver: &mut dyn Solver<D>,
+    scene: &Scene,
+    window: f64,
+) -> Result<Hydrostatic, SolverError> {
+    let ph = &scene.physics;
+    let (rho0, g, h) = (ph.rest_density, -ph.gravity[1], ph.smoothing_length);
+    let SdfSpec::InsideBox { half_extents, .. } = &scene.boundary.geometry else {
+        return Err(SolverError::Unsupported(
+            "hydrostatic error: the tank must be an inside-box".into(),
+        ));
+    };
+    let base: f64 = (0..D)
+        .filter(|&k| k != 1)
+        .map(|k| 2.0 * half_extents[k])
+        .product();
+    let masses = scene.particles::<f64, D>().masses;
+    let depth = masses.iter().sum::<f64>() / (rho0 * base);
+    // The hydrostatic density of the equation of state at pressure p.
+    let density_at = |p: f64| match ph.eos {
+        EosSpec::Tait {
+            sound_speed, gamma, ..
+        } => rho0 * (1.0 + p * gamma / (rho0 * sound_speed * sound_speed)).powf(1.0 / gamma),
+        EosSpec::Linear { stiffness, .. } => rho0 + p / stiffness,
+    };
+    let end = scene.time.duration;
+    let start = (end - window).max(0.0);
+    let damped_until = ph.damping.map_or(0.0, |d| d.until).min(start);
+    solver.advance_to(damped_until)?;
+    let e0 = energy(scene, &masses, &solver.snapshot()?);
+    solver.advance_to(start)?;
+    let n = solver.len();
+    let (mut p, mut y, mut rho) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let samples = 20;
+    let mut growth: f64 = 0.0;
+    for k in 1..=samples {
+        solver.advance_to(start + (end - start) * f64::from(k) / f64::from(samples))?;
+        let s = solver.snapshot()?;
+        growth = growth.max((energy(scene, &masses, &s) - e0) / e0.abs().max(f64::MIN_POSITIVE));
+        for i in 0..n {
+            p[i] += s.pressures[i] / f64::from(samples);
+            y[i] += s.positions[i][1] / f64::from(samples);
+            rho[i] += s.densities[i] / f64::from(samples);
+        }
+    }
+    let exact = |y: f64| rho0 * g * (depth - y).max(0.0);
+    let l2 = |keep: &dyn Fn(usize) -> bool| {
+        let (num, den) = (0..n).filter(|&i| keep(i)).fold((0.0, 0.0), |(a, b), i| {
+            let e = exact(y[i]);
+            (a + (p[i] - e).powi(2), b + e * e)
+        });
+        if den > 0.0 {
+            (num / den).sqrt()
+        } else {
+            f64::NAN
+        }
+    };
+    let deep = |i: usize| y[i] < depth - h;
+    let dx = scene.fluid[0].spacing;
+    let bottom: Vec<usize> = (0..n).filter(|&i| y[i] < dx).collect();
+    let pb = bottom.iter().map(|&i| p[i]).sum::<f64>();
+    let pe = bottom.iter().map(|&i| exact(y[i])).sum::<f64>();
+    let density = (0..n)
+        .filter(|&i| deep(i))
+        .map(|i| ((rho[i] - density_at(exact(y[i]))) / rho0).abs())
+        .fold(0.0, f64::max);
+    Ok(Hydrostatic {
+        l2_2h: l2(&|i| y[i] < depth - 2.0 * h),
+        l2_deep: l2(&deep),
+        l2_all: l2(&|_| true),
+        bottom: (pb - pe) / pe,
+        density,
+        energy_growth: growth,
+        outside: solver.stats().particles_outside,
+    })
+}
+
+/// `sum_j W(x_i - x_j) dx^D` over an infinite lattice of spacing `dx`: the
+/// summation density of a rest lattice over rho0 (1.0105 for Wendland C2
+/// at h = 2.6 dx in 2D).
+pub fn lattice_sum<const D: usize>(scene: &Scene, dx: f64) -> Result<f64, SolverError> {
+    use crate::core::kernels::{AnyKernel, Kernel};
+    let h = scene.physics.smoothing_length;
+    let k = AnyKernel::<f64, D>::new(scene.physics.kernels.density, h)?;
+    let r = (h / dx).ceil() as i64;
+    let mut sum = 0.0;
+    let mut idx = [-r; D];
+    loop {
+        let d2: f64 = idx.iter().map(|&i| (i * i) as f64).sum();
+        sum += k.w(d2.sqrt() * dx) * dx.powi(D as i32);
+        // Next lattice index in [-r, r]^D.
+        let mut k_axis = 0;
+        loop {
+            if k_axis == D {
+                return Ok(sum);
+            }
+            idx[k_axis] += 1;
+            if idx[k_axis] <= r {
+                break;
+            }
+            idx[k_axis] = -r;
+            k_axis += 1;
+        }
+    }
+}
