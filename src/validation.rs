@@ -81,15 +81,24 @@ pub fn surge_front(positions: &[SVector<f64, 2>], h: f64, min: usize) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
+/// The dam break's surge front against Martin & Moyce.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SurgeFront {
+    /// Per series: the mean relative error of Z over its points in the
+    /// window.
+    pub mean_error: Vec<(String, f64)>,
+    /// The simulated (T, Z) at each experimental time.
+    pub simulated: Vec<(f64, f64)>,
+}
+
 /// Runs the dam break `solver` of `scene` (a column of width
 /// `fluid[0].counts[0] * spacing` from x = 0) through Martin & Moyce's times
-/// in `0.8 <= T <= 3` and returns, per series, the mean relative error of
-/// the surge front (more than 4 neighbours within h), and the simulated
-/// (T, Z) at each time.
+/// in `0.8 <= T <= 3` and compares its surge front (more than 4 neighbours
+/// within h) with theirs.
 pub fn surge_front_error(
     solver: &mut dyn Solver<2>,
     scene: &Scene,
-) -> Result<(Vec<(String, f64)>, Vec<(f64, f64)>), SolverError> {
+) -> Result<SurgeFront, SolverError> {
     let a = scene.fluid[0].counts[0] as f64 * scene.fluid[0].spacing;
     let g = -scene.physics.gravity[1];
     let scale = (2.0 * g / a).sqrt();
@@ -111,13 +120,13 @@ pub fn surge_front_error(
             None => errors.push((p.series.clone(), vec![e])),
         }
     }
-    Ok((
-        errors
+    Ok(SurgeFront {
+        mean_error: errors
             .into_iter()
             .map(|(s, e)| (s, e.iter().sum::<f64>() / e.len() as f64))
             .collect(),
         simulated,
-    ))
+    })
 }
 
 /// What a settled tank measured against `p = rho0 |g| (H - y)`.

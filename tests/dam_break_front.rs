@@ -33,7 +33,8 @@ fn surge_front_matches_martin_and_moyce() {
     let mut solver = SolverBuilder::new(Backend::Rayon, Precision::F32)
         .build::<2>(&scene)
         .unwrap();
-    let (means, simulated) = surge_front_error(solver.as_mut(), &scene).unwrap();
+    let front = surge_front_error(solver.as_mut(), &scene).unwrap();
+    let (means, simulated) = (front.mean_error, front.simulated);
     for (t, z) in &simulated {
         eprintln!("T = {t:.3}: Z = {z:.3}");
     }
