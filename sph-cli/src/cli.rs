@@ -33,6 +33,29 @@ pub enum Command {
     ///
     /// Example: sph bench --scene dam-break-2d --backend serial,rayon --particles 1e3,1e4,1e5
     Bench(BenchArgs),
+    /// Measure speed against error: the dam break and the hydrostatic tank
+    /// over resolutions, backends, precisions, time steps and kernels;
+    /// writes report.md, results.csv and SVG plots.
+    ///
+    /// Example: sph report --quick --out runs/report
+    Report(ReportArgs),
+}
+
+/// `sph report` arguments.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Smaller resolutions: minutes, not tens of minutes.
+    #[arg(long)]
+    pub quick: bool,
+    /// Output directory.
+    #[arg(long, default_value = "runs/report")]
+    pub out: PathBuf,
+    /// Rayon threads (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No progress lines.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// `sph bench` arguments.
@@ -188,6 +211,7 @@ impl Command {
             Command::Run(args) => crate::run::run(&args),
             Command::Render(args) => crate::render::render(&args),
             Command::Bench(args) => crate::bench::bench(&args),
+            Command::Report(args) => crate::report::report(&args),
         }
     }
 }

@@ -7,6 +7,7 @@
 //! interrupted.
 
 mod bench;
+mod chart;
 mod cli;
 mod error;
 mod locate;
@@ -14,6 +15,7 @@ mod output;
 mod overrides;
 mod progress;
 mod render;
+mod report;
 mod run;
 mod scene_source;
 

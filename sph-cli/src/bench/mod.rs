@@ -6,6 +6,8 @@
 mod plot;
 mod summary;
 
+pub use summary::fit;
+
 use crate::cli::{BackendArg, BenchArgs, PrecisionArg};
 use crate::error::{CliError, input};
 use crate::output::write_atomic;

@@ -1,0 +1,158 @@
+//! What `sph report` runs: around a baseline per scene (rayon, f64, the
+//! scene's kernel and CFL step), one factor at a time: resolution (three
+//! particle counts), backend, precision, time step (CFL factors, fixed dt),
+//! kernel, and for the dam break the smoothing length.
+
+use crate::error::CliError;
+use crate::scene_source::load;
+use sph::core::kernels::KernelKind;
+use sph::core::scene::{Scene, TimeStep};
+use sph::{Backend, Precision, SolverBuilder};
+
+/// Which error a scene is measured by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Measure {
+    /// Surge front against Martin & Moyce (both series).
+    Front,
+    /// Hydrostatic pressure (L2 below 2 h of the surface).
+    Hydrostatic,
+}
+
+/// One planned run.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// The scene as run.
+    pub scene: Scene,
+    /// The factor varied (`baseline`, `resolution`, `backend`, ...).
+    pub factor: &'static str,
+    /// What this run sets it to.
+    pub label: String,
+    /// Backend and precision.
+    pub builder: SolverBuilder,
+    /// How its error is measured.
+    pub measure: Measure,
+}
+
+/// The particle counts of the resolution sweep and the baseline's.
+fn sizes(measure: Measure, quick: bool) -> ([u64; 3], u64) {
+    match (measure, quick) {
+        (Measure::Front, true) => ([800, 1800, 3200], 1800),
+        (Measure::Front, false) => ([800, 3200, 12800], 3200),
+        (Measure::Hydrostatic, true) => ([1250, 2450, 5000], 2450),
+        (Measure::Hydrostatic, false) => ([1250, 5000, 20000], 5000),
+    }
+}
+
+/// The runs before the fixed-dt ones (which need the baseline's mean dt).
+pub fn plans(quick: bool, gpu: bool) -> Result<Vec<Plan>, CliError> {
+    let mut out = Vec::new();
+    for (name, measure) in [
+        ("dam-break-2d", Measure::Front),
+        ("hydrostatic-2d", Measure::Hydrostatic),
+    ] {
+        let (levels, base_n) = sizes(measure, quick);
+        let scene = load(name, &[])?.scene;
+        let base = sph::scenes::resized(&scene, base_n);
+        let rayon64 = SolverBuilder::new(Backend::Rayon, Precision::F64);
+        let plan =
+            |scene: Scene, factor: &'static str, label: String, builder: SolverBuilder| Plan {
+                scene,
+                factor,
+                label,
+                builder,
+                measure,
+            };
+        out.push(plan(base.clone(), "baseline", "rayon f64".into(), rayon64));
+        for n in levels.into_iter().filter(|&n| n != base_n) {
+            out.push(plan(
+                sph::scenes::resized(&scene, n),
+                "resolution",
+                format!("{n} particles"),
+                rayon64,
+            ));
+        }
+        out.push(plan(
+            base.clone(),
+            "backend",
+            "serial f64".into(),
+            SolverBuilder::new(Backend::Serial, Precision::F64),
+        ));
+        if gpu {
+            out.push(plan(
+                base.clone(),
+                "backend",
+                "gpu f32".into(),
+                SolverBuilder::new(Backend::Gpu, Precision::F32),
+            ));
+        }
+        out.push(plan(
+            base.clone(),
+            "precision",
+            "rayon f32".into(),
+            SolverBuilder::new(Backend::Rayon, Precision::F32),
+        ));
+        if let TimeStep::Cfl {
+            lambda_v,
+            lambda_f,
+            lambda_nu,
+            dt_min,
+            dt_max,
+        } = base.time.step
+        {
+            let mut s = base.clone();
+            s.time.step = TimeStep::Cfl {
+                lambda_v: 0.5 * lambda_v,
+                lambda_f: 0.5 * lambda_f,
+                lambda_nu: 0.5 * lambda_nu,
+                dt_min,
+                dt_max,
+            };
+            out.push(plan(s, "time step", "CFL factors x0.5".into(), rayon64));
+        }
+        let other = if base.physics.kernels.density == KernelKind::CubicSpline {
+            KernelKind::WendlandC2
+        } else {
+            KernelKind::CubicSpline
+        };
+        let mut s = base.clone();
+        s.physics.kernels.density = other;
+        s.physics.kernels.pressure = other;
+        s.physics.kernels.viscosity = other;
+        out.push(plan(s, "kernel", format!("{other}"), rayon64));
+        if measure == Measure::Front {
+            // h = 4 dx with the mass that makes the rest lattice sum to rho0.
+            let mut s = base.clone();
+            let dx = s.fluid[0].spacing;
+            s.physics.smoothing_length = 4.0 * dx;
+            if let Ok(sum) = sph::validation::lattice_sum::<2>(&s, dx) {
+                s.fluid[0].mass = Some(s.physics.rest_density * dx * dx / sum);
+            }
+            out.push(plan(
+                s,
+                "smoothing",
+                "h = 4 dx, calibrated mass".into(),
+                rayon64,
+            ));
+        }
+    }
+    Ok(out)
+}
+
+/// The fixed-dt runs of `baseline`, at `dt` and twice it (`dt` the
+/// baseline's mean CFL step).
+pub fn fixed_dt_plans(baseline: &Plan, dt: f64) -> Vec<Plan> {
+    [1.0, 2.0]
+        .into_iter()
+        .map(|f| {
+            let mut s = baseline.scene.clone();
+            s.time.step = TimeStep::Fixed { dt: f * dt };
+            Plan {
+                scene: s,
+                factor: "time step",
+                label: format!("fixed dt {:.2e} ({f}x the CFL mean)", f * dt),
+                builder: baseline.builder,
+                measure: baseline.measure,
+            }
+        })
+        .collect()
+}
