@@ -268,7 +268,7 @@ impl<T: Real, const D: usize> DensityMap<T, D> {
 
     /// As [`pressure_acceleration`](Self::pressure_acceleration), from the
     /// gradient of the solid's share of the kernel, `grad Gamma` (for
-    /// several walls: [`solid_share`](crate::solid_share)).
+    /// several walls: [`wall_terms`](crate::wall_terms)).
     #[inline]
     pub fn share_pressure_acceleration(
         &self,
