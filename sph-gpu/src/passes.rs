@@ -9,8 +9,9 @@ use crate::pipelines::Binding;
 pub enum NeighbourMode {
     /// A `neighbours` pass writes each particle's list once per step
     /// (capacity from the last maximum, regrown on overflow); density and
-    /// forces read it. The default: it was faster in every measurement
-    /// (BENCHMARKS.md).
+    /// forces read it. The default: it was faster at every size measured on
+    /// lavapipe (BENCHMARKS.md); `scripts/gpu-bench.sh` times both on a
+    /// real GPU.
     #[default]
     Lists,
     /// Density and forces each iterate the 3^D cells around the particle.
