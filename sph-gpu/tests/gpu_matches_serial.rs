@@ -144,6 +144,21 @@ fn bowl_3d_agrees_with_serial_f32() {
 }
 
 #[test]
+fn damped_hydrostatic_tank_agrees_with_serial_f32() {
+    // hydrostatic-2d: dynamic relaxation, density-map walls in the tank's
+    // corners, the hydrostatic wall term; fixed dt near its CFL step.
+    let scene = with_fixed_dt(builtin("hydrostatic-2d"), 7e-4);
+    assert!(scene.physics.damping.is_some());
+    let (_, drho0) = compare::<2>(&scene, 0);
+    assert!(drho0 < 1e-4);
+    let (dx, drho) = compare::<2>(&scene, 20);
+    assert!(
+        dx < 1e-4 && drho < 1e-4,
+        "hydrostatic-2d: {dx:e} h, {drho:e}"
+    );
+}
+
+#[test]
 fn cfl_steps_agree_with_serial_f32() {
     // dam-break-2d as shipped: CFL steps chosen from the same speeds and
     // accelerations (up to f32 rounding) as the CPU's.
