@@ -143,7 +143,9 @@ pub struct Hydrostatic {
     pub bottom: f64,
     /// Largest |rho - rho_hydrostatic| / rho0 below h of the surface.
     pub density: f64,
-    /// Largest relative growth of the total energy after the damping phase.
+    /// Relative growth of the total energy over the undamped part: the
+    /// mean of its last quarter of samples against the first quarter's
+    /// (negative: it decays).
     pub energy_growth: f64,
     /// Particles outside the tank at the end.
     pub outside: u64,
@@ -210,22 +212,32 @@ pub fn hydrostatic_error<const D: usize>(
     let start = (end - window).max(0.0);
     let damped_until = ph.damping.map_or(0.0, |d| d.until).min(start);
     solver.advance_to(damped_until)?;
-    let e0 = energy(scene, &masses, &solver.snapshot()?);
-    solver.advance_to(start)?;
+    // Energy over the undamped part: 10 samples before the window, 20 in it.
+    let mut energies = vec![energy(scene, &masses, &solver.snapshot()?)];
+    for k in 1..=10 {
+        solver.advance_to(damped_until + (start - damped_until) * f64::from(k) / 10.0)?;
+        energies.push(energy(scene, &masses, &solver.snapshot()?));
+    }
     let n = solver.len();
     let (mut p, mut y, mut rho) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let samples = 20;
-    let mut growth: f64 = 0.0;
     for k in 1..=samples {
         solver.advance_to(start + (end - start) * f64::from(k) / f64::from(samples))?;
         let s = solver.snapshot()?;
-        growth = growth.max((energy(scene, &masses, &s) - e0) / e0.abs().max(f64::MIN_POSITIVE));
+        energies.push(energy(scene, &masses, &s));
         for i in 0..n {
             p[i] += s.pressures[i] / f64::from(samples);
             y[i] += s.positions[i][1] / f64::from(samples);
             rho[i] += s.densities[i] / f64::from(samples);
         }
     }
+    // The trend: the last quarter's mean against the first quarter's (the
+    // settled tank still exchanges potential and internal energy in a
+    // small acoustic oscillation, which a max over samples would count).
+    let quarter = (energies.len() / 4).max(1);
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let growth = (mean(&energies[energies.len() - quarter..]) - mean(&energies[..quarter]))
+        / mean(&energies).abs().max(f64::MIN_POSITIVE);
     let exact = |y: f64| rho0 * g * (depth - y).max(0.0);
     let l2 = |keep: &dyn Fn(usize) -> bool| {
         let (num, den) = (0..n).filter(|&i| keep(i)).fold((0.0, 0.0), |(a, b), i| {

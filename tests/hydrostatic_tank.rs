@@ -4,9 +4,11 @@
 //! error of the time-averaged pressure <= 2 % below 2 h of the free
 //! surface, the bottom layer's pressure within 2 %, density within 1 % of
 //! the hydrostatic density, no particle outside the tank, and the total
-//! energy of the undamped, settled tank grows by at most 1e-3 of itself
-//! over 0.5 s (measured 2.3e-4: the walls' hydrostatic term is not derived
-//! from a potential). In 3D the 2 % target is not met yet (measured 5.2 %
+//! energy of the undamped, settled tank does not grow: the mean of the last
+//! quarter of 30 samples over 0.5 s against the first quarter's, within
+//! 1e-5 of itself (measured 9.4e-7; the tank still trades potential and
+//! internal energy in a small acoustic oscillation, +-0.03 %, which a
+//! largest sample would count). In 3D the 2 % target is not met yet (measured 5.2 %
 //! below 2 h, bottom 1.9 %; 12 layers of particles, half of them within 2 h
 //! of the surface): the bounds hold the measured figures against
 //! regression.
@@ -84,12 +86,13 @@ fn hydrostatic_2d_matches_the_exact_pressure() {
 #[test]
 fn hydrostatic_3d_is_held_at_its_measured_accuracy() {
     // Measured: L2 5.2 % below 2 h, bottom 1.9 %, density 0.16 %, energy
-    // growth 1.1e-3. Not yet the 2D's 2 % (see the module docs).
+    // growth 3.7e-4 (the guard acts at the free surface beside the walls).
+    // Not yet the 2D's 2 % (see the module docs).
     let bounds = Bounds {
         l2: 0.07,
         bottom: 0.03,
         density: 0.01,
-        energy: 3e-3,
+        energy: 1e-3,
     };
     check(
         "hydrostatic-3d",
