@@ -62,6 +62,40 @@ fn bench_writes_csv_plots_and_summary() {
 }
 
 #[test]
+fn bench_times_the_gpu_backend() {
+    // lavapipe in CI: the figures say nothing about GPU speed, only that
+    // the backend is timed like the others.
+    let out = std::env::temp_dir().join(format!("sph-bench-gpu-{}", std::process::id()));
+    let o = sph()
+        .args([
+            "bench",
+            "--scene",
+            "seed-1",
+            "--backend",
+            "gpu",
+            "--particles",
+            "100,400",
+            "--steps",
+            "2,4",
+            "--measure-steps",
+            "2",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let sizes = std::fs::read_to_string(out.join("particles.csv")).unwrap();
+    assert_eq!(
+        sizes.lines().filter(|l| l.contains(",gpu,f32,0,")).count(),
+        2,
+        "{sizes}"
+    );
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
 fn bad_bench_arguments_are_input_errors() {
     for (args, word) in [
         (vec!["--particles", "0"], "--particles"),

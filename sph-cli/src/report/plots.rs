@@ -125,3 +125,57 @@ pub fn throughput_vs_particles(outcomes: &[Outcome]) -> String {
         &series,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{order, pareto};
+    use crate::report::Outcome;
+
+    fn run(label: &str, factor: &'static str, dx: f64, wall_s: f64, error: Option<f64>) -> Outcome {
+        Outcome {
+            scene: "s".into(),
+            factor,
+            label: label.into(),
+            backend: "rayon".into(),
+            precision: "f64",
+            kernel: "k".into(),
+            time_step: "cfl".into(),
+            particles: 100,
+            dx,
+            steps: 10,
+            wall_s,
+            sim_s: 1.0,
+            error,
+            detail: String::new(),
+        }
+    }
+
+    #[test]
+    fn pareto_keeps_the_undominated_runs_by_wall_time() {
+        let runs = vec![
+            run("slow and bad", "kernel", 0.1, 3.0, Some(0.3)),
+            run("fast", "baseline", 0.1, 1.0, Some(0.2)),
+            run("accurate", "resolution", 0.05, 4.0, Some(0.05)),
+            run("middle", "time step", 0.1, 2.0, Some(0.1)),
+            run("failed", "time step", 0.1, 0.5, None),
+            run("tied but slower", "precision", 0.1, 2.5, Some(0.1)),
+        ];
+        let labels: Vec<&str> = pareto(&runs, "s")
+            .iter()
+            .map(|o| o.label.as_str())
+            .collect();
+        assert_eq!(labels, ["fast", "middle", "accurate"]);
+    }
+
+    #[test]
+    fn order_is_the_log_log_slope_over_the_resolution_runs() {
+        // error = 3 dx^2 on the resolution sweep; another factor is ignored.
+        let runs: Vec<Outcome> = [0.1, 0.05, 0.025]
+            .iter()
+            .map(|&dx| run("r", "resolution", dx, 1.0, Some(3.0 * dx * dx)))
+            .chain(std::iter::once(run("k", "kernel", 0.2, 1.0, Some(1.0))))
+            .collect();
+        let p = order(&runs, "s").unwrap();
+        assert!((p - 2.0).abs() < 1e-12, "{p}");
+    }
+}
