@@ -11,31 +11,31 @@ fn sph() -> Command {
     Command::new(env!("CARGO_BIN_EXE_sph"))
 }
 
-#[test]
-fn bench_writes_csv_plots_and_summary() {
-    let out = std::env::temp_dir().join(format!("sph-bench-{}", std::process::id()));
+/// Runs a small bench (100 and 400 particles, 2 and 4 steps) of `scenes`
+/// on `backends` into a fresh directory, which it returns.
+fn small_bench(tag: &str, scenes: &str, backends: &str) -> std::path::PathBuf {
+    let out = std::env::temp_dir().join(format!("sph-bench-{tag}-{}", std::process::id()));
     let o = sph()
+        .args(["bench", "--scene", scenes, "--backend", backends])
         .args([
-            "bench",
-            "--scene",
-            "seed-1,bowl-3d",
-            "--backend",
-            "serial,rayon",
             "--particles",
             "100,400",
             "--steps",
             "2,4",
             "--measure-steps",
             "2",
-            "--threads",
-            "2",
-            "--quiet",
-            "--out",
         ])
+        .args(["--threads", "2", "--quiet", "--out"])
         .arg(&out)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    out
+}
+
+#[test]
+fn bench_writes_csv_plots_and_summary() {
+    let out = small_bench("cpu", "seed-1,bowl-3d", "serial,rayon");
     let sizes = std::fs::read_to_string(out.join("particles.csv")).unwrap();
     let mut lines = sizes.lines();
     assert_eq!(
@@ -65,27 +65,7 @@ fn bench_writes_csv_plots_and_summary() {
 fn bench_times_the_gpu_backend() {
     // lavapipe in CI: the figures say nothing about GPU speed, only that
     // the backend is timed like the others.
-    let out = std::env::temp_dir().join(format!("sph-bench-gpu-{}", std::process::id()));
-    let o = sph()
-        .args([
-            "bench",
-            "--scene",
-            "seed-1",
-            "--backend",
-            "gpu",
-            "--particles",
-            "100,400",
-            "--steps",
-            "2,4",
-            "--measure-steps",
-            "2",
-            "--quiet",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = small_bench("gpu", "seed-1", "gpu");
     let sizes = std::fs::read_to_string(out.join("particles.csv")).unwrap();
     assert_eq!(
         sizes.lines().filter(|l| l.contains(",gpu,f32,0,")).count(),
