@@ -99,18 +99,7 @@ impl<T: Real, const D: usize> Walls<T, D> {
             gravity: SVector::from_fn(|k, _| {
                 T::of(scene.physics.gravity.get(k).copied().unwrap_or(0.0))
             }),
-            surface_pressure: T::of(
-                (scene.physics.rest_density
-                    * scene
-                        .physics
-                        .gravity
-                        .iter()
-                        .map(|g| g * g)
-                        .sum::<f64>()
-                        .sqrt()
-                    * h)
-                    .max(f64::MIN_POSITIVE),
-            ),
+            surface_pressure: T::of(scene.surface_pressure().max(f64::MIN_POSITIVE)),
         })
     }
 

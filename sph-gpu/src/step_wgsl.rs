@@ -154,10 +154,7 @@ fn finite(x: f32) -> bool {{ return (bitcast<u32>(x) & 0x7f800000u) != 0x7f80000
         dt_max = lit(dt_max),
         nu = lit(scene.kinematic_viscosity()),
         damping = ph.damping.is_some(),
-        surface_p = lit((ph.rest_density
-            * ph.gravity.iter().map(|g| g * g).sum::<f64>().sqrt()
-            * h)
-            .max(f64::from(f32::MIN_POSITIVE))),
+        surface_p = lit(scene.surface_pressure().max(f64::from(f32::MIN_POSITIVE))),
         damp_rate = lit(ph.damping.map_or(0.0, |d| d.rate)),
         kd = kernels_wgsl::emit::<D>("kd", ph.kernels.density, h),
         kp = kernels_wgsl::emit::<D>("kp", ph.kernels.pressure, h),

@@ -37,4 +37,14 @@ impl Scene {
             .speed_limit
             .unwrap_or(100.0 * self.sound_speed())
     }
+
+    /// `rho0 |g| h`: the hydrostatic pressure one support below a free
+    /// surface, below which the density-map walls scale their buoyancy term
+    /// down (0 without gravity; the backends floor it at a tiny positive
+    /// value before dividing by it).
+    #[must_use]
+    pub fn surface_pressure(&self) -> f64 {
+        let ph = &self.physics;
+        ph.rest_density * ph.gravity.iter().map(|g| g * g).sum::<f64>().sqrt() * ph.smoothing_length
+    }
 }
