@@ -51,6 +51,18 @@ pub fn for_each_face<T: Real, const D: usize>(
     x: &SVector<T, D>,
     f: &mut impl FnMut(T, SVector<T, D>),
 ) {
+    faces(tree, x, None, f);
+}
+
+/// [`for_each_face`], with `root` the tree's own distance and gradient at
+/// `x` where the caller has it: a shape that is its own face (the root, or
+/// the root moved by translations) is then not evaluated again.
+fn faces<T: Real, const D: usize>(
+    tree: &SdfTree<T, D>,
+    x: &SVector<T, D>,
+    root: Option<(T, SVector<T, D>)>,
+    f: &mut impl FnMut(T, SVector<T, D>),
+) {
     match tree {
         SdfTree::InsideBox(b) => {
             let (c, e) = (b.center(), b.half_extents());
@@ -63,22 +75,26 @@ pub fn for_each_face<T: Real, const D: usize>(
         }
         SdfTree::Intersection(of) => {
             for t in of {
-                for_each_face(t, x, f);
+                faces(t, x, None, f);
             }
         }
-        SdfTree::Translate(offset, inner) => for_each_face(inner, &(x - offset), f),
+        // A translation leaves distance and gradient as they are.
+        SdfTree::Translate(offset, inner) => faces(inner, &(x - offset), root, f),
         other => {
-            let (phi, grad) = other.distance_and_gradient(x);
+            let (phi, grad) = root.unwrap_or_else(|| other.distance_and_gradient(x));
             f(phi, grad);
         }
     }
 }
 
-/// The walls' terms at `x` for the container `tree` under `gravity`.
+/// The walls' terms at `x` for the container `tree` under `gravity`;
+/// `root` is the tree's distance and gradient at `x` (the caller has
+/// computed them to see whether any wall is within h).
 pub fn wall_terms<T: Real, const D: usize>(
     map: &DensityMap<T, D>,
     tree: &SdfTree<T, D>,
     x: &SVector<T, D>,
+    root: (T, SVector<T, D>),
     gravity: &SVector<T, D>,
 ) -> WallTerms<T, D> {
     let h = map.range();
@@ -88,7 +104,7 @@ pub fn wall_terms<T: Real, const D: usize>(
     let (mut fluid, mut fluid_grad) = (T::one(), SVector::<T, D>::zeros());
     let (mut weight, mut jn, mut jt) = (T::one(), SVector::zeros(), SVector::zeros());
     let half = T::of(0.5);
-    for_each_face(tree, x, &mut |phi, n| {
+    faces(tree, x, Some(root), &mut |phi, n| {
         if phi >= h {
             return;
         }

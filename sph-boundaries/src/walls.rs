@@ -120,7 +120,7 @@ impl<T: Real, const D: usize> Walls<T, D> {
             return None;
         }
         let terms = match &self.model {
-            WallModel::DensityMap(m) => wall_terms(m, &self.sdf, x, &self.gravity),
+            WallModel::DensityMap(m) => wall_terms(m, &self.sdf, x, (phi, grad), &self.gravity),
             _ => crate::WallTerms {
                 share: T::zero(),
                 share_grad: SVector::zeros(),

@@ -236,7 +236,13 @@ proptest! {
         .build::<f64, 2>()
         .unwrap();
         let x = Vector2::new(a * h, b * h);
-        let terms = sph_boundaries::wall_terms(&map, &tank, &x, &Vector2::zeros());
+        let terms = sph_boundaries::wall_terms(
+            &map,
+            &tank,
+            &x,
+            tank.distance_and_gradient(&x),
+            &Vector2::zeros(),
+        );
         // Solid relative to the particle: x' < -a h or y' < -b h, by
         // inclusion-exclusion of the two half-planes and their quadrant.
         let w = |px: f64, py: f64| k.w((px * px + py * py).sqrt());

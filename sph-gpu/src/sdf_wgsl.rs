@@ -154,7 +154,8 @@ fn node<const D: usize>(
 
 /// WGSL source defining `struct WallTerms { share, share_grad, hydro_n,
 /// hydro_t, weight }`
-/// and `fn wall_terms(p: vecD<f32>) -> WallTerms` for the tree `spec`, after
+/// and `fn wall_terms(p: vecD<f32>, e: SdfEval) -> WallTerms` (`e` = `sdf(p)`)
+/// for the tree `spec`, after
 /// `sph_boundaries::wall_terms`: the faces of `spec` (a box's planes, the
 /// parts of an intersection, any other shape's own distance) flattened at
 /// emission, the fluid shares multiplied, the hydrostatic terms added. Needs
@@ -170,19 +171,22 @@ pub fn emit_wall_terms<const D: usize>(spec: &SdfSpec) -> String {
         "  var a = WallTerms(1.0, vec{D}<f32>(0.0), vec{D}<f32>(0.0), vec{D}<f32>(0.0), 1.0);\n"
     );
     let mut counter = 0usize;
-    faces::<D>(spec, &vec![0.0; D], &mut out, &mut body, &mut counter);
+    faces::<D>(spec, &vec![0.0; D], true, &mut out, &mut body, &mut counter);
     let _ = writeln!(
         out,
-        "fn wall_terms(p: vec{D}<f32>) -> WallTerms {{\n{body}  return WallTerms(1.0 - a.share, -a.share_grad, a.hydro_n * a.weight, a.hydro_t * a.weight, 1.0);\n}}"
+        "fn wall_terms(p: vec{D}<f32>, e: SdfEval) -> WallTerms {{\n{body}  return WallTerms(1.0 - a.share, -a.share_grad, a.hydro_n * a.weight, a.hydro_t * a.weight, 1.0);\n}}"
     );
     out
 }
 
 /// Appends to `body` one `wall_face` call per face of `spec` (moved by
-/// `shift`); leaf shapes' distance functions go to `out`.
+/// `shift`); leaf shapes' distance functions go to `out`. A leaf that is the
+/// root (`root`: reached through translations only) uses `e`, the root's
+/// evaluation the caller passed, instead of being evaluated again.
 fn faces<const D: usize>(
     spec: &SdfSpec,
     shift: &[f64],
+    root: bool,
     out: &mut String,
     body: &mut String,
     counter: &mut usize,
@@ -204,13 +208,14 @@ fn faces<const D: usize>(
         }
         SdfSpec::Intersection { of } => {
             for s in of {
-                faces::<D>(s, shift, out, body, counter);
+                faces::<D>(s, shift, false, out, body, counter);
             }
         }
         SdfSpec::Translate { offset, shape } => {
             let moved: Vec<f64> = (0..D).map(|k| shift[k] + offset[k]).collect();
-            faces::<D>(shape, &moved, out, body, counter);
+            faces::<D>(shape, &moved, root, out, body, counter);
         }
+        _ if root => body.push_str("  a = wall_face(a, e.phi, e.grad);\n"),
         other => {
             let leaf = node::<D>(other, "wall_leaf", out, counter);
             let _ = writeln!(
