@@ -13,6 +13,7 @@ use crate::error::{CliError, input};
 use crate::output::write_atomic;
 use crate::scene_source::load;
 use sph::core::scene::Scene;
+use sph::core::{Solver, SolverError};
 use sph::{AnySolver, Backend, Precision, SolverBuilder};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -112,7 +113,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
     let mut steps = Vec::new();
     for scene in &scenes {
         for &b in &backends {
-            let builder = builder(b, precision, args.threads)?;
+            let builder = builder(b, precision, args.threads);
             for &n in &args.particles {
                 let s = sph::scenes::resized(scene, n as u64);
                 let point = time_size(&builder, &s, args.measure_steps)?;
@@ -158,21 +159,17 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-fn builder(
-    b: BackendArg,
-    precision: Precision,
-    threads: Option<usize>,
-) -> Result<SolverBuilder, CliError> {
+fn builder(b: BackendArg, precision: Precision, threads: Option<usize>) -> SolverBuilder {
     let (backend, precision) = match b {
         BackendArg::Serial => (Backend::Serial, precision),
         BackendArg::Rayon => (Backend::Rayon, precision),
         BackendArg::Gpu => (Backend::Gpu, Precision::F32),
     };
-    let mut builder = SolverBuilder::new(backend, precision);
-    if let (Some(t), Backend::Rayon) = (threads, backend) {
-        builder = builder.threads(t);
+    let builder = SolverBuilder::new(backend, precision);
+    match (threads, backend) {
+        (Some(t), Backend::Rayon) => builder.threads(t),
+        _ => builder,
     }
-    Ok(builder)
 }
 
 /// Steps `k` times a solver for `scene` (2D or 3D).
@@ -182,28 +179,30 @@ fn solve(
     warm: u64,
     k: u64,
 ) -> Result<(String, &'static str, u64, f64), CliError> {
-    let failed = |e: sph::core::SolverError| {
+    let failed = |e: SolverError| {
         CliError::Run(format!(
             "bench of {} on {}: {e}",
             scene.name, builder.backend
         ))
     };
-    let mut solver = builder.build_any(scene).map_err(failed)?;
-    let (backend, n, wall) = match &mut solver {
-        AnySolver::D2(s) => {
-            s.steps(warm, None).map_err(failed)?;
-            let t0 = Instant::now();
-            s.steps(k, None).map_err(failed)?;
-            (s.backend(), s.len() as u64, t0.elapsed().as_secs_f64())
-        }
-        AnySolver::D3(s) => {
-            s.steps(warm, None).map_err(failed)?;
-            let t0 = Instant::now();
-            s.steps(k, None).map_err(failed)?;
-            (s.backend(), s.len() as u64, t0.elapsed().as_secs_f64())
-        }
-    };
+    let (backend, n, wall) = match builder.build_any(scene).map_err(failed)? {
+        AnySolver::D2(mut s) => timed(s.as_mut(), warm, k),
+        AnySolver::D3(mut s) => timed(s.as_mut(), warm, k),
+    }
+    .map_err(failed)?;
     Ok((scene.name.clone(), backend, n, wall.max(1e-9)))
+}
+
+/// `warm` steps, then `k` timed ones: backend, particles, seconds.
+fn timed<const D: usize>(
+    s: &mut dyn Solver<D>,
+    warm: u64,
+    k: u64,
+) -> Result<(&'static str, u64, f64), SolverError> {
+    s.steps(warm, None)?;
+    let t0 = Instant::now();
+    s.steps(k, None)?;
+    Ok((s.backend(), s.len() as u64, t0.elapsed().as_secs_f64()))
 }
 
 fn time_size(builder: &SolverBuilder, scene: &Scene, k: u64) -> Result<SizePoint, CliError> {
