@@ -13,7 +13,8 @@ use sph::core::eos::EosSpec;
 use sph::core::geometry::SdfSpec;
 use sph::core::kernels::KernelKind;
 use sph::core::scene::{
-    BoundaryModel, DensitySpec, Guard, PressureForm, Scene, TimeStep, ViscositySpec, WallLayers,
+    BoundaryModel, DensitySpec, Guard, PressureForm, Scene, TimeStep, ViscositySpec, WallFriction,
+    WallLayers,
 };
 use sph::core::{Real, Snapshot, Solver};
 use sph::cpu::{CpuSolver, Rayon, Serial};
@@ -173,6 +174,7 @@ fn small_scene<const D: usize>() -> impl Strategy<Value = Scene> {
             step,
             1u64..20,
             prop::option::of((0.0..0.2f64, any::<bool>())),
+            prop::option::of(-7.0..-2.0f64),
         ),
     )
         .prop_map(|(b, ph, t)| {
@@ -201,6 +203,12 @@ fn small_scene<const D: usize>() -> impl Strategy<Value = Scene> {
                 half_extents: vec![0.5; D],
             };
             s.boundary.model = t.0;
+            // Wall friction (density map only), nu from 1e-7 to 1e-2.
+            s.boundary.friction =
+                t.5.filter(|_| matches!(t.0, BoundaryModel::DensityMap { .. }))
+                    .map(|e| WallFriction::Spalding {
+                        kinematic_viscosity: 10f64.powf(e),
+                    });
             s.boundary.guard = t.1.map(|margin| Guard { margin });
             s.time.step = t.2;
             s.numerics.reorder_every = t.3;

@@ -23,7 +23,7 @@
 //! face k's term is weighted by `prod_{l != k} (1 - Gamma_l / 2)`, which is
 //! exact where one face is far, and at an edge or in the deep of a wall.
 
-use crate::DensityMap;
+use crate::{DensityMap, SpaldingFriction};
 use nalgebra::SVector;
 use sph_core::Real;
 use sph_core::geometry::{Sdf, SdfTree};
@@ -125,4 +125,37 @@ pub fn wall_terms<T: Real, const D: usize>(
         hydrostatic_normal: jn * weight,
         hydrostatic_tangential: jt * weight,
     }
+}
+
+/// The walls' shear stress as the acceleration of a particle at `x` moving
+/// with `v` (`root`: the tree's distance and gradient at `x`), summed over
+/// every face within h.
+///
+/// Face k's kinematic stress `tau_k / rho` ([`SpaldingFriction::stress`],
+/// from the particle's distance `phi_k` and its velocity along the face) is
+/// spread over the fluid beside the face with the weight
+/// `2 |d Gamma / d phi|(phi_k)`: for the continuum map `|d Gamma / d phi|`
+/// is the kernel's integral over the plane at `phi_k`, which integrates to
+/// 1/2 over the fluid's half-space, so a column of fluid of cross-section A
+/// receives the whole force `tau A` (the layered map's slope gives the
+/// same to the midpoint rule's error, tests/wall_friction.rs).
+pub fn wall_friction<T: Real, const D: usize>(
+    map: &DensityMap<T, D>,
+    friction: &SpaldingFriction<T>,
+    tree: &SdfTree<T, D>,
+    x: &SVector<T, D>,
+    root: (T, SVector<T, D>),
+    v: &SVector<T, D>,
+) -> SVector<T, D> {
+    let h = map.range();
+    let mut a = SVector::<T, D>::zeros();
+    faces(tree, x, Some(root), &mut |phi, n| {
+        if phi >= h {
+            return;
+        }
+        let u_t = v - n * n.dot(v);
+        let weight = T::of(-2.0) * map.volume_fraction_derivative(phi);
+        a += friction.stress(phi, &u_t) * weight;
+    });
+    a
 }

@@ -1,6 +1,8 @@
 //! A scene's walls: geometry, boundary model and guard, ready per particle.
 
-use crate::{DensityMap, NonPenetrationGuard, Penalty, wall_terms};
+use crate::{
+    DensityMap, NonPenetrationGuard, Penalty, SpaldingFriction, wall_friction, wall_terms,
+};
 use nalgebra::SVector;
 use sph_core::geometry::{Sdf, SdfTree};
 use sph_core::scene::{BoundaryModel, PressureForm, Scene};
@@ -52,6 +54,8 @@ pub struct Walls<T: Real, const D: usize> {
     pub model: WallModel<T, D>,
     /// The guard, if the scene enables it.
     pub guard: Option<NonPenetrationGuard<T>>,
+    /// The walls' shear stress, if the scene has any (density map only).
+    pub friction: Option<SpaldingFriction<T>>,
     form: PressureForm,
     range: T,
     gravity: SVector<T, D>,
@@ -83,10 +87,24 @@ impl<T: Real, const D: usize> Walls<T, D> {
             .guard
             .map(|g| NonPenetrationGuard::new(T::of(g.margin)))
             .transpose()?;
+        let friction = match (scene.wall_friction(), &model) {
+            (None, _) => None,
+            (Some((nu, min_distance)), WallModel::DensityMap(_)) => {
+                Some(SpaldingFriction::new(T::of(nu), T::of(min_distance))?)
+            }
+            (Some(_), _) => {
+                return Err(ParameterError {
+                    name: "boundary.friction".to_owned(),
+                    message: "wall friction needs boundary.model = { type = \"density-map\" }"
+                        .to_owned(),
+                });
+            }
+        };
         Ok(Self {
             sdf,
             model,
             guard,
+            friction,
             form: scene.physics.pressure_form,
             range,
             gravity: SVector::from_fn(|k, _| {
@@ -163,6 +181,23 @@ impl<T: Real, const D: usize> Walls<T, D> {
                 };
                 m.share_pressure_acceleration(&s.terms.share_grad, p, rho, self.form) + hydro
             }
+        }
+    }
+
+    /// The walls' shear stress on a particle at `x` moving with `v`, as an
+    /// acceleration ([`wall_friction`]); zero without friction.
+    #[inline]
+    pub fn friction(
+        &self,
+        s: &WallSample<T, D>,
+        x: &SVector<T, D>,
+        v: &SVector<T, D>,
+    ) -> SVector<T, D> {
+        match (&self.friction, &self.model) {
+            (Some(f), WallModel::DensityMap(m)) => {
+                wall_friction(m, f, &self.sdf, x, (s.phi, s.grad), v)
+            }
+            _ => SVector::zeros(),
         }
     }
 

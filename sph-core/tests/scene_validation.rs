@@ -13,7 +13,7 @@ use sph_core::eos::EosSpec;
 use sph_core::kernels::KernelKind;
 use sph_core::scene::{
     BoundaryModel, DensitySpec, FluidBlock, Guard, Kernels, PressureForm, Scene, SceneError,
-    TimeStep, ViscositySpec, WallLayers,
+    TimeStep, ViscositySpec, WallFriction, WallLayers,
 };
 use support::{point, tree};
 
@@ -238,6 +238,30 @@ fn invalid_scenes() -> Vec<(&'static str, String, &'static str)> {
             "invalid type: integer `1`, expected a boolean",
         ),
         (
+            "friction with penalty walls",
+            replace(
+                "model = { type = \"density-map\" }",
+                "model = { type = \"penalty\", stiffness = 100.0, particle_radius = 0.05 }\nfriction = { type = \"spalding\", kinematic_viscosity = 1e-6 }",
+            ),
+            "boundary.friction: wall friction spreads the wall's stress by the density map's kernel share",
+        ),
+        (
+            "negative friction viscosity",
+            replace(
+                "model = { type = \"density-map\" }",
+                "model = { type = \"density-map\" }\nfriction = { type = \"spalding\", kinematic_viscosity = -1e-6 }",
+            ),
+            "boundary.friction.kinematic_viscosity: must be finite and > 0, got -0.000001",
+        ),
+        (
+            "unknown friction law",
+            replace(
+                "model = { type = \"density-map\" }",
+                "model = { type = \"density-map\" }\nfriction = { type = \"manning\", n = 0.01 }",
+            ),
+            "unknown variant `manning`, expected `spalding`",
+        ),
+        (
             "unknown key in geometry",
             replace(
                 "half_extents = [1.0, 1.0] }",
@@ -369,7 +393,12 @@ fn scene_with<const D: usize>() -> impl Strategy<Value = Scene> {
             any::<bool>(),
             viscosity,
         ),
-        (tree::<D>(), model, prop::option::of(0.0..1.0f64)),
+        (
+            tree::<D>(),
+            model,
+            prop::option::of(0.0..1.0f64),
+            prop::option::of(1e-8..1e-2f64),
+        ),
         (
             1e-3..100.0f64,
             step,
@@ -410,6 +439,9 @@ fn scene_with<const D: usize>() -> impl Strategy<Value = Scene> {
             scene.boundary.geometry = b.0;
             scene.boundary.model = b.1;
             scene.boundary.guard = b.2.map(|margin| Guard { margin });
+            scene.boundary.friction = b.3.map(|kinematic_viscosity| WallFriction::Spalding {
+                kinematic_viscosity,
+            });
             scene.time.duration = t.0;
             scene.time.step = t.1;
             scene.output.every = t.2;

@@ -171,7 +171,11 @@ pub fn emit_wall_terms<const D: usize>(spec: &SdfSpec) -> String {
         "  var a = WallTerms(1.0, vec{D}<f32>(0.0), vec{D}<f32>(0.0), vec{D}<f32>(0.0), 1.0);\n"
     );
     let mut counter = 0usize;
-    faces::<D>(spec, &vec![0.0; D], true, &mut out, &mut body, &mut counter);
+    let visit = Faces {
+        call: "wall_face",
+        leaf: "wall_leaf",
+    };
+    visit.faces::<D>(spec, &vec![0.0; D], true, &mut out, &mut body, &mut counter);
     let _ = writeln!(
         out,
         "fn wall_terms(p: vec{D}<f32>, e: SdfEval) -> WallTerms {{\n{body}  return WallTerms(1.0 - a.share, -a.share_grad, a.hydro_n * a.weight, a.hydro_t * a.weight, 1.0);\n}}"
@@ -179,50 +183,125 @@ pub fn emit_wall_terms<const D: usize>(spec: &SdfSpec) -> String {
     out
 }
 
-/// Appends to `body` one `wall_face` call per face of `spec` (moved by
-/// `shift`); leaf shapes' distance functions go to `out`. A leaf that is the
-/// root (`root`: reached through translations only) uses `e`, the root's
-/// evaluation the caller passed, instead of being evaluated again.
-fn faces<const D: usize>(
-    spec: &SdfSpec,
-    shift: &[f64],
-    root: bool,
-    out: &mut String,
-    body: &mut String,
-    counter: &mut usize,
-) {
-    match spec {
-        SdfSpec::InsideBox {
-            center,
-            half_extents,
-        } => {
-            for k in 0..D {
-                let c = center[k] + shift[k];
+/// WGSL source defining `fn wall_friction(p: vecD<f32>, e: SdfEval, v:
+/// vecD<f32>) -> vecD<f32>` (`e` = `sdf(p)`) for the tree `spec`, after
+/// `sph_boundaries::wall_friction`: per face within h, Spalding's (1961)
+/// kinematic wall stress from the distance and the velocity along the
+/// face, weighted by `2 |d Gamma / d phi|`. Needs `H`, `FR_NU`, `FR_YMIN`,
+/// `dm_dfraction` and the definitions of [`emit`].
+#[must_use]
+pub fn emit_wall_friction<const D: usize>(spec: &SdfSpec) -> String {
+    let mut out = format!(
+        "{SPALDING}struct Friction {{ v: vec{D}<f32>, a: vec{D}<f32> }}\n\
+         fn friction_face(acc: Friction, phi: f32, n: vec{D}<f32>) -> Friction {{\n  if (phi >= H) {{ return acc; }}\n  let y = max(phi, FR_YMIN);\n  let ut = acc.v - n * dot(n, acc.v);\n  let up = sp_u_plus(length(ut) * y / FR_NU);\n  var enh = 1.0;\n  if (up > 0.0) {{ enh = sp_y_plus(up) / up; }}\n  return Friction(acc.v, acc.a + ut * (-(FR_NU / y) * enh * (-2.0 * dm_dfraction(phi))));\n}}\n"
+    );
+    let mut body = format!("  var a = Friction(v, vec{D}<f32>(0.0));\n");
+    let mut counter = 0usize;
+    let visit = Faces {
+        call: "friction_face",
+        leaf: "friction_leaf",
+    };
+    visit.faces::<D>(spec, &vec![0.0; D], true, &mut out, &mut body, &mut counter);
+    let _ = writeln!(
+        out,
+        "fn wall_friction(p: vec{D}<f32>, e: SdfEval, v: vec{D}<f32>) -> vec{D}<f32> {{\n{body}  return a.a;\n}}"
+    );
+    out
+}
+
+/// `sph_boundaries::{y_plus, u_plus}` in WGSL: Spalding's law and its
+/// inversion for u+ by Newton's method from the same start, with the same
+/// iteration count and stopping rule.
+const SPALDING: &str = "
+const SP_KAPPA: f32 = 0.4;
+const SP_B: f32 = 5.5;
+const SP_E: f32 = 0.11080315836233387;
+fn sp_excess(k: f32) -> f32 {
+  if (k < 1.0) {
+    var s = 1.0;
+    for (var n = 11u; n >= 5u; n--) { s = 1.0 + k * s / f32(n); }
+    let k2 = k * k;
+    return k2 * k2 * s / 24.0;
+  }
+  return exp(k) - 1.0 - k - k * k * 0.5 - k * k * k * (1.0 / 6.0);
+}
+fn sp_y_plus(u: f32) -> f32 { return u + SP_E * sp_excess(SP_KAPPA * u); }
+fn sp_u_plus(re: f32) -> f32 {
+  if (re <= 0.0) { return 0.0; }
+  let root = sqrt(re);
+  let lg = log(re) / SP_KAPPA + SP_B;
+  var u = select(root, lg, lg > 1.0 && lg < root);
+  for (var it = 0u; it < 10u; it++) {
+    let k = SP_KAPPA * u;
+    let y = u + SP_E * sp_excess(k);
+    let dy = 1.0 + SP_E * SP_KAPPA * (sp_excess(k) + k * k * k * (1.0 / 6.0));
+    let step = (u * y - re) / (y + u * dy);
+    if (!(step > 0.0)) { break; }
+    u -= step;
+  }
+  return u;
+}
+";
+
+/// How [`Faces::faces`] writes one face: the accumulating function called
+/// per face (`a = call(a, phi, n)`) and the prefix of the leaf shapes'
+/// distance functions it emits (distinct per caller: both emissions can
+/// share one shader).
+struct Faces {
+    call: &'static str,
+    leaf: &'static str,
+}
+
+impl Faces {
+    /// Appends to `body` one call per face of `spec` (moved by `shift`);
+    /// leaf shapes' distance functions go to `out`. A leaf that is the root
+    /// (`root`: reached through translations only) uses `e`, the root's
+    /// evaluation the caller passed, instead of being evaluated again.
+    fn faces<const D: usize>(
+        &self,
+        spec: &SdfSpec,
+        shift: &[f64],
+        root: bool,
+        out: &mut String,
+        body: &mut String,
+        counter: &mut usize,
+    ) {
+        let call = self.call;
+        match spec {
+            SdfSpec::InsideBox {
+                center,
+                half_extents,
+            } => {
+                for k in 0..D {
+                    let c = center[k] + shift[k];
+                    let _ = writeln!(
+                        body,
+                        "  a = {call}(a, p[{k}] - {}, sdf_axis({k}u));\n  a = {call}(a, {} - p[{k}], -sdf_axis({k}u));",
+                        lit(c - half_extents[k]),
+                        lit(c + half_extents[k])
+                    );
+                }
+            }
+            SdfSpec::Intersection { of } => {
+                for s in of {
+                    self.faces::<D>(s, shift, false, out, body, counter);
+                }
+            }
+            SdfSpec::Translate { offset, shape } => {
+                let moved: Vec<f64> = (0..D).map(|k| shift[k] + offset[k]).collect();
+                self.faces::<D>(shape, &moved, root, out, body, counter);
+            }
+            _ if root => {
+                let _ = writeln!(body, "  a = {call}(a, e.phi, e.grad);");
+            }
+            other => {
+                let leaf = node::<D>(other, self.leaf, out, counter);
                 let _ = writeln!(
                     body,
-                    "  a = wall_face(a, p[{k}] - {}, sdf_axis({k}u));\n  a = wall_face(a, {} - p[{k}], -sdf_axis({k}u));",
-                    lit(c - half_extents[k]),
-                    lit(c + half_extents[k])
+                    "  {{ let e = {leaf}(p - {}); a = {call}(a, e.phi, e.grad); }}",
+                    vecd::<D>(shift)
                 );
             }
-        }
-        SdfSpec::Intersection { of } => {
-            for s in of {
-                faces::<D>(s, shift, false, out, body, counter);
-            }
-        }
-        SdfSpec::Translate { offset, shape } => {
-            let moved: Vec<f64> = (0..D).map(|k| shift[k] + offset[k]).collect();
-            faces::<D>(shape, &moved, root, out, body, counter);
-        }
-        _ if root => body.push_str("  a = wall_face(a, e.phi, e.grad);\n"),
-        other => {
-            let leaf = node::<D>(other, "wall_leaf", out, counter);
-            let _ = writeln!(
-                body,
-                "  {{ let e = {leaf}(p - {}); a = wall_face(a, e.phi, e.grad); }}",
-                vecd::<D>(shift)
-            );
         }
     }
 }

@@ -120,6 +120,9 @@ const CONTINUITY: bool = {continuity};
 const DIFFUSION: f32 = {diffusion};
 const ETA2: f32 = {eta2};
 const DISSIPATIVE: bool = {dissipative};
+const FRICTION: bool = {friction};
+const FR_NU: f32 = {fr_nu};
+const FR_YMIN: f32 = {fr_ymin};
 {kd}{kp}{kv}{sdf}
 fn eos(rho: f32) -> f32 {{ {eos} }}
 fn pressure(rho: f32) -> f32 {{ let p = eos(rho); {clamp_line} }}
@@ -172,6 +175,9 @@ fn finite(x: f32) -> bool {{ return (bitcast<u32>(x) & 0x7f800000u) != 0x7f80000
         diffusion = lit(diffusion.map_or(0.0, |d| d.0)),
         eta2 = lit(diffusion.map_or(0.0, |d| d.1)),
         dissipative = scene.dissipative_diffusion(),
+        friction = scene.wall_friction().is_some(),
+        fr_nu = lit(scene.wall_friction().map_or(1.0, |f| f.0)),
+        fr_ymin = lit(scene.wall_friction().map_or(1.0, |f| f.1)),
         kd = kernels_wgsl::emit::<D>("kd", ph.kernels.density, h),
         kp = kernels_wgsl::emit::<D>("kp", ph.kernels.pressure, h),
         kv = vis_kernel,
@@ -348,7 +354,7 @@ pub fn pass<const D: usize>(scene: &Scene, pass: Pass, mode: NeighbourMode) -> S
             )
         }
         Pass::Forces => format!(
-            "{REDUCE}{DENSITY_MAP}{share}{header}  var amag = 0.0;\n  if (live) {{\n  let xi = pos_of(pos[i]);\n  let vi = pos_of(vel[i]);\n  let rhoi = rho[i];\n  let pi = prs[i];\n  let pr2i = pi / (rhoi * rhoi);\n  var sum_p = vec{D}<f32>(0.0);\n  var sum_v = vec{D}<f32>(0.0);\n{loop_}  var a: vec{D}<f32>;\n  if (SYMMETRIC) {{ a = -sum_p; }} else {{ a = sum_p * (-0.5 / rhoi); }}\n  if (VISC == 1u) {{ a += sum_v * (MU / rhoi); }}\n  if (VISC == 2u) {{ a += sum_v; }}\n  a += GRAVITY;\n  if (WALL != 0u) {{\n    let e = sdf(xi);\n    if (WALL == 1u && e.phi < PEN_R) {{ a += e.grad * (PEN_K * (PEN_R - e.phi)); }}\n    if (WALL == 2u && e.phi < H) {{\n      let pw = max(pi, 0.0);\n      var f: f32;\n      if (SYMMETRIC) {{ f = (pw / (rhoi * rhoi) + pw / (RHO0 * RHO0)) * RHO0; }} else {{ f = pw / rhoi; }}\n      let wt = wall_terms(xi, e);\n      a += wt.share_grad * (-f);\n      let j = wt.hydro_n + wt.hydro_t * min(pw / SURFACE_P, 1.0);\n      if (SYMMETRIC) {{ a += j; }} else {{ a += j * (RHO0 / (2.0 * rhoi)); }}\n    }}\n  }}\n  var o = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ o[k] = a[k]; }}\n  acc[i] = o;\n  amag = length(a);\n  if (!finite(amag)) {{ amag = bitcast<f32>(0x7f800000u); }}\n  }}\n  let amax = wg_max(lid, bitcast<u32>(amag));\n  if (lid == 0u) {{ atomicMax(&status[S_MAX_ACC], amax); }}\n}}\n",
+            "{REDUCE}{DENSITY_MAP}{share}{header}  var amag = 0.0;\n  if (live) {{\n  let xi = pos_of(pos[i]);\n  let vi = pos_of(vel[i]);\n  let rhoi = rho[i];\n  let pi = prs[i];\n  let pr2i = pi / (rhoi * rhoi);\n  var sum_p = vec{D}<f32>(0.0);\n  var sum_v = vec{D}<f32>(0.0);\n{loop_}  var a: vec{D}<f32>;\n  if (SYMMETRIC) {{ a = -sum_p; }} else {{ a = sum_p * (-0.5 / rhoi); }}\n  if (VISC == 1u) {{ a += sum_v * (MU / rhoi); }}\n  if (VISC == 2u) {{ a += sum_v; }}\n  a += GRAVITY;\n  if (WALL != 0u) {{\n    let e = sdf(xi);\n    if (WALL == 1u && e.phi < PEN_R) {{ a += e.grad * (PEN_K * (PEN_R - e.phi)); }}\n    if (WALL == 2u && e.phi < H) {{\n      let pw = max(pi, 0.0);\n      var f: f32;\n      if (SYMMETRIC) {{ f = (pw / (rhoi * rhoi) + pw / (RHO0 * RHO0)) * RHO0; }} else {{ f = pw / rhoi; }}\n      let wt = wall_terms(xi, e);\n      a += wt.share_grad * (-f);\n      let j = wt.hydro_n + wt.hydro_t * min(pw / SURFACE_P, 1.0);\n      if (SYMMETRIC) {{ a += j; }} else {{ a += j * (RHO0 / (2.0 * rhoi)); }}\n      if (FRICTION) {{ a += wall_friction(xi, e, vi); }}\n    }}\n  }}\n  var o = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ o[k] = a[k]; }}\n  acc[i] = o;\n  amag = length(a);\n  if (!finite(amag)) {{ amag = bitcast<f32>(0x7f800000u); }}\n  }}\n  let amax = wg_max(lid, bitcast<u32>(amag));\n  if (lid == 0u) {{ atomicMax(&status[S_MAX_ACC], amax); }}\n}}\n",
             loop_ = neighbour_loop(
                 mode,
                 &format!(
@@ -362,6 +368,7 @@ pub fn pass<const D: usize>(scene: &Scene, pass: Pass, mode: NeighbourMode) -> S
                 )
             ),
             share = sdf_wgsl::emit_wall_terms::<D>(&scene.boundary.geometry)
+                + &sdf_wgsl::emit_wall_friction::<D>(&scene.boundary.geometry)
         ),
         Pass::Control => format!(
             "{single}  if (atomicLoad(&status[S_NBR_MAX]) > params.cap) {{ atomicStore(&status[S_HALT], HALT_OVERFLOW); return; }}\n  if (atomicLoad(&status[S_FAIL]) != NO_FAILURE) {{ atomicStore(&status[S_HALT], HALT_FAILED); return; }}\n  var dt = DT_FIXED;\n  if (CFL) {{\n    let vmax = bitcast<f32>(atomicLoad(&status[S_PREV_SPEED]));\n    let amax = bitcast<f32>(atomicLoad(&status[S_MAX_ACC]));\n    dt = DT_MAX;\n    if (C0 + vmax > 0.0) {{ dt = min(dt, LAMBDA_V * H / (C0 + vmax)); }}\n    if (amax > 0.0 && finite(amax)) {{ dt = min(dt, LAMBDA_F * sqrt(H / amax)); }}\n{nu_line}    if (dt < DT_MIN) {{\n      atomicStore(&status[S_FAILED_DT], bitcast<u32>(dt));\n      atomicStore(&status[S_HALT], HALT_DT);\n      return;\n    }}\n  }}\n  let rem = bitcast<f32>(atomicLoad(&status[S_REMAINING]));\n  if (dt >= rem) {{ dt = rem; atomicStore(&status[S_LANDED], 1u); }}\n  atomicStore(&status[S_DT], bitcast<u32>(dt));\n}}\n",

@@ -21,7 +21,7 @@
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use sph_core::Solver;
-use sph_core::scene::{DensitySpec, Scene, TimeStep};
+use sph_core::scene::{DensitySpec, Scene, TimeStep, WallFriction};
 use sph_cpu::{CpuSolver, Serial};
 use sph_gpu::{GpuSolver, NeighbourMode};
 
@@ -133,6 +133,41 @@ fn dam_break_2d_agrees_with_serial_f32() {
     assert!(drho0 < 1e-4);
     let (dx, drho) = compare::<2>(&scene, 20);
     assert!(dx < 1e-4 && drho < 1e-4, "dam-break-2d: {dx:e} h, {drho:e}");
+}
+
+#[test]
+fn wall_friction_agrees_with_serial_f32() {
+    // dam-break-2d sliding along the floor at 3 m/s with Spalding's wall
+    // friction for water: the law's Newton iterations and the weight by
+    // the density map's slope on the device. The friction must move the
+    // particles far more than the two backends differ.
+    let mut scene = with_fixed_dt(builtin("dam-break-2d"), 1e-4);
+    scene.fluid[0].velocity = Some(vec![3.0, 0.0]);
+    let frictionless = scene.clone();
+    scene.boundary.friction = Some(WallFriction::Spalding {
+        kinematic_viscosity: 1e-6,
+    });
+    let (dx, drho) = compare::<2>(&scene, 20);
+    assert!(
+        dx < 1e-4 && drho < 1e-4,
+        "with friction: {dx:e} h, {drho:e}"
+    );
+    let mut with = CpuSolver::<f32, 2, Serial>::new(&scene, Serial).unwrap();
+    let mut without = CpuSolver::<f32, 2, Serial>::new(&frictionless, Serial).unwrap();
+    for _ in 0..20 {
+        with.step().unwrap();
+        without.step().unwrap();
+    }
+    let (effect, _) = differences(
+        &with.snapshot().unwrap(),
+        &without.snapshot().unwrap(),
+        scene.physics.smoothing_length,
+    );
+    eprintln!("wall friction moves particles by {effect:.3e} h in 20 steps");
+    assert!(
+        effect > 100.0 * dx.max(1e-7),
+        "friction's effect {effect:e} h"
+    );
 }
 
 #[test]
@@ -272,20 +307,32 @@ mod random_scenes {
             (0.0..0.05f64).prop_map(|mu| ViscositySpec::Mueller { mu }),
             (0.0..0.1f64).prop_map(|alpha| ViscositySpec::Monaghan { alpha, beta: 0.0 }),
         ];
+        // The density map with or without wall friction (nu from 1e-7 to
+        // 1e-2: the law's log layer to its viscous sublayer).
+        let friction = || prop::option::of(-7.0..-2.0f64);
         let model = prop_oneof![
-            Just(BoundaryModel::None),
-            Just(BoundaryModel::Penalty {
-                stiffness: 100.0,
-                particle_radius: 0.02
-            }),
-            Just(BoundaryModel::DensityMap {
-                resolution: 256,
-                layers: WallLayers::FluidSpacing,
-            }),
-            Just(BoundaryModel::DensityMap {
-                resolution: 256,
-                layers: WallLayers::Continuum,
-            }),
+            Just((BoundaryModel::None, None)),
+            Just((
+                BoundaryModel::Penalty {
+                    stiffness: 100.0,
+                    particle_radius: 0.02
+                },
+                None
+            )),
+            friction().prop_map(|f| (
+                BoundaryModel::DensityMap {
+                    resolution: 256,
+                    layers: WallLayers::FluidSpacing,
+                },
+                f
+            )),
+            friction().prop_map(|f| (
+                BoundaryModel::DensityMap {
+                    resolution: 256,
+                    layers: WallLayers::Continuum,
+                },
+                f
+            )),
         ];
         (
             kernel(),
@@ -302,7 +349,7 @@ mod random_scenes {
             prop::option::of((0.0..0.2f64, any::<bool>())),
         )
             .prop_map(
-                |(kd, kp, kv, eos, sym, visc, model, guard, n, hf, shape, delta)| {
+                |(kd, kp, kv, eos, sym, visc, (model, friction), guard, n, hf, shape, delta)| {
                     let text = std::fs::read_to_string(format!(
                         "{}/../sph-core/tests/data/minimal_2d.toml",
                         env!("CARGO_MANIFEST_DIR")
@@ -353,6 +400,9 @@ mod random_scenes {
                         },
                     };
                     s.boundary.model = model;
+                    s.boundary.friction = friction.map(|e| WallFriction::Spalding {
+                        kinematic_viscosity: 10f64.powf(e),
+                    });
                     s.boundary.guard = guard.then_some(Guard { margin: 0.0 });
                     s.time.step = TimeStep::Fixed { dt: 1e-4 };
                     s

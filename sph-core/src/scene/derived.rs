@@ -1,6 +1,6 @@
 //! Quantities every backend derives from a scene the same way.
 
-use super::{BoundaryModel, DensitySpec, Scene, ViscositySpec, WallLayers};
+use super::{BoundaryModel, DensitySpec, Scene, ViscositySpec, WallFriction, WallLayers};
 use crate::eos::EosSpec;
 
 impl Scene {
@@ -47,16 +47,34 @@ impl Scene {
             BoundaryModel::DensityMap {
                 layers: WallLayers::FluidSpacing,
                 ..
-            } => {
-                let s = self
-                    .fluid
-                    .iter()
-                    .map(|f| f.spacing)
-                    .fold(f64::INFINITY, f64::min);
-                s.is_finite().then_some(s)
-            }
+            } => self.min_spacing(),
             _ => None,
         }
+    }
+
+    /// The walls' friction as the backends apply it: the kinematic
+    /// viscosity of Spalding's law and the least wall distance a particle
+    /// is taken to be at, half the smallest fluid spacing (a particle stands
+    /// for the fluid within half a spacing of it; without fluid, half of h).
+    /// `None` without friction.
+    #[must_use]
+    pub fn wall_friction(&self) -> Option<(f64, f64)> {
+        let WallFriction::Spalding {
+            kinematic_viscosity,
+        } = self.boundary.friction?;
+        let spacing = self.min_spacing().unwrap_or(self.physics.smoothing_length);
+        Some((kinematic_viscosity, 0.5 * spacing))
+    }
+
+    /// The smallest spacing of the fluid blocks; `None` without fluid.
+    #[must_use]
+    pub fn min_spacing(&self) -> Option<f64> {
+        let s = self
+            .fluid
+            .iter()
+            .map(|f| f.spacing)
+            .fold(f64::INFINITY, f64::min);
+        s.is_finite().then_some(s)
     }
 
     /// Whether the continuity density's diffusion keeps only the pairs

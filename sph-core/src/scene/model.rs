@@ -234,6 +234,32 @@ pub struct Boundary {
     /// The last-resort non-penetration guard; absent: off.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub guard: Option<Guard>,
+    /// Shear stress of the walls on the fluid; absent: free slip (no
+    /// tangential force).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<WallFriction>,
+}
+
+/// The walls' shear stress on the fluid beside them.
+///
+/// At the resolutions SPH affords, the boundary layer of a real flow is far
+/// thinner than a particle spacing: a no-slip condition imposed on the
+/// particles resolves none of it and barely slows the fluid, while the
+/// real wall's stress does. A wall function supplies that stress from the
+/// particle's own distance and tangential speed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum WallFriction {
+    /// Spalding's (1961) law of the wall for a hydraulically smooth wall,
+    /// one formula from the viscous sublayer (`u+ = y+`) through the buffer
+    /// layer to the log law (von Karman constant 0.4, B = 5.5):
+    /// `y+ = u+ + e^(-kappa B) (e^(kappa u+) - 1 - kappa u+ - (kappa u+)^2/2 - (kappa u+)^3/6)`.
+    /// Needs the density-map walls.
+    Spalding {
+        /// The fluid's kinematic viscosity nu > 0 (m^2/s; water at 20 C:
+        /// 1.0e-6).
+        kinematic_viscosity: f64,
+    },
 }
 
 /// How fluid meets walls.

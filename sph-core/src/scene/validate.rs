@@ -1,6 +1,6 @@
 //! Scene validation: every problem at once, each with its field path.
 
-use super::{BoundaryModel, DensitySpec, Problems, Scene, TimeStep, ViscositySpec};
+use super::{BoundaryModel, DensitySpec, Problems, Scene, TimeStep, ViscositySpec, WallFriction};
 use crate::eos::EosSpec;
 use crate::geometry::Sdf;
 
@@ -192,6 +192,19 @@ impl Scene {
         }
         if let Some(g) = b.guard {
             p.non_negative("boundary.guard.margin", g.margin);
+        }
+        if let Some(WallFriction::Spalding {
+            kinematic_viscosity,
+        }) = b.friction
+        {
+            p.positive("boundary.friction.kinematic_viscosity", kinematic_viscosity);
+            if !matches!(b.model, BoundaryModel::DensityMap { .. }) {
+                p.push(
+                    "boundary.friction",
+                    "wall friction spreads the wall's stress by the density map's kernel share: \
+                     set boundary.model = { type = \"density-map\" }, or remove boundary.friction",
+                );
+            }
         }
     }
 

@@ -26,7 +26,7 @@ pub struct State<'a, T, const D: usize> {
     pub volume: &'a [T],
 }
 
-/// `a_i = (pressure + viscosity + body + wall)` for particle `i`, with only
+/// `a_i = (pressure + viscosity + body + wall + wall friction)` for particle `i`, with only
 /// the terms the model holds.
 ///
 /// Pressure, seed form (Mueller et al. 2003):
@@ -65,6 +65,9 @@ pub fn acceleration<T: Real, const D: usize>(
     }
     if let Some(w) = wall {
         a += model.walls.acceleration(w, pi, rhoi);
+        if model.walls.friction.is_some() {
+            a += model.walls.friction(w, &s.x[i], &s.v[i]);
+        }
     }
     a
 }
