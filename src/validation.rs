@@ -3,7 +3,9 @@
 //! and `sph report`.
 //!
 //! - [`surge_front_error`]: the dam break's surge front against Martin &
-//!   Moyce (1952), both of their series.
+//!   Moyce (1952), either or both of their series
+//!   ([`reynolds_matched_viscosity`]: the walls' friction at an
+//!   experiment's Reynolds number).
 //! - [`hydrostatic_error`]: a settled tank's pressure against
 //!   `p = rho0 |g| (H - y)`.
 
@@ -20,6 +22,25 @@ use std::collections::HashMap;
 /// width a and height 2a, two column sizes (digitised points as distributed
 /// with PySPH).
 pub const MARTIN_MOYCE_CSV: &str = include_str!("../data/martin_moyce_1952_n2_surge_front.csv");
+
+/// Water's kinematic viscosity at 20 C (m^2/s).
+pub const WATER_KINEMATIC_VISCOSITY: f64 = 1.0e-6;
+
+/// Martin & Moyce's series and the width a of each one's column (m):
+/// 1.125 in and 2.25 in.
+pub const MARTIN_MOYCE_COLUMNS: [(&str, f64); 2] = [("a=1.125in", 0.028575), ("a=2.25in", 0.05715)];
+
+/// The kinematic viscosity that gives the dam break of `scene` (its column
+/// `fluid[0].counts[0] * spacing` wide) the Reynolds number `sqrt(g a^3) /
+/// nu` of a water column `a_experiment` wide under the same gravity:
+/// `nu_water (a / a_experiment)^(3/2)`. With gravity the Froude scaling
+/// already holds, so the scene then runs the experiment's flow at its own
+/// size (surface tension, which neither models, aside).
+#[must_use]
+pub fn reynolds_matched_viscosity(scene: &Scene, a_experiment: f64) -> f64 {
+    let a = scene.fluid[0].counts[0] as f64 * scene.fluid[0].spacing;
+    WATER_KINEMATIC_VISCOSITY * (a / a_experiment).powf(1.5)
+}
 
 /// One measured point of a series.
 #[derive(Clone, Debug, PartialEq)]
@@ -94,10 +115,11 @@ pub struct SurgeFront {
 /// Runs the dam break `solver` of `scene` (a column of width
 /// `fluid[0].counts[0] * spacing` from x = 0) through Martin & Moyce's times
 /// in `0.8 <= T <= 3` and compares its surge front (more than 4 neighbours
-/// within h) with theirs.
+/// within h) with theirs: with the one `series` named, or with both.
 pub fn surge_front_error(
     solver: &mut dyn Solver<2>,
     scene: &Scene,
+    series: Option<&str>,
 ) -> Result<SurgeFront, SolverError> {
     let a = scene.fluid[0].counts[0] as f64 * scene.fluid[0].spacing;
     let g = -scene.physics.gravity[1];
@@ -105,7 +127,7 @@ pub fn surge_front_error(
     let h = scene.physics.smoothing_length;
     let mut points: Vec<SurgePoint> = martin_moyce()
         .into_iter()
-        .filter(|p| (0.8..=3.0).contains(&p.t))
+        .filter(|p| (0.8..=3.0).contains(&p.t) && series.is_none_or(|s| s == p.series))
         .collect();
     points.sort_by(|p, q| p.t.total_cmp(&q.t));
     let mut errors: Vec<(String, Vec<f64>)> = Vec::new();

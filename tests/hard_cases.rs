@@ -6,7 +6,8 @@
 //! snapshot): stiff Tait (gamma 7, c0 = 20 sqrt(g H)) with CFL steps;
 //! coincident particles at the start; all particles in one cell; the dam
 //! break's impact on the far wall with the density-map and the penalty
-//! walls; a particle far from the others' bounding box; bowl-3d; the
+//! walls, and with wall friction (water, and 10^4 times as viscous); a
+//! particle far from the others' bounding box; bowl-3d; the
 //! continuity-density tanks and the dam break's impact with continuity
 //! density; a fixed dt far too large with either density model. seed-3 is
 //! in tests/seed_scenes_stay_in_container.rs, more of a fixed dt far too
@@ -17,7 +18,7 @@
 use sph::boundaries::Walls;
 use sph::core::eos::EosSpec;
 use sph::core::geometry::Sdf;
-use sph::core::scene::{BoundaryModel, DensitySpec, FluidBlock, Scene, TimeStep};
+use sph::core::scene::{BoundaryModel, DensitySpec, FluidBlock, Scene, TimeStep, WallFriction};
 use sph::core::{Snapshot, SolverError};
 use sph::{Backend, Precision, SolverBuilder};
 
@@ -119,6 +120,24 @@ fn dam_break_impact_on_the_far_wall_with_both_wall_models() {
         particle_radius: 0.00125,
     };
     runs_soundly::<2>(&penalty, 0.5, 5, "impact, penalty");
+}
+
+#[test]
+fn dam_break_with_wall_friction_from_water_to_syrup() {
+    // Spalding's wall friction for water through the impact on the far
+    // wall, and at 10^4 times water's viscosity (the law's viscous
+    // sublayer, a drag as fast as the viscous CFL limit allows) through
+    // the collapse.
+    let mut water = builtin("dam-break-2d");
+    water.boundary.friction = Some(WallFriction::Spalding {
+        kinematic_viscosity: 1e-6,
+    });
+    runs_soundly::<2>(&water, 0.5, 5, "impact, wall friction (water)");
+    let mut syrup = water.clone();
+    syrup.boundary.friction = Some(WallFriction::Spalding {
+        kinematic_viscosity: 1e-2,
+    });
+    runs_soundly::<2>(&syrup, 0.1, 2, "collapse, wall friction (nu = 1e-2)");
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! Contract: `sph report --quick` runs the dam break and the hydrostatic
 //! tank over resolutions, backends, precisions, time steps, kernels, density
-//! models, wall layers and diffusion limiters, and
+//! models, wall layers, diffusion limiters and wall friction, and
 //! writes report.md (conclusions first, machine, commit, a row per run),
 //! results.csv and the three SVG plots; bad arguments are input errors.
 //! (This is the one CI run of the command; about a minute here.)
@@ -38,14 +38,15 @@ fn quick_report_writes_every_output() {
         "layered walls",
         "continuum walls",
         "diffusion not dissipative",
+        "wall friction (Spalding, water)",
     ] {
         assert!(md.contains(needle), "report.md lacks {needle}:\n{md}");
     }
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
-    // 13 runs of the dam break and 13 of the tank without a GPU, one more
+    // 14 runs of the dam break and 13 of the tank without a GPU, one more
     // each with one; 3 resolutions each.
     let rows = csv.lines().count() - 1;
-    assert!((26..=28).contains(&rows), "{rows} rows:\n{csv}");
+    assert!((27..=29).contains(&rows), "{rows} rows:\n{csv}");
     for svg in [
         "error_vs_wall.svg",
         "error_vs_resolution.svg",

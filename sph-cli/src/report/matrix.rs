@@ -1,12 +1,14 @@
 //! What `sph report` runs: around a baseline per scene (rayon, f64, the
 //! scene's kernel and CFL step), one factor at a time: resolution (three
 //! particle counts), backend, precision, time step (CFL factors, fixed dt),
-//! kernel, and for the dam break the smoothing length.
+//! kernel, density model, wall layering and diffusion limiter, and for the
+//! dam break wall friction and the smoothing length.
 
 use crate::error::CliError;
 use crate::scene_source::load;
 use sph::core::kernels::KernelKind;
-use sph::core::scene::{BoundaryModel, DensitySpec, Scene, TimeStep, WallLayers};
+use sph::core::scene::{BoundaryModel, DensitySpec, Scene, TimeStep, WallFriction, WallLayers};
+use sph::validation::WATER_KINEMATIC_VISCOSITY;
 use sph::{Backend, Precision, SolverBuilder};
 
 /// Which error a scene is measured by.
@@ -158,6 +160,23 @@ pub fn plans(quick: bool, gpu: bool) -> Result<Vec<Plan>, CliError> {
                 "dissipative diffusion"
             };
             out.push(plan(s, "diffusion", label.into(), rayon64));
+        }
+        // Wall friction: Spalding's law for water (the scenes are water at
+        // their own size), where the walls take it and the scene has none.
+        if matches!(base.boundary.model, BoundaryModel::DensityMap { .. })
+            && base.boundary.friction.is_none()
+            && measure == Measure::Front
+        {
+            let mut s = base.clone();
+            s.boundary.friction = Some(WallFriction::Spalding {
+                kinematic_viscosity: WATER_KINEMATIC_VISCOSITY,
+            });
+            out.push(plan(
+                s,
+                "friction",
+                "wall friction (Spalding, water)".into(),
+                rayon64,
+            ));
         }
         if measure == Measure::Front {
             // h = 4 dx with the mass that makes the rest lattice sum to rho0.

@@ -190,7 +190,7 @@ fn execute(plan: &Plan) -> Outcome {
     };
     let result = match (solver, plan.measure) {
         (AnySolver::D2(mut s), Measure::Front) => {
-            let r = sph::validation::surge_front_error(s.as_mut(), scene).map(|f| {
+            let r = sph::validation::surge_front_error(s.as_mut(), scene, None).map(|f| {
                 let mean = f.mean_error.iter().map(|(_, e)| e).sum::<f64>()
                     / f.mean_error.len().max(1) as f64;
                 let parts: Vec<String> = f

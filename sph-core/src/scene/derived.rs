@@ -14,19 +14,31 @@ impl Scene {
         }
     }
 
-    /// Kinematic viscosity for the CFL viscous limit: `mu / rho0`
-    /// (Mueller), Monaghan's equivalent `alpha h c / (2 (D + 2))`, or 0.
+    /// Kinematic viscosity for the CFL viscous limit `dt <= lambda_nu h^2 /
+    /// nu`: `mu / rho0` (Mueller), Monaghan's equivalent `alpha h c / (2 (D
+    /// + 2))`, or 0; or, if larger, the walls' friction's equivalent
+    /// `4 nu_f h / y_min`. Friction drags a particle's slip at the rate
+    /// `2 |dGamma/dphi| (nu_f / y) (y+ / u+)`: in the viscous sublayer
+    /// (`y+ = u+`) at most `4 nu_f / (h y_min)` (`|dGamma/dphi| <= 2 / h`
+    /// for every kernel), so the limit keeps that explicit drag's step at
+    /// `lambda_nu` of its time scale; where the law's turbulent
+    /// enhancement is large the slip is fast and the CFL's velocity limit
+    /// holds the step to `lambda_v 4 / u+^2` of it.
     #[must_use]
     pub fn kinematic_viscosity(&self) -> f64 {
         let ph = &self.physics;
-        match ph.viscosity {
+        let bulk = match ph.viscosity {
             ViscositySpec::Mueller { mu } => mu / ph.rest_density,
             ViscositySpec::Monaghan { alpha, .. } => {
                 alpha * ph.smoothing_length * self.sound_speed()
                     / (2.0 * (self.dimension as f64 + 2.0))
             }
             ViscositySpec::None => 0.0,
-        }
+        };
+        let friction = self
+            .wall_friction()
+            .map_or(0.0, |(nu, y_min)| 4.0 * nu * ph.smoothing_length / y_min);
+        bulk.max(friction)
     }
 
     /// Speed beyond which a run counts as unstable: `numerics.speed_limit`,
