@@ -167,18 +167,18 @@ pub fn emit_wall_terms<const D: usize>(spec: &SdfSpec) -> String {
         "struct WallTerms {{ share: f32, share_grad: vec{D}<f32>, hydro_n: vec{D}<f32>, hydro_t: vec{D}<f32>, weight: f32 }}\n\
          fn wall_face(acc: WallTerms, phi: f32, n: vec{D}<f32>) -> WallTerms {{\n  if (phi >= H) {{ return acc; }}\n  let gamma = dm_fraction(phi);\n  let fk = 1.0 - gamma;\n  let gk = n * (-dm_dfraction(phi));\n  let wk = 1.0 - 0.5 * gamma;\n  let m = dm_moments(phi);\n  let gn = dot(GRAVITY, n);\n  let gt = GRAVITY - n * gn;\n  return WallTerms(acc.share * fk, acc.share_grad * fk + gk * acc.share, acc.hydro_n + n * (min(gn, 0.0) * m.x) / wk, acc.hydro_t + gt * m.y / wk, acc.weight * wk);\n}}\n"
     );
-    let mut body = format!(
-        "  var a = WallTerms(1.0, vec{D}<f32>(0.0), vec{D}<f32>(0.0), vec{D}<f32>(0.0), 1.0);\n"
-    );
-    let mut counter = 0usize;
-    let visit = Faces {
+    Faces {
         call: "wall_face",
         leaf: "wall_leaf",
-    };
-    visit.faces::<D>(spec, &vec![0.0; D], true, &mut out, &mut body, &mut counter);
-    let _ = writeln!(
-        out,
-        "fn wall_terms(p: vec{D}<f32>, e: SdfEval) -> WallTerms {{\n{body}  return WallTerms(1.0 - a.share, -a.share_grad, a.hydro_n * a.weight, a.hydro_t * a.weight, 1.0);\n}}"
+    }
+    .fold::<D>(
+        spec,
+        &mut out,
+        &format!("fn wall_terms(p: vec{D}<f32>, e: SdfEval) -> WallTerms"),
+        &format!(
+            "  var a = WallTerms(1.0, vec{D}<f32>(0.0), vec{D}<f32>(0.0), vec{D}<f32>(0.0), 1.0);\n"
+        ),
+        "  return WallTerms(1.0 - a.share, -a.share_grad, a.hydro_n * a.weight, a.hydro_t * a.weight, 1.0);\n",
     );
     out
 }
@@ -195,16 +195,16 @@ pub fn emit_wall_friction<const D: usize>(spec: &SdfSpec) -> String {
         "{SPALDING}struct Friction {{ v: vec{D}<f32>, a: vec{D}<f32> }}\n\
          fn friction_face(acc: Friction, phi: f32, n: vec{D}<f32>) -> Friction {{\n  if (phi >= H) {{ return acc; }}\n  let y = max(phi, FR_YMIN);\n  let ut = acc.v - n * dot(n, acc.v);\n  let up = sp_u_plus(length(ut) * y / FR_NU);\n  var enh = 1.0;\n  if (up > 0.0) {{ enh = sp_y_plus(up) / up; }}\n  return Friction(acc.v, acc.a + ut * (-(FR_NU / y) * enh * (-2.0 * dm_dfraction(phi))));\n}}\n"
     );
-    let mut body = format!("  var a = Friction(v, vec{D}<f32>(0.0));\n");
-    let mut counter = 0usize;
-    let visit = Faces {
+    Faces {
         call: "friction_face",
         leaf: "friction_leaf",
-    };
-    visit.faces::<D>(spec, &vec![0.0; D], true, &mut out, &mut body, &mut counter);
-    let _ = writeln!(
-        out,
-        "fn wall_friction(p: vec{D}<f32>, e: SdfEval, v: vec{D}<f32>) -> vec{D}<f32> {{\n{body}  return a.a;\n}}"
+    }
+    .fold::<D>(
+        spec,
+        &mut out,
+        &format!("fn wall_friction(p: vec{D}<f32>, e: SdfEval, v: vec{D}<f32>) -> vec{D}<f32>"),
+        &format!("  var a = Friction(v, vec{D}<f32>(0.0));\n"),
+        "  return a.a;\n",
     );
     out
 }
@@ -253,6 +253,23 @@ struct Faces {
 }
 
 impl Faces {
+    /// Appends to `out` the function `signature` whose body is `init`,
+    /// then `a = call(a, phi, n)` for every face of `spec`, then `finish`
+    /// (the leaf shapes' distance functions go to `out` before it).
+    fn fold<const D: usize>(
+        &self,
+        spec: &SdfSpec,
+        out: &mut String,
+        signature: &str,
+        init: &str,
+        finish: &str,
+    ) {
+        let mut body = init.to_owned();
+        let mut counter = 0usize;
+        self.faces::<D>(spec, &vec![0.0; D], true, out, &mut body, &mut counter);
+        let _ = writeln!(out, "{signature} {{\n{body}{finish}}}");
+    }
+
     /// Appends to `body` one call per face of `spec` (moved by `shift`);
     /// leaf shapes' distance functions go to `out`. A leaf that is the root
     /// (`root`: reached through translations only) uses `e`, the root's
