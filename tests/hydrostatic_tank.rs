@@ -9,10 +9,11 @@
 //! quarter's, no more than 5e-6 of the energy up. The diffusion without
 //! its limiter pumped 1.5e-5 to 5e-5 in; what is left (+1.7e-6) is not the
 //! diffusion's, which is dissipative by construction
-//! (sph-cpu/tests/continuity_density.rs). The likely rest: the walls'
-//! pressure term, the solid as rest-density fluid at the particle's own
-//! pressure, is not exactly conservative (its work and the internal energy
-//! its density rate adds differ by `(p / rho0) dGamma/dt` per unit mass).
+//! (sph-cpu/tests/continuity_density.rs). It is the walls' pressure term
+//! (the solid as rest-density fluid at the particle's own pressure, not
+//! exactly conservative), and within it the scale of the buoyancy along
+//! the walls near the free surface: without the scale the growth is
+//! +2.8e-7, but the wall's top particles climb it (docs/validation.md).
 //!
 //! The exact pressure is that of the simulated, weakly compressible water
 //! (`sph::validation::hydrostatic_pressure`: dp/dy = -rho(p) |g| under the
