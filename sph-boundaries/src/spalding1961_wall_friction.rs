@@ -87,6 +87,21 @@ pub fn u_plus<T: Real>(re: T) -> T {
 
 /// The wall function of one scene: Spalding's law with the fluid's
 /// kinematic viscosity.
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector2;
+/// use sph_boundaries::{SpaldingFriction, u_plus, y_plus};
+/// // Water 1 mm from a smooth wall, slipping at 1 m/s: Re_y = 1000, in the
+/// // log layer, where the stress is 4 times the laminar nu u / y.
+/// let f = SpaldingFriction::new(1e-6f64, 1e-4).unwrap();
+/// let tau = f.stress(1e-3, &Vector2::new(1.0, 0.0));
+/// let up = u_plus(1000.0f64);
+/// assert!((up * y_plus(up) - 1000.0).abs() < 1e-9);
+/// assert!((tau[0] + 1.0 / (up * up)).abs() < 1e-12); // -u*^2 = -(u / u+)^2
+/// let laminar = 1e-6 * 1.0 / 1e-3;
+/// assert!((-tau[0] / laminar - 4.13).abs() < 0.01);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpaldingFriction<T> {
     nu: T,
