@@ -71,7 +71,7 @@ pub fn u_plus<T: Real>(re: T) -> T {
     };
     for _ in 0..NEWTON_ITERATIONS {
         let k = kappa * u;
-        let y = u + e * excess(k);
+        let y = y_plus(u);
         // dy+/du+ = 1 + e^(-kappa B) kappa (e^k - 1 - k - k^2/2).
         let dy = T::one() + e * kappa * (excess(k) + k * k * k * T::of(1.0 / 6.0));
         let step = (u * y - re) / (y + u * dy);
