@@ -21,6 +21,8 @@ mod walls;
 pub use koschier2017_density_map::DensityMap;
 pub use non_penetration_guard::NonPenetrationGuard;
 pub use penalty::Penalty;
-pub use spalding1961_wall_friction::{SpaldingFriction, u_plus, y_plus};
+pub use spalding1961_wall_friction::{
+    B, KAPPA, NEWTON_ITERATIONS, SpaldingFriction, u_plus, y_plus,
+};
 pub use wall_terms::{WallTerms, for_each_face, wall_friction, wall_terms};
 pub use walls::{WallModel, WallSample, Walls};

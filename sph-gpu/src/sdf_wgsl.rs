@@ -192,8 +192,9 @@ pub fn emit_wall_terms<const D: usize>(spec: &SdfSpec) -> String {
 #[must_use]
 pub fn emit_wall_friction<const D: usize>(spec: &SdfSpec) -> String {
     let mut out = format!(
-        "{SPALDING}struct Friction {{ v: vec{D}<f32>, a: vec{D}<f32> }}\n\
-         fn friction_face(acc: Friction, phi: f32, n: vec{D}<f32>) -> Friction {{\n  if (phi >= H) {{ return acc; }}\n  let y = max(phi, FR_YMIN);\n  let ut = acc.v - n * dot(n, acc.v);\n  let up = sp_u_plus(length(ut) * y / FR_NU);\n  var enh = 1.0;\n  if (up > 0.0) {{ enh = sp_y_plus(up) / up; }}\n  return Friction(acc.v, acc.a + ut * (-(FR_NU / y) * enh * (-2.0 * dm_dfraction(phi))));\n}}\n"
+        "{}struct Friction {{ v: vec{D}<f32>, a: vec{D}<f32> }}\n\
+         fn friction_face(acc: Friction, phi: f32, n: vec{D}<f32>) -> Friction {{\n  if (phi >= H) {{ return acc; }}\n  let y = max(phi, FR_YMIN);\n  let ut = acc.v - n * dot(n, acc.v);\n  let up = sp_u_plus(length(ut) * y / FR_NU);\n  var enh = 1.0;\n  if (up > 0.0) {{ enh = sp_y_plus(up) / up; }}\n  return Friction(acc.v, acc.a + ut * (-(FR_NU / y) * enh * (-2.0 * dm_dfraction(phi))));\n}}\n",
+        spalding()
     );
     Faces {
         call: "friction_face",
@@ -211,37 +212,45 @@ pub fn emit_wall_friction<const D: usize>(spec: &SdfSpec) -> String {
 
 /// `sph_boundaries::{y_plus, u_plus}` in WGSL: Spalding's law and its
 /// inversion for u+ by Newton's method from the same start, with the same
-/// iteration count and stopping rule.
-const SPALDING: &str = "
-const SP_KAPPA: f32 = 0.4;
-const SP_B: f32 = 5.5;
-const SP_E: f32 = 0.11080315836233387;
-fn sp_excess(k: f32) -> f32 {
-  if (k < 1.0) {
+/// constants, iteration count and stopping rule.
+fn spalding() -> String {
+    use sph_boundaries::{B, KAPPA, NEWTON_ITERATIONS};
+    format!(
+        "
+const SP_KAPPA: f32 = {kappa};
+const SP_B: f32 = {b};
+const SP_E: f32 = {e};
+fn sp_excess(k: f32) -> f32 {{
+  if (k < 1.0) {{
     var s = 1.0;
-    for (var n = 11u; n >= 5u; n--) { s = 1.0 + k * s / f32(n); }
+    for (var n = 11u; n >= 5u; n--) {{ s = 1.0 + k * s / f32(n); }}
     let k2 = k * k;
     return k2 * k2 * s / 24.0;
-  }
+  }}
   return exp(k) - 1.0 - k - k * k * 0.5 - k * k * k * (1.0 / 6.0);
-}
-fn sp_y_plus(u: f32) -> f32 { return u + SP_E * sp_excess(SP_KAPPA * u); }
-fn sp_u_plus(re: f32) -> f32 {
-  if (re <= 0.0) { return 0.0; }
+}}
+fn sp_y_plus(u: f32) -> f32 {{ return u + SP_E * sp_excess(SP_KAPPA * u); }}
+fn sp_u_plus(re: f32) -> f32 {{
+  if (re <= 0.0) {{ return 0.0; }}
   let root = sqrt(re);
   let lg = log(re) / SP_KAPPA + SP_B;
   var u = select(root, lg, lg > 1.0 && lg < root);
-  for (var it = 0u; it < 10u; it++) {
+  for (var it = 0u; it < {NEWTON_ITERATIONS}u; it++) {{
     let k = SP_KAPPA * u;
-    let y = u + SP_E * sp_excess(k);
+    let y = sp_y_plus(u);
     let dy = 1.0 + SP_E * SP_KAPPA * (sp_excess(k) + k * k * k * (1.0 / 6.0));
     let step = (u * y - re) / (y + u * dy);
-    if (!(step > 0.0)) { break; }
+    if (!(step > 0.0)) {{ break; }}
     u -= step;
-  }
+  }}
   return u;
+}}
+",
+        kappa = lit(KAPPA),
+        b = lit(B),
+        e = lit((-KAPPA * B).exp()),
+    )
 }
-";
 
 /// How [`Faces::faces`] writes one face: the accumulating function called
 /// per face (`a = call(a, phi, n)`) and the prefix of the leaf shapes'

@@ -78,6 +78,7 @@ fn prelude<const D: usize>(scene: &Scene) -> String {
     };
     let stencil = 3u32.pow(D as u32);
     let diffusion = scene.density_diffusion();
+    let friction = scene.wall_friction();
     let vis_kernel = if visc == 1 {
         kernels_wgsl::emit::<D>("kv", ph.kernels.viscosity, h)
     } else {
@@ -120,7 +121,6 @@ const CONTINUITY: bool = {continuity};
 const DIFFUSION: f32 = {diffusion};
 const ETA2: f32 = {eta2};
 const DISSIPATIVE: bool = {dissipative};
-const FRICTION: bool = {friction};
 const FR_NU: f32 = {fr_nu};
 const FR_YMIN: f32 = {fr_ymin};
 {kd}{kp}{kv}{sdf}
@@ -175,9 +175,8 @@ fn finite(x: f32) -> bool {{ return (bitcast<u32>(x) & 0x7f800000u) != 0x7f80000
         diffusion = lit(diffusion.map_or(0.0, |d| d.0)),
         eta2 = lit(diffusion.map_or(0.0, |d| d.1)),
         dissipative = scene.dissipative_diffusion(),
-        friction = scene.wall_friction().is_some(),
-        fr_nu = lit(scene.wall_friction().map_or(1.0, |f| f.0)),
-        fr_ymin = lit(scene.wall_friction().map_or(1.0, |f| f.1)),
+        fr_nu = lit(friction.map_or(1.0, |f| f.0)),
+        fr_ymin = lit(friction.map_or(1.0, |f| f.1)),
         kd = kernels_wgsl::emit::<D>("kd", ph.kernels.density, h),
         kp = kernels_wgsl::emit::<D>("kp", ph.kernels.pressure, h),
         kv = vis_kernel,
@@ -353,23 +352,36 @@ pub fn pass<const D: usize>(scene: &Scene, pass: Pass, mode: NeighbourMode) -> S
                 share = sdf_wgsl::emit_wall_terms::<D>(&scene.boundary.geometry)
             )
         }
-        Pass::Forces => format!(
-            "{REDUCE}{DENSITY_MAP}{share}{header}  var amag = 0.0;\n  if (live) {{\n  let xi = pos_of(pos[i]);\n  let vi = pos_of(vel[i]);\n  let rhoi = rho[i];\n  let pi = prs[i];\n  let pr2i = pi / (rhoi * rhoi);\n  var sum_p = vec{D}<f32>(0.0);\n  var sum_v = vec{D}<f32>(0.0);\n{loop_}  var a: vec{D}<f32>;\n  if (SYMMETRIC) {{ a = -sum_p; }} else {{ a = sum_p * (-0.5 / rhoi); }}\n  if (VISC == 1u) {{ a += sum_v * (MU / rhoi); }}\n  if (VISC == 2u) {{ a += sum_v; }}\n  a += GRAVITY;\n  if (WALL != 0u) {{\n    let e = sdf(xi);\n    if (WALL == 1u && e.phi < PEN_R) {{ a += e.grad * (PEN_K * (PEN_R - e.phi)); }}\n    if (WALL == 2u && e.phi < H) {{\n      let pw = max(pi, 0.0);\n      var f: f32;\n      if (SYMMETRIC) {{ f = (pw / (rhoi * rhoi) + pw / (RHO0 * RHO0)) * RHO0; }} else {{ f = pw / rhoi; }}\n      let wt = wall_terms(xi, e);\n      a += wt.share_grad * (-f);\n      let j = wt.hydro_n + wt.hydro_t * min(pw / SURFACE_P, 1.0);\n      if (SYMMETRIC) {{ a += j; }} else {{ a += j * (RHO0 / (2.0 * rhoi)); }}\n      if (FRICTION) {{ a += wall_friction(xi, e, vi); }}\n    }}\n  }}\n  var o = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ o[k] = a[k]; }}\n  acc[i] = o;\n  amag = length(a);\n  if (!finite(amag)) {{ amag = bitcast<f32>(0x7f800000u); }}\n  }}\n  let amax = wg_max(lid, bitcast<u32>(amag));\n  if (lid == 0u) {{ atomicMax(&status[S_MAX_ACC], amax); }}\n}}\n",
-            loop_ = neighbour_loop(
-                mode,
-                &format!(
-                    "      if (j == i || d2 >= H2) {{ continue; }}\n      let d = sqrt(d2);\n      let gf = kp_gf(d);\n      let rhoj = rho[j];\n      if (SYMMETRIC) {{ sum_p += r * (mass[j] * (pr2i + prs[j] / (rhoj * rhoj)) * gf); }}\n      else {{ sum_p += r * ((pi + prs[j]) * (mass[j] / rhoj) * gf); }}\n{}",
-                    match ph_visc(scene) {
-                        1 => "      sum_v += (pos_of(vel[j]) - vi) * (mass[j] / rhoj * kv_lap(d));",
-                        2 =>
-                            "      let vr = min(dot(vi - pos_of(vel[j]), r), 0.0);\n      let rho_bar = (rhoi + rhoj) * 0.5;\n      let inv = 1.0 / ((d2 + 0.01 * H * H) * rho_bar);\n      let mu = H * vr * rho_bar * inv;\n      let pij = H * vr * inv * (BETA * mu - ALPHA * C0);\n      sum_v -= r * (mass[j] * pij * gf);",
-                        _ => "",
-                    }
-                )
-            ),
-            share = sdf_wgsl::emit_wall_terms::<D>(&scene.boundary.geometry)
-                + &sdf_wgsl::emit_wall_friction::<D>(&scene.boundary.geometry)
-        ),
+        Pass::Forces => {
+            // The friction's functions and call only where the scene has it.
+            let friction_wgsl = if scene.wall_friction().is_some() {
+                sdf_wgsl::emit_wall_friction::<D>(&scene.boundary.geometry)
+            } else {
+                String::new()
+            };
+            format!(
+                "{REDUCE}{DENSITY_MAP}{share}{header}  var amag = 0.0;\n  if (live) {{\n  let xi = pos_of(pos[i]);\n  let vi = pos_of(vel[i]);\n  let rhoi = rho[i];\n  let pi = prs[i];\n  let pr2i = pi / (rhoi * rhoi);\n  var sum_p = vec{D}<f32>(0.0);\n  var sum_v = vec{D}<f32>(0.0);\n{loop_}  var a: vec{D}<f32>;\n  if (SYMMETRIC) {{ a = -sum_p; }} else {{ a = sum_p * (-0.5 / rhoi); }}\n  if (VISC == 1u) {{ a += sum_v * (MU / rhoi); }}\n  if (VISC == 2u) {{ a += sum_v; }}\n  a += GRAVITY;\n  if (WALL != 0u) {{\n    let e = sdf(xi);\n    if (WALL == 1u && e.phi < PEN_R) {{ a += e.grad * (PEN_K * (PEN_R - e.phi)); }}\n    if (WALL == 2u && e.phi < H) {{\n      let pw = max(pi, 0.0);\n      var f: f32;\n      if (SYMMETRIC) {{ f = (pw / (rhoi * rhoi) + pw / (RHO0 * RHO0)) * RHO0; }} else {{ f = pw / rhoi; }}\n      let wt = wall_terms(xi, e);\n      a += wt.share_grad * (-f);\n      let j = wt.hydro_n + wt.hydro_t * min(pw / SURFACE_P, 1.0);\n      if (SYMMETRIC) {{ a += j; }} else {{ a += j * (RHO0 / (2.0 * rhoi)); }}\n{friction_line}    }}\n  }}\n  var o = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ o[k] = a[k]; }}\n  acc[i] = o;\n  amag = length(a);\n  if (!finite(amag)) {{ amag = bitcast<f32>(0x7f800000u); }}\n  }}\n  let amax = wg_max(lid, bitcast<u32>(amag));\n  if (lid == 0u) {{ atomicMax(&status[S_MAX_ACC], amax); }}\n}}\n",
+                loop_ = neighbour_loop(
+                    mode,
+                    &format!(
+                        "      if (j == i || d2 >= H2) {{ continue; }}\n      let d = sqrt(d2);\n      let gf = kp_gf(d);\n      let rhoj = rho[j];\n      if (SYMMETRIC) {{ sum_p += r * (mass[j] * (pr2i + prs[j] / (rhoj * rhoj)) * gf); }}\n      else {{ sum_p += r * ((pi + prs[j]) * (mass[j] / rhoj) * gf); }}\n{}",
+                        match ph_visc(scene) {
+                            1 =>
+                                "      sum_v += (pos_of(vel[j]) - vi) * (mass[j] / rhoj * kv_lap(d));",
+                            2 =>
+                                "      let vr = min(dot(vi - pos_of(vel[j]), r), 0.0);\n      let rho_bar = (rhoi + rhoj) * 0.5;\n      let inv = 1.0 / ((d2 + 0.01 * H * H) * rho_bar);\n      let mu = H * vr * rho_bar * inv;\n      let pij = H * vr * inv * (BETA * mu - ALPHA * C0);\n      sum_v -= r * (mass[j] * pij * gf);",
+                            _ => "",
+                        }
+                    )
+                ),
+                share = sdf_wgsl::emit_wall_terms::<D>(&scene.boundary.geometry) + &friction_wgsl,
+                friction_line = if friction_wgsl.is_empty() {
+                    ""
+                } else {
+                    "      a += wall_friction(xi, e, vi);\n"
+                },
+            )
+        }
         Pass::Control => format!(
             "{single}  if (atomicLoad(&status[S_NBR_MAX]) > params.cap) {{ atomicStore(&status[S_HALT], HALT_OVERFLOW); return; }}\n  if (atomicLoad(&status[S_FAIL]) != NO_FAILURE) {{ atomicStore(&status[S_HALT], HALT_FAILED); return; }}\n  var dt = DT_FIXED;\n  if (CFL) {{\n    let vmax = bitcast<f32>(atomicLoad(&status[S_PREV_SPEED]));\n    let amax = bitcast<f32>(atomicLoad(&status[S_MAX_ACC]));\n    dt = DT_MAX;\n    if (C0 + vmax > 0.0) {{ dt = min(dt, LAMBDA_V * H / (C0 + vmax)); }}\n    if (amax > 0.0 && finite(amax)) {{ dt = min(dt, LAMBDA_F * sqrt(H / amax)); }}\n{nu_line}    if (dt < DT_MIN) {{\n      atomicStore(&status[S_FAILED_DT], bitcast<u32>(dt));\n      atomicStore(&status[S_HALT], HALT_DT);\n      return;\n    }}\n  }}\n  let rem = bitcast<f32>(atomicLoad(&status[S_REMAINING]));\n  if (dt >= rem) {{ dt = rem; atomicStore(&status[S_LANDED], 1u); }}\n  atomicStore(&status[S_DT], bitcast<u32>(dt));\n}}\n",
             // A constant expression dividing by NU = 0 would not compile.
