@@ -1,7 +1,8 @@
 //! The density-map boundary of Koschier & Bender (2017).
 
 use nalgebra::SVector;
-use sph_core::kernels::{AnyKernel, Kernel};
+use sph_core::kernels::{AnyKernel, Kernel, KernelKind};
+use sph_core::model::{WallKind, WallsModel};
 use sph_core::scene::{PressureForm, Scene};
 use sph_core::{ParameterError, Real};
 
@@ -149,10 +150,43 @@ impl<T: Real, const D: usize> DensityMap<T, D> {
     /// ([`Scene::wall_layer_spacing`]).
     pub fn for_scene(scene: &Scene, resolution: usize) -> Result<Self, ParameterError> {
         let ph = &scene.physics;
-        let kernel = AnyKernel::<f64, D>::new(ph.kernels.density, ph.smoothing_length)?;
-        match scene.wall_layer_spacing() {
-            Some(spacing) => Self::layered(&kernel, ph.rest_density, resolution, spacing),
-            None => Self::new(&kernel, ph.rest_density, resolution),
+        Self::for_kernel(
+            ph.kernels.density,
+            ph.smoothing_length,
+            ph.rest_density,
+            resolution,
+            scene.wall_layer_spacing(),
+        )
+    }
+
+    /// The map of a resolved model's walls; `None` for another boundary
+    /// model.
+    pub fn for_walls(walls: &WallsModel<D>) -> Result<Option<Self>, ParameterError> {
+        match walls.kind {
+            WallKind::DensityMap {
+                resolution,
+                kernel,
+                h,
+                rest_density,
+                layer_spacing,
+            } => Self::for_kernel(kernel, h, rest_density, resolution, layer_spacing).map(Some),
+            _ => Ok(None),
+        }
+    }
+
+    /// The map of density kernel `kind` with support `h`: continuum, or
+    /// layered at `layer_spacing`.
+    fn for_kernel(
+        kind: KernelKind,
+        h: f64,
+        rest_density: f64,
+        resolution: usize,
+        layer_spacing: Option<f64>,
+    ) -> Result<Self, ParameterError> {
+        let kernel = AnyKernel::<f64, D>::new(kind, h)?;
+        match layer_spacing {
+            Some(spacing) => Self::layered(&kernel, rest_density, resolution, spacing),
+            None => Self::new(&kernel, rest_density, resolution),
         }
     }
 

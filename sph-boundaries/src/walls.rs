@@ -5,7 +5,8 @@ use crate::{
 };
 use nalgebra::SVector;
 use sph_core::geometry::{Sdf, SdfTree};
-use sph_core::scene::{BoundaryModel, PressureForm, Scene};
+use sph_core::model::{WallKind, WallsModel};
+use sph_core::scene::{PressureForm, Scene};
 use sph_core::{ParameterError, Real};
 
 /// The boundary model of a scene, built.
@@ -66,32 +67,38 @@ pub struct Walls<T: Real, const D: usize> {
 impl<T: Real, const D: usize> Walls<T, D> {
     /// Builds the walls of a (validated) scene.
     pub fn from_scene(scene: &Scene) -> Result<Self, ParameterError> {
-        let sdf = scene.boundary.geometry.build::<T, D>()?;
-        let model = match scene.boundary.model {
-            BoundaryModel::None => WallModel::None,
-            BoundaryModel::Penalty {
+        Self::new(&WallsModel::from_scene(scene)?)
+    }
+
+    /// Builds the walls of a resolved model.
+    pub fn new(walls: &WallsModel<D>) -> Result<Self, ParameterError> {
+        let sdf = walls.geometry.build::<T, D>()?;
+        let model = match walls.kind {
+            WallKind::None => WallModel::None,
+            WallKind::Penalty {
                 stiffness,
                 particle_radius,
             } => WallModel::Penalty(Penalty::new(T::of(stiffness), T::of(particle_radius))?),
-            BoundaryModel::DensityMap { resolution, .. } => {
-                WallModel::DensityMap(DensityMap::for_scene(scene, resolution)?)
-            }
+            WallKind::DensityMap { .. } => match DensityMap::for_walls(walls)? {
+                Some(map) => WallModel::DensityMap(map),
+                None => WallModel::None,
+            },
         };
         let range = match &model {
             WallModel::None => T::zero(),
             WallModel::Penalty(p) => p.range(),
             WallModel::DensityMap(m) => m.range(),
         };
-        let guard = scene
-            .boundary
-            .guard
-            .map(|g| NonPenetrationGuard::new(T::of(g.margin)))
+        let guard = walls
+            .guard_margin
+            .map(|margin| NonPenetrationGuard::new(T::of(margin)))
             .transpose()?;
-        let friction = match (scene.wall_friction(), &model) {
+        let friction = match (walls.friction, &model) {
             (None, _) => None,
-            (Some((nu, min_distance)), WallModel::DensityMap(_)) => {
-                Some(SpaldingFriction::new(T::of(nu), T::of(min_distance))?)
-            }
+            (Some(f), WallModel::DensityMap(_)) => Some(SpaldingFriction::new(
+                T::of(f.kinematic_viscosity),
+                T::of(f.min_distance),
+            )?),
             (Some(_), _) => {
                 return Err(ParameterError {
                     name: "boundary.friction".to_owned(),
@@ -105,12 +112,10 @@ impl<T: Real, const D: usize> Walls<T, D> {
             model,
             guard,
             friction,
-            form: scene.physics.pressure_form,
+            form: walls.form,
             range,
-            gravity: SVector::from_fn(|k, _| {
-                T::of(scene.physics.gravity.get(k).copied().unwrap_or(0.0))
-            }),
-            surface_pressure: T::of(scene.surface_pressure().max(f64::MIN_POSITIVE)),
+            gravity: walls.gravity.map(T::of),
+            surface_pressure: T::of(walls.surface_pressure.max(f64::MIN_POSITIVE)),
         })
     }
 

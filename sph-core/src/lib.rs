@@ -7,16 +7,22 @@
 //! - [`eos`]: linear and Tait equations of state.
 //! - [`geometry`]: signed distance fields, positive in the fluid.
 //! - [`scene`]: the scene model read from TOML, with validation.
+//! - [`model`]: the scene interpreted once into the terms a solver computes
+//!   ([`model::Model`]), which every backend builds from; [`Domain`], the
+//!   simulation box and the one place pair displacements are formed.
 //! - [`Solver`], [`Snapshot`], [`StepStats`], [`SolverError`]: the contract
 //!   every backend implements.
 #![deny(missing_docs)]
 
 mod cfl;
 pub mod constants;
+mod domain;
 pub mod eos;
 mod error;
 pub mod geometry;
 pub mod kernels;
+mod landing;
+pub mod model;
 mod real;
 pub mod scene;
 mod snapshot;
@@ -24,7 +30,9 @@ mod solver;
 mod stats;
 
 pub use cfl::{bounded_cfl_step, cfl_time_step};
+pub use domain::Domain;
 pub use error::{ParameterError, SolverError};
+pub use landing::{LANDING_TOLERANCE, has_landed};
 pub use real::Real;
 pub use snapshot::Snapshot;
 pub use solver::Solver;

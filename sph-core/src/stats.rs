@@ -36,4 +36,7 @@ pub struct StepStats {
     pub guard_activations: u64,
     /// Particles with `phi < 0` (inside the solid) after the step.
     pub particles_outside: u64,
+    /// Iterations the scheme's iterated groups took in the latest step (0
+    /// for explicit schemes).
+    pub iterations: u32,
 }

@@ -1,19 +1,23 @@
 //! The CPU solver: state, construction and the `Solver` trait.
 
 use crate::executor::Executor;
-use crate::model::Model;
 use crate::neighbour_search::{Grid, NeighbourList};
+use crate::scheme::{self, IterationReport, Scheme};
 use nalgebra::SVector;
-use sph_boundaries::WallSample;
+use sph_boundaries::{WallSample, Walls};
+use sph_core::model::{Model, SchemeKind, Setup};
 use sph_core::scene::Scene;
-use sph_core::{Real, Snapshot, Solver, SolverError, StepStats};
+use sph_core::{Real, Snapshot, Solver, SolverError, StepStats, has_landed};
+use std::sync::Arc;
 
 /// SPH on the CPU in precision `T` and dimension `D`, driven by executor `X`
 /// ([`Serial`](crate::Serial) or [`Rayon`](crate::Rayon)). Every line of
 /// physics is shared by both executors; results are bitwise identical.
 ///
-/// Particle arrays are kept in cell (Z-order) order, reordered every
-/// `numerics.reorder_every` steps; `ids` map back to the scene's order.
+/// A step runs the model's scheme ([`scheme`](crate::scheme)): an ordered
+/// list of stages. Particle arrays are kept in cell (Z-order) order,
+/// reordered every `numerics.reorder_every` steps; `ids` map back to the
+/// scene's order.
 ///
 /// # Example
 /// ```
@@ -25,11 +29,11 @@ use sph_core::{Real, Snapshot, Solver, SolverError, StepStats};
 /// assert_eq!(solver.stats().step, 10);
 /// assert_eq!(solver.snapshot().unwrap().ids[3], 3);
 /// ```
-#[derive(Debug)]
 pub struct CpuSolver<T: Real, const D: usize, X: Executor> {
     pub(crate) model: Model<T, D>,
+    pub(crate) walls: Walls<T, D>,
     pub(crate) exec: X,
-    pub(crate) reorder_every: u64,
+    pub(crate) scheme: Arc<Scheme<Self>>,
     // State, in internal order.
     pub(crate) x: Vec<SVector<T, D>>,
     pub(crate) v: Vec<SVector<T, D>>,
@@ -37,6 +41,9 @@ pub struct CpuSolver<T: Real, const D: usize, X: Executor> {
     pub(crate) rho: Vec<T>,
     pub(crate) p: Vec<T>,
     pub(crate) id: Vec<u32>,
+    /// State a scheme keeps from step to step (warm starts), permuted with
+    /// the particles; empty for schemes without any.
+    pub(crate) carried: Vec<T>,
     // Scratch of one step.
     pub(crate) x_new: Vec<SVector<T, D>>,
     pub(crate) v_new: Vec<SVector<T, D>>,
@@ -51,9 +58,43 @@ pub struct CpuSolver<T: Real, const D: usize, X: Executor> {
     pub(crate) wall: Vec<Option<WallSample<T, D>>>,
     pub(crate) grid: Grid<D>,
     pub(crate) neighbours: NeighbourList,
+    /// The step being taken.
+    pub(crate) current: StepInProgress<T>,
     // Bookkeeping.
     pub(crate) time: f64,
     pub(crate) stats: StepStats,
+}
+
+/// What the stages of the step under way hand on to each other.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct StepInProgress<T> {
+    /// The step's number (the first step is 1).
+    pub number: u64,
+    /// The longest step allowed (to land on a time).
+    pub max_dt: Option<f64>,
+    /// The step's dt, once chosen.
+    pub dt: T,
+    /// Guard activations in this step.
+    pub guarded: u64,
+    /// Largest speed after the step.
+    pub vmax: T,
+    /// Particles inside the solid after the step.
+    pub outside: u64,
+    /// The convergence measure of the iterated group under way.
+    pub residual: f64,
+}
+
+impl<T: Real, const D: usize, X: Executor> std::fmt::Debug for CpuSolver<T, D, X> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "CpuSolver<{}, {D}, {}>({} particles, {:?})",
+            T::NAME,
+            self.exec.name(),
+            self.x.len(),
+            self.scheme
+        )
+    }
 }
 
 impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
@@ -61,16 +102,32 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
     /// and computes the initial densities (by summation, or rho0 for the
     /// continuity equation).
     pub fn new(scene: &Scene, exec: X) -> Result<Self, SolverError> {
-        let model = Model::<T, D>::new(scene)?;
+        Self::from_setup(Setup::new(scene)?, exec)
+    }
+
+    /// Builds the solver for a resolved model and its initial particles
+    /// (what [`new`](Self::new) resolves from a scene).
+    pub fn from_setup(setup: Setup<T, D>, exec: X) -> Result<Self, SolverError> {
+        let Setup { model, particles } = setup;
+        if model.domain.is_periodic() {
+            return Err(SolverError::Unsupported(
+                "periodic domains: the CPU neighbour search does not wrap yet".into(),
+            ));
+        }
+        let walls = Walls::new(&model.walls)?;
+        let scheme = Arc::new(match model.scheme {
+            SchemeKind::Wcsph => scheme::wcsph::scheme(&model),
+            SchemeKind::Relaxation { .. } => scheme::relaxation::scheme(&model),
+        });
         let rest_density = model.rest_density;
-        let rest_pressure = model.eos.pressure(rest_density);
-        let particles = scene.particles::<T, D>();
+        let rest_pressure = model.pressure.eos.pressure(rest_density);
         let n = particles.positions.len();
         let id = (0..n as u32).collect();
         let mut solver = Self {
             model,
+            walls,
             exec,
-            reorder_every: scene.numerics.reorder_every,
+            scheme,
             x: particles.positions,
             v: particles.velocities,
             m: particles.masses,
@@ -78,6 +135,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             rho: vec![rest_density; n],
             p: vec![rest_pressure; n],
             id,
+            carried: Vec::new(),
             x_new: vec![SVector::zeros(); n],
             v_new: vec![SVector::zeros(); n],
             rho_new: vec![T::zero(); n],
@@ -90,9 +148,13 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             wall: Vec::new(),
             grid: Grid::default(),
             neighbours: NeighbourList::default(),
+            current: StepInProgress::default(),
             time: 0.0,
             stats: StepStats::default(),
         };
+        if let SchemeKind::Relaxation { .. } = solver.model.scheme {
+            solver.carried = vec![T::one(); n];
+        }
         solver.reorder();
         solver.neighbour_stage();
         solver.density_stage();
@@ -101,6 +163,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         solver.stats = StepStats {
             neighbours: solver.neighbours.stats(),
             max_speed: solver.max_speed(&solver.v).as_f64(),
+            particles_outside: solver.count_outside(&solver.x),
             ..StepStats::default()
         };
         (
@@ -113,6 +176,18 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
     /// The model this solver was built with.
     pub fn model(&self) -> &Model<T, D> {
         &self.model
+    }
+
+    /// The walls this solver applies.
+    pub fn walls(&self) -> &Walls<T, D> {
+        &self.walls
+    }
+
+    /// The stages of one step, in order (an iterated group as
+    /// `name[stage, ...]`).
+    #[must_use]
+    pub fn scheme_outline(&self) -> Vec<String> {
+        self.scheme.outline()
     }
 
     /// The neighbour lists of the latest step (internal order).
@@ -140,12 +215,37 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         out
     }
 
+    /// The state a scheme carries from step to step (the relaxation
+    /// scheme's weights), in id order; empty for schemes without any.
+    #[must_use]
+    pub fn carried(&self) -> Vec<f64> {
+        let mut out = vec![0.0; self.carried.len()];
+        for (k, &c) in self.carried.iter().enumerate() {
+            out[self.id[k] as usize] = c.as_f64();
+        }
+        out
+    }
+
     /// Replaces every particle's velocity by `f(id, position)`, for set-ups
     /// the scene format cannot express (a velocity field).
     pub fn set_velocities(&mut self, f: impl Fn(u32, &SVector<T, D>) -> SVector<T, D>) {
         for k in 0..self.x.len() {
             self.v[k] = f(self.id[k], &self.x[k]);
         }
+    }
+
+    /// One step of at most `max_dt`: the scheme's stages in order. An error
+    /// leaves the state of the last completed step.
+    pub(crate) fn advance(&mut self, max_dt: Option<f64>) -> Result<StepStats, SolverError> {
+        self.current = StepInProgress {
+            number: self.stats.step + 1,
+            max_dt,
+            ..StepInProgress::default()
+        };
+        let scheme = Arc::clone(&self.scheme);
+        let reports = scheme.run(self)?;
+        self.stats.iterations = reports.iter().map(|r: &IterationReport| r.iterations).sum();
+        Ok(self.stats)
     }
 }
 
@@ -159,9 +259,8 @@ impl<T: Real, const D: usize, X: Executor> Solver<D> for CpuSolver<T, D, X> {
     }
 
     fn advance_to(&mut self, t: f64) -> Result<StepStats, SolverError> {
-        // Land exactly on t: the last step is shortened. The tolerance keeps
-        // round-off in `time` from asking for a vanishing extra step.
-        while self.time < t - 1e-9 * t.abs().max(1.0) * f64::EPSILON.sqrt() {
+        // Land on t: the last step is shortened.
+        while !has_landed(self.time, t, self.stats.dt) {
             self.advance(Some(t - self.time))?;
         }
         Ok(self.stats())
@@ -196,15 +295,11 @@ impl<T: Real, const D: usize, X: Executor> Solver<D> for CpuSolver<T, D, X> {
         Ok(s)
     }
 
+    /// The statistics booked by the latest step: no pass over the
+    /// particles (the count outside the walls is taken as the step moves
+    /// them).
     fn stats(&self) -> StepStats {
-        let outside = self.exec.map_chunks(self.x.len(), |r| {
-            r.filter(|&i| self.model.walls.is_outside(&self.x[i]))
-                .count() as u64
-        });
-        StepStats {
-            particles_outside: outside.iter().sum(),
-            ..self.stats
-        }
+        self.stats
     }
 
     fn backend(&self) -> &'static str {

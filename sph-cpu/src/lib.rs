@@ -9,10 +9,10 @@
 
 mod cpu_solver;
 pub mod executor;
-pub mod model;
 pub mod neighbour_search;
 pub mod physics;
 pub mod reorder;
+pub mod scheme;
 pub mod spatial_hash;
 mod step;
 

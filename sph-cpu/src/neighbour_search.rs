@@ -3,7 +3,7 @@
 use crate::executor::{CHUNK, Executor};
 use crate::spatial_hash::{Cell, SpatialHash, stencil};
 use nalgebra::SVector;
-use sph_core::{NeighbourStats, Real};
+use sph_core::{Domain, NeighbourStats, Real};
 
 /// Neighbours of one chunk of [`CHUNK`] consecutive particles, in CSR form,
 /// with the chunk's scratch (kept between steps: no allocation once warm).
@@ -103,13 +103,15 @@ impl<const D: usize> Grid<D> {
 }
 
 /// Builds the grid (count, exclusive prefix sum, scatter) and the neighbour
-/// lists of `x` for support `h` into `list`, reusing its storage.
+/// lists of `x` for support `h` into `list`, reusing its storage; pair
+/// distances come from `domain` ([`Domain::displacement`]).
 ///
 /// Particles are kept in cell order by the periodic Z-order reorder, so
 /// consecutive particles mostly share a cell: the candidates of a cell are
 /// gathered once and tested against each of its particles.
 pub fn build<T: Real, const D: usize, X: Executor>(
     exec: &X,
+    domain: &Domain<T, D>,
     x: &[SVector<T, D>],
     h: T,
     grid: &mut Grid<D>,
@@ -189,7 +191,7 @@ pub fn build<T: Real, const D: usize, X: Executor>(
             let mut kept = 0;
             for &j in &chunk.candidates {
                 out[kept] = j;
-                kept += usize::from((x[j as usize] - xi).norm_squared() < h2);
+                kept += usize::from(domain.displacement(&xi, &x[j as usize]).norm_squared() < h2);
             }
             end += kept;
             chunk.indices.truncate(end);
@@ -213,7 +215,14 @@ mod tests {
             Vector2::new(0.3, 0.0),
         ];
         let mut list = NeighbourList::default();
-        build(&Serial, &x, 0.1, &mut Grid::default(), &mut list);
+        build(
+            &Serial,
+            &Domain::open(),
+            &x,
+            0.1,
+            &mut Grid::default(),
+            &mut list,
+        );
         assert_eq!(list.of(0), &[0, 1]);
         assert_eq!(list.of(1), &[0, 1]);
         assert_eq!(list.of(2), &[2]);

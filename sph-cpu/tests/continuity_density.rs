@@ -22,8 +22,9 @@
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use nalgebra::SVector;
+use sph_boundaries::Walls;
+use sph_core::model::Model;
 use sph_core::scene::{BoundaryModel, DensitySpec, Scene, WallLayers};
-use sph_cpu::model::Model;
 use sph_cpu::neighbour_search::{Grid, NeighbourList, build};
 use sph_cpu::{Serial, physics};
 
@@ -58,7 +59,14 @@ fn scene<const D: usize>(delta: f64, walls: bool) -> Scene {
 
 fn neighbours<const D: usize>(x: &[SVector<f64, D>], h: f64) -> NeighbourList {
     let mut list = NeighbourList::default();
-    build(&Serial, x, h, &mut Grid::default(), &mut list);
+    build(
+        &Serial,
+        &sph_core::Domain::open(),
+        x,
+        h,
+        &mut Grid::default(),
+        &mut list,
+    );
     list
 }
 
@@ -70,8 +78,9 @@ fn summed<const D: usize>(
     i: usize,
 ) -> f64 {
     let nb = neighbours(x, model.h);
-    let wall = model.walls.sample(&x[i]);
-    physics::density(model, i, nb.of(i), x, m, wall.as_ref())
+    let walls = Walls::new(&model.walls).unwrap();
+    let wall = walls.sample(&x[i]);
+    physics::density(model, &walls, i, nb.of(i), x, m, wall.as_ref())
 }
 
 /// Pseudo-random numbers in [-1, 1) (no dependency, fixed sequence).
@@ -82,14 +91,15 @@ fn noise(k: &mut u64) -> f64 {
     (*k >> 11) as f64 / (1u64 << 52) as f64 - 1.0
 }
 
-fn rate_is_the_summed_density_derivative<const D: usize>(origin: f64, walls: bool) {
+fn rate_is_the_summed_density_derivative<const D: usize>(origin: f64, beside_walls: bool) {
     let s = {
         let mut s = scene::<D>(0.0, true);
         s.fluid[0].origin = vec![origin; D];
         s
     };
     let model = Model::<f64, D>::new(&s).unwrap();
-    let c = model.continuity.unwrap();
+    let walls = Walls::new(&model.walls).unwrap();
+    let c = model.density.continuity.unwrap();
     let mut seed = 7u64;
     let p = s.particles::<f64, D>();
     // A jittered lattice (no symmetry to hide a sign) and random velocities.
@@ -116,17 +126,32 @@ fn rate_is_the_summed_density_derivative<const D: usize>(origin: f64, walls: boo
     let (ahead, behind) = (moved(1.0), moved(-1.0));
     let mut near_wall = 0;
     for i in 0..x.len() {
-        let wall = model.walls.sample(&x[i]);
+        let wall = walls.sample(&x[i]);
         near_wall += usize::from(wall.is_some());
-        let rate =
-            physics::density_rate(&model, &c, i, nb.of(i), &x, &v, &m, &rho, &q, wall.as_ref());
+        let rate = physics::density_rate(
+            &model,
+            &walls,
+            &c,
+            i,
+            nb.of(i),
+            &x,
+            &v,
+            &m,
+            &rho,
+            &q,
+            wall.as_ref(),
+        );
         let fd = (summed(&model, &ahead, &m, i) - summed(&model, &behind, &m, i)) / (2.0 * eps);
         assert!(
             (rate - fd).abs() <= 1e-5 * fd.abs().max(rho[i]),
             "{D}D particle {i}: rate {rate}, d/dt of the sum {fd}"
         );
     }
-    assert_eq!(near_wall > 0, walls, "{D}D: particles within h of a wall");
+    assert_eq!(
+        near_wall > 0,
+        beside_walls,
+        "{D}D: particles within h of a wall"
+    );
 }
 
 #[test]
@@ -154,7 +179,8 @@ fn diffusion_leaves_the_hydrostatic_density_alone() {
         s
     };
     let model = Model::<f64, 2>::new(&s).unwrap();
-    let c = model.continuity.unwrap();
+    let walls = Walls::new(&model.walls).unwrap();
+    let c = model.density.continuity.unwrap();
     let p = s.particles::<f64, 2>();
     let x = p.positions;
     let top = x.iter().map(|x| x[1]).fold(f64::MIN, f64::max);
@@ -175,7 +201,10 @@ fn diffusion_leaves_the_hydrostatic_density_alone() {
         .map(|x| rho0 * (1.0 + rho0 * 9.81 * (top - x[1]) / b).powf(1.0 / gamma))
         .collect();
     assert!(rho.iter().copied().fold(0.0, f64::max) > 1.009 * rho0);
-    let q: Vec<f64> = rho.iter().map(|&r| r * model.eos.drho_dp(r)).collect();
+    let q: Vec<f64> = rho
+        .iter()
+        .map(|&r| r * model.pressure.eos.drho_dp(r))
+        .collect();
     let v = vec![SVector::zeros(); x.len()];
     let nb = neighbours(&x, model.h);
     // The linear correction: q = rho0 / c0^2 throughout; none: q = 0.
@@ -184,7 +213,20 @@ fn diffusion_leaves_the_hydrostatic_density_alone() {
     let (mut worst, mut scale, mut linear) = (0.0f64, 0.0f64, 0.0f64);
     for i in 0..x.len() {
         let rate = |q: &[f64]| {
-            physics::density_rate(&model, &c, i, nb.of(i), &x, &v, &p.masses, &rho, q, None).abs()
+            physics::density_rate(
+                &model,
+                &walls,
+                &c,
+                i,
+                nb.of(i),
+                &x,
+                &v,
+                &p.masses,
+                &rho,
+                q,
+                None,
+            )
+            .abs()
         };
         worst = worst.max(rate(&q));
         scale = scale.max(rate(&q_none));
@@ -203,17 +245,21 @@ fn diffusion_leaves_the_hydrostatic_density_alone() {
 /// `x` with densities `rho`.
 fn diffusion_rates(
     model: &Model<f64, 2>,
-    c: &sph_cpu::model::Continuity<f64>,
+    c: &sph_core::model::Continuity<f64>,
     x: &[SVector<f64, 2>],
     m: &[f64],
     rho: &[f64],
 ) -> (f64, f64) {
-    let q: Vec<f64> = rho.iter().map(|&r| r * model.eos.drho_dp(r)).collect();
+    let walls = Walls::new(&model.walls).unwrap();
+    let q: Vec<f64> = rho
+        .iter()
+        .map(|&r| r * model.pressure.eos.drho_dp(r))
+        .collect();
     let v = vec![SVector::zeros(); x.len()];
     let nb = neighbours(x, model.h);
     (0..x.len()).fold((0.0, 0.0), |(e, mass), i| {
-        let d = physics::density_rate(model, c, i, nb.of(i), x, &v, m, rho, &q, None);
-        let p = model.eos.pressure(rho[i]);
+        let d = physics::density_rate(model, &walls, c, i, nb.of(i), x, &v, m, rho, &q, None);
+        let p = model.pressure.eos.pressure(rho[i]);
         (
             e + m[i] * p / (rho[i] * rho[i]) * d,
             mass + m[i] / rho[i] * d,
@@ -248,7 +294,7 @@ fn dissipative_diffusion_cannot_raise_the_energy() {
                 dissipative,
             };
             let model = Model::<f64, 2>::new(&s).unwrap();
-            let c = model.continuity.unwrap();
+            let c = model.density.continuity.unwrap();
             let (energy, mass) = diffusion_rates(&model, &c, &x, &m, &rho);
             assert!(mass.abs() < 1e-9, "trial {trial}: sum V_i D_i = {mass}");
             if dissipative {

@@ -19,7 +19,14 @@ fn list_of<T: Real, const D: usize, X: sph_cpu::Executor>(
     h: T,
 ) -> NeighbourList {
     let mut list = NeighbourList::default();
-    build(exec, x, h, &mut Grid::default(), &mut list);
+    build(
+        exec,
+        &sph_core::Domain::open(),
+        x,
+        h,
+        &mut Grid::default(),
+        &mut list,
+    );
     list
 }
 use sph_cpu::{Rayon, Serial};
@@ -85,7 +92,14 @@ fn check<T: Real, const D: usize>(points: &[[f64; D]], h: f64) -> Result<(), Tes
     prop_assert_eq!(&again, &list, "rebuild on rayon gives a different order");
     // Reusing a list built for other particles must give the same result.
     let mut reused = list_of(&Serial, &x[..x.len() / 2], h * T::of(1.5));
-    build(&Serial, &x, h, &mut Grid::default(), &mut reused);
+    build(
+        &Serial,
+        &sph_core::Domain::open(),
+        &x,
+        h,
+        &mut Grid::default(),
+        &mut reused,
+    );
     prop_assert_eq!(&reused, &list);
     Ok(())
 }

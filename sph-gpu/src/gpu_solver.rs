@@ -472,6 +472,7 @@ impl<const D: usize> GpuSolver<D> {
             },
             guard_activations: self.stats.guard_activations + u64::from(w[st::GUARD]),
             particles_outside: 0,
+            iterations: 0,
         };
     }
 

@@ -1,37 +1,69 @@
-//! Density summation.
+//! Density: by summation, and the continuity equation's rate.
 
-use crate::model::{Continuity, Model};
+use super::pairs::pairs;
 use nalgebra::SVector;
-use sph_boundaries::WallSample;
+use sph_boundaries::{WallSample, Walls};
 use sph_core::Real;
 use sph_core::kernels::{Kernel, KernelVisitor};
+use sph_core::model::{Continuity, Model};
 
 /// `rho_i = sum_j m_j W(|x_i - x_j|)` over the neighbours (i itself
 /// included), plus the wall's share when the boundary model has one.
 #[inline]
 pub fn density<T: Real, const D: usize>(
     model: &Model<T, D>,
+    walls: &Walls<T, D>,
     i: usize,
     neighbours: &[u32],
     x: &[SVector<T, D>],
     m: &[T],
     wall: Option<&WallSample<T, D>>,
 ) -> T {
-    let mut rho = model.density_kernel.visit(Sum {
-        xi: x[i],
+    let mut rho = model.density.kernel.visit(Sum {
+        model,
+        i,
         neighbours,
         x,
         m,
     });
     if let Some(s) = wall {
-        rho += model.walls.density(s);
+        rho += walls.density(s);
+    }
+    rho
+}
+
+/// The summed density with each mass weighted by `weight` (the relaxation
+/// scheme's `sum_j m_j s_j W_ij`), plus the wall's share.
+#[inline]
+#[allow(clippy::too_many_arguments)] // the particle state, split by field
+pub fn weighted_density<T: Real, const D: usize>(
+    model: &Model<T, D>,
+    walls: &Walls<T, D>,
+    i: usize,
+    neighbours: &[u32],
+    x: &[SVector<T, D>],
+    m: &[T],
+    weight: &[T],
+    wall: Option<&WallSample<T, D>>,
+) -> T {
+    let mut rho = model.density.kernel.visit(WeightedSum {
+        model,
+        i,
+        neighbours,
+        x,
+        m,
+        weight,
+    });
+    if let Some(s) = wall {
+        rho += walls.density(s);
     }
     rho
 }
 
 /// The fluid part of the sum, monomorphised per kernel.
-struct Sum<'a, T, const D: usize> {
-    xi: SVector<T, D>,
+struct Sum<'a, T: Real, const D: usize> {
+    model: &'a Model<T, D>,
+    i: usize,
     neighbours: &'a [u32],
     x: &'a [SVector<T, D>],
     m: &'a [T],
@@ -42,24 +74,46 @@ impl<T: Real, const D: usize> KernelVisitor<T, D> for Sum<'_, T, D> {
     #[inline]
     fn visit<K: Kernel<T, D>>(self, kernel: &K) -> T {
         let mut rho = T::zero();
-        for &j in self.neighbours {
-            let j = j as usize;
-            rho += self.m[j] * kernel.w((self.xi - self.x[j]).norm());
+        for p in pairs(&self.model.domain, self.x[self.i], self.neighbours, self.x) {
+            rho += self.m[p.j] * kernel.w(p.d2.sqrt());
         }
         rho
     }
 }
 
-/// The continuity equation's `d rho_i / dt` (model's
-/// [`Continuity`](crate::model::Continuity)): `sum_j m_j (v_i - v_j) .
-/// grad W_ij` plus the walls' rate `rho0 grad(Gamma) . v_i` (the time
-/// derivative of the summation's wall share at rest walls), plus the
-/// density diffusion. `v` are the velocities the positions will move with,
-/// `q` each particle's `rho drho/dp` (the hydrostatic correction).
+/// The weighted sum, monomorphised per kernel.
+struct WeightedSum<'a, T: Real, const D: usize> {
+    model: &'a Model<T, D>,
+    i: usize,
+    neighbours: &'a [u32],
+    x: &'a [SVector<T, D>],
+    m: &'a [T],
+    weight: &'a [T],
+}
+
+impl<T: Real, const D: usize> KernelVisitor<T, D> for WeightedSum<'_, T, D> {
+    type Output = T;
+    #[inline]
+    fn visit<K: Kernel<T, D>>(self, kernel: &K) -> T {
+        let mut rho = T::zero();
+        for p in pairs(&self.model.domain, self.x[self.i], self.neighbours, self.x) {
+            rho += self.m[p.j] * self.weight[p.j] * kernel.w(p.d2.sqrt());
+        }
+        rho
+    }
+}
+
+/// The continuity equation's `d rho_i / dt` (the model's [`Continuity`]):
+/// `sum_j m_j (v_i - v_j) . grad W_ij` plus the walls' rate `rho0
+/// grad(Gamma) . v_i` (the time derivative of the summation's wall share at
+/// rest walls), plus the density diffusion. `v` are the velocities the
+/// positions will move with, `q` each particle's `rho drho/dp` (the
+/// hydrostatic correction).
 #[inline]
 #[allow(clippy::too_many_arguments)] // the particle state, split by field
 pub fn density_rate<T: Real, const D: usize>(
     model: &Model<T, D>,
+    walls: &Walls<T, D>,
     c: &Continuity<T>,
     i: usize,
     neighbours: &[u32],
@@ -70,7 +124,8 @@ pub fn density_rate<T: Real, const D: usize>(
     q: &[T],
     wall: Option<&WallSample<T, D>>,
 ) -> T {
-    let mut rate = model.density_kernel.visit(Rate {
+    let mut rate = model.density.kernel.visit(Rate {
+        model,
         c,
         gravity: model.gravity.unwrap_or_else(SVector::zeros),
         i,
@@ -82,13 +137,14 @@ pub fn density_rate<T: Real, const D: usize>(
         q,
     });
     if let Some(s) = wall {
-        rate += model.walls.density_rate(s, &v[i]);
+        rate += walls.density_rate(s, &v[i]);
     }
     rate
 }
 
 /// The fluid part of the rate, monomorphised per kernel.
-struct Rate<'a, T, const D: usize> {
+struct Rate<'a, T: Real, const D: usize> {
+    model: &'a Model<T, D>,
     c: &'a Continuity<T>,
     gravity: SVector<T, D>,
     i: usize,
@@ -105,17 +161,15 @@ impl<T: Real, const D: usize> KernelVisitor<T, D> for Rate<'_, T, D> {
     #[inline]
     fn visit<K: Kernel<T, D>>(self, kernel: &K) -> T {
         let (i, c) = (self.i, self.c);
-        let (xi, vi, rhoi, qi) = (self.x[i], self.v[i], self.rho[i], self.q[i]);
+        let (vi, rhoi, qi) = (self.v[i], self.rho[i], self.q[i]);
         let half = T::of(0.5);
         let (mut flux, mut diffusion) = (T::zero(), T::zero());
-        for &j in self.neighbours {
-            let j = j as usize;
+        for p in pairs(&self.model.domain, self.x[i], self.neighbours, self.x) {
+            let (j, r, d2) = (p.j, p.r, p.d2);
             if j == i {
                 continue;
             }
             // grad W_ij = r gf, r = x_i - x_j.
-            let r = xi - self.x[j];
-            let d2 = r.norm_squared();
             let gf = kernel.grad_factor(d2.sqrt());
             flux += self.m[j] * (vi - self.v[j]).dot(&r) * gf;
             // psi_ij . grad W_ij = -2 (rho_j - rho_i - rho^H_ji) r^2 gf /

@@ -1,11 +1,14 @@
 //! Per-particle physics, written once as pure functions over a neighbour
-//! slice. Executors only decide which particles a thread handles.
+//! slice. Executors only decide which particles a thread handles; schemes
+//! decide which functions a step calls.
 
 mod density;
 mod forces;
+mod pairs;
 
-pub use forces::State;
-
-pub use density::{density, density_rate};
-pub use forces::acceleration;
+pub use density::{density, density_rate, weighted_density};
+pub use forces::{
+    State, pressure_acceleration, pressure_pair, viscosity_acceleration, viscosity_pair,
+};
+pub use pairs::{Pair, pairs};
 pub use sph_core::cfl_time_step;

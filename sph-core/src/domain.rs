@@ -1,0 +1,186 @@
+//! The simulation box, and the one place a pair's displacement is formed.
+
+use crate::{ParameterError, Real};
+use nalgebra::SVector;
+
+/// The region particles live in: a box `[lower, upper]` with a periodic
+/// flag per axis.
+///
+/// Every pair displacement of every backend comes from
+/// [`displacement`](Self::displacement) (on the GPU, from the WGSL function
+/// of the same name in `shaders/domain.wgsl`): with a periodic axis it is
+/// the minimum image across the wrap, without one it is `x_i - x_j`
+/// exactly. Scenes cannot ask for periodic axes yet (that needs the
+/// neighbour search and the integrator to wrap as well); solvers built from
+/// a scene get [`Domain::open`].
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector2;
+/// use sph_core::Domain;
+/// let open = Domain::<f64, 2>::open();
+/// let (a, b) = (Vector2::new(0.9, 0.5), Vector2::new(0.1, 0.5));
+/// assert_eq!(open.displacement(&a, &b), a - b);
+/// let channel = Domain::new(Vector2::new(0.0, 0.0), Vector2::new(1.0, 1.0), [true, false]).unwrap();
+/// let r = channel.displacement(&a, &b);
+/// assert!((r.x + 0.2).abs() < 1e-12, "across the wrap: {r}");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Domain<T, const D: usize> {
+    lower: SVector<T, D>,
+    upper: SVector<T, D>,
+    periodic: [bool; D],
+    /// `upper - lower` on periodic axes, 0 on the others.
+    period: SVector<T, D>,
+    any_periodic: bool,
+}
+
+impl<T: Real, const D: usize> Domain<T, D> {
+    /// All of space, no axis periodic: displacements are `x_i - x_j`.
+    #[must_use]
+    pub fn open() -> Self {
+        crate::constants::assert_dimension::<D>();
+        let inf = T::of(f64::INFINITY);
+        Self {
+            lower: SVector::repeat(-inf),
+            upper: SVector::repeat(inf),
+            periodic: [false; D],
+            period: SVector::zeros(),
+            any_periodic: false,
+        }
+    }
+
+    /// The box `[lower, upper]` with the given periodic axes; an error where
+    /// a periodic axis has no finite, positive length.
+    pub fn new(
+        lower: SVector<T, D>,
+        upper: SVector<T, D>,
+        periodic: [bool; D],
+    ) -> Result<Self, ParameterError> {
+        crate::constants::assert_dimension::<D>();
+        let mut period = SVector::zeros();
+        for k in 0..D {
+            let length = (upper[k] - lower[k]).as_f64();
+            let ordered = matches!(
+                lower[k].partial_cmp(&upper[k]),
+                Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+            );
+            if !ordered {
+                return Err(ParameterError::plain(
+                    &format!("domain.upper[{k}]"),
+                    &format!(
+                        "must be >= domain.lower[{k}] ({}), got {}",
+                        lower[k].as_f64(),
+                        upper[k].as_f64()
+                    ),
+                ));
+            }
+            if periodic[k] {
+                if !(length.is_finite() && length > 0.0) {
+                    return Err(ParameterError::new(
+                        &format!("domain.periodic[{k}]"),
+                        "a periodic axis needs a finite length > 0",
+                        length,
+                    ));
+                }
+                period[k] = upper[k] - lower[k];
+            }
+        }
+        Ok(Self {
+            lower,
+            upper,
+            periodic,
+            period,
+            any_periodic: periodic.iter().any(|&p| p),
+        })
+    }
+
+    /// The lower corner (`-inf` on open axes of [`open`](Self::open)).
+    #[must_use]
+    pub fn lower(&self) -> &SVector<T, D> {
+        &self.lower
+    }
+
+    /// The upper corner.
+    #[must_use]
+    pub fn upper(&self) -> &SVector<T, D> {
+        &self.upper
+    }
+
+    /// Which axes wrap.
+    #[must_use]
+    pub fn periodic(&self) -> [bool; D] {
+        self.periodic
+    }
+
+    /// Whether any axis wraps.
+    #[must_use]
+    pub fn is_periodic(&self) -> bool {
+        self.any_periodic
+    }
+
+    /// `x_i - x_j`, through the wrap on periodic axes (the minimum image:
+    /// each periodic component in `[-L/2, L/2]`). Without periodic axes it
+    /// is the plain difference, bit for bit.
+    #[inline(always)]
+    #[must_use]
+    pub fn displacement(&self, xi: &SVector<T, D>, xj: &SVector<T, D>) -> SVector<T, D> {
+        let mut r = xi - xj;
+        if self.any_periodic {
+            for k in 0..D {
+                if self.periodic[k] {
+                    let (l, c) = (self.period[k], r[k]);
+                    r[k] = c - l * (c / l).round();
+                }
+            }
+        }
+        r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn open_domain_is_the_plain_difference_bitwise() {
+        let d = Domain::<f32, 3>::open();
+        let (a, b) = (
+            Vector3::new(0.1f32, -2.5, 7.0),
+            Vector3::new(1e-8f32, 3.0, -7.0),
+        );
+        let r = d.displacement(&a, &b);
+        let want = a - b;
+        for k in 0..3 {
+            assert_eq!(r[k].to_bits(), want[k].to_bits());
+        }
+    }
+
+    #[test]
+    fn periodic_axis_gives_the_minimum_image() {
+        let lo = Vector3::new(0.0f64, 0.0, 0.0);
+        let hi = Vector3::new(2.0, 1.0, 1.0);
+        let d = Domain::new(lo, hi, [true, false, true]).unwrap();
+        let r = d.displacement(&Vector3::new(1.9, 0.9, 0.05), &Vector3::new(0.1, 0.1, 0.95));
+        assert!((r.x + 0.2).abs() < 1e-12, "{r}");
+        assert!(
+            (r.y - 0.8).abs() < 1e-12,
+            "the open axis does not wrap: {r}"
+        );
+        assert!((r.z - 0.1).abs() < 1e-12, "{r}");
+        // Antisymmetric, as every pair term needs.
+        let back = d.displacement(&Vector3::new(0.1, 0.1, 0.95), &Vector3::new(1.9, 0.9, 0.05));
+        assert!((r + back).norm() < 1e-12);
+    }
+
+    #[test]
+    fn a_periodic_axis_needs_a_length() {
+        let lo = Vector3::new(0.0f64, 0.0, 0.0);
+        let inf = Vector3::new(f64::INFINITY, 1.0, 1.0);
+        assert!(Domain::new(lo, inf, [true, false, false]).is_err());
+        assert!(Domain::new(lo, lo, [false, true, false]).is_err());
+        assert!(Domain::new(lo, inf, [false, true, false]).is_ok());
+        assert!(Domain::new(inf, lo, [false; 3]).is_err());
+    }
+}

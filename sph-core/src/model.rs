@@ -1,0 +1,125 @@
+//! The scene interpreted once: which terms a solver computes, with their
+//! constants, kernels, equation of state, walls and time stepping.
+//!
+//! [`Model::new`] is the one place a [`Scene`]'s physics is read. Every
+//! backend builds from the model (and the initial [`Particles`]) and from
+//! nothing else, so that a term the scene does not enable is absent on
+//! every backend alike: a Monaghan viscosity with `alpha = beta = 0`, a
+//! Mueller viscosity with `mu = 0` and a zero gravity are `None` here.
+
+mod resolve;
+mod terms;
+mod time_stepping;
+mod walls;
+
+pub use terms::{Continuity, DensityModel, PressureModel, Viscosity};
+pub use time_stepping::TimeStepping;
+pub use walls::{FrictionModel, WallKind, WallsModel};
+
+use crate::Real;
+use crate::domain::Domain;
+use crate::scene::{Damping, Particles, Scene};
+use nalgebra::SVector;
+
+/// The time-stepping scheme a model runs: the ordered stages (CPU) or
+/// passes (GPU) of one step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum SchemeKind {
+    /// Explicit weakly compressible SPH (Monaghan 1994; Becker & Teschner
+    /// 2007): density, equation of state, forces, symplectic Euler.
+    #[default]
+    Wcsph,
+    /// A test scheme for the iteration construct, not reachable from scene
+    /// files: each step relaxes per-particle weights `s_i` until the
+    /// weighted summed density `sum_j m_j s_j W_ij` equals the rest density
+    /// (Richardson's iteration `s_i += (rho0 - rho_i(s)) / rho0`, which
+    /// converges where the kernel matrix is positive definite, as Wendland
+    /// C2's is), warm-started from the previous step's weights. Nothing
+    /// moves; the densities the step reports are the weighted ones.
+    Relaxation {
+        /// Stop when the mean `|rho0 - rho_i(s)| / rho0` is at most this.
+        tolerance: f64,
+        /// The most iterations per step.
+        max_iterations: u32,
+    },
+}
+
+impl SchemeKind {
+    /// The scheme's name, as the backends' scheme modules are named.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            SchemeKind::Wcsph => "wcsph",
+            SchemeKind::Relaxation { .. } => "relaxation",
+        }
+    }
+}
+
+/// Everything a step computes, in precision `T` and dimension `D`; only
+/// what the scene enables.
+///
+/// # Example
+/// ```
+/// use sph_core::model::Model;
+/// use sph_core::scene::Scene;
+/// let mut scene = Scene::from_toml_str(include_str!("../tests/data/minimal_2d.toml")).unwrap();
+/// scene.physics.viscosity = sph_core::scene::ViscositySpec::Monaghan { alpha: 0.0, beta: 0.0 };
+/// let model = Model::<f32, 2>::new(&scene).unwrap();
+/// assert!(model.viscosity.is_none(), "a term with zero coefficients is no term");
+/// assert_eq!(model.scheme.name(), "wcsph");
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model<T: Real, const D: usize> {
+    /// The time-stepping scheme.
+    pub scheme: SchemeKind,
+    /// Kernel support radius h (the neighbour search's cell size).
+    pub h: T,
+    /// Rest density rho0.
+    pub rest_density: T,
+    /// The simulation box and its periodic axes.
+    pub domain: Domain<T, D>,
+    /// How densities are found (summation or the continuity equation).
+    pub density: DensityModel<T, D>,
+    /// The pressure force: kernel, equation of state, form.
+    pub pressure: PressureModel<T, D>,
+    /// The viscosity term; `None` when the scene has none or its
+    /// coefficients are zero.
+    pub viscosity: Option<Viscosity<T, D>>,
+    /// Gravity; `None` when it is zero.
+    pub gravity: Option<SVector<T, D>>,
+    /// The walls: geometry, boundary model, friction and guard.
+    pub walls: WallsModel<D>,
+    /// How dt is chosen.
+    pub time_step: TimeStepping<T>,
+    /// Dynamic relaxation of a settling phase.
+    pub damping: Option<Damping>,
+    /// Speed beyond which the state counts as exploded.
+    pub speed_limit: T,
+    /// Speed of sound at rest density (the CFL limit, Monaghan's viscosity).
+    pub sound_speed: T,
+    /// Kinematic viscosity of the CFL viscous limit (0 without viscosity).
+    pub kinematic_viscosity: T,
+    /// Reorder the particle arrays every this many steps.
+    pub reorder_every: u64,
+}
+
+/// A solver's starting point: the model and the initial particles, both
+/// from one scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Setup<T: Real, const D: usize> {
+    /// The resolved model.
+    pub model: Model<T, D>,
+    /// Initial state, in id order.
+    pub particles: Particles<T, D>,
+}
+
+impl<T: Real, const D: usize> Setup<T, D> {
+    /// Validates `scene` and resolves its model and particles.
+    pub fn new(scene: &Scene) -> Result<Self, crate::SolverError> {
+        let model = Model::new(scene)?;
+        Ok(Self {
+            model,
+            particles: scene.particles::<T, D>(),
+        })
+    }
+}

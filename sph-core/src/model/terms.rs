@@ -1,0 +1,80 @@
+//! The terms of the resolved model.
+
+use crate::Real;
+use crate::eos::Eos;
+use crate::kernels::{AnyKernel, AnyLaplacianKernel};
+use crate::scene::PressureForm;
+
+/// How each particle's density is found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DensityModel<T, const D: usize> {
+    /// The density kernel (summation, and the continuity equation's
+    /// gradient).
+    pub kernel: AnyKernel<T, D>,
+    /// The continuity equation, or `None`: density by summation.
+    pub continuity: Option<Continuity<T>>,
+}
+
+/// The continuity equation's density, with Molteni & Colagrossi's (2009)
+/// diffusion less its hydrostatic part (Fourtakas et al. 2019); see
+/// [`DensitySpec::Continuity`](crate::scene::DensitySpec::Continuity) and
+/// [`Scene::density_diffusion`](crate::scene::Scene::density_diffusion).
+/// The hydrostatic density difference of a pair,
+/// `rho^H_j - rho^H_i = (q_i + q_j) / 2 g . (x_j - x_i)` with
+/// `q = rho drho/dp` per particle (the trapezoid rule of
+/// `d rho / dy = -rho g / c^2(rho)`, exact to second order, for any
+/// equation of state), is removed from the diffused differences.
+///
+/// With `dissipative`, a pair's diffused excess is `minmod(excess, rho_j -
+/// rho_i)`: the diffusion then cannot raise the energy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Continuity<T> {
+    /// `2 delta h_s c0`: the diffusion's factor (`h_s = h / 2`).
+    pub diffusion: T,
+    /// `0.01 h_s^2`, keeping `1 / r^2` finite.
+    pub eta2: T,
+    /// Keep only the pairs whose diffusion cannot raise the energy.
+    pub dissipative: bool,
+}
+
+/// The pressure force.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PressureModel<T, const D: usize> {
+    /// The pressure-gradient kernel (also Monaghan viscosity's).
+    pub kernel: AnyKernel<T, D>,
+    /// The equation of state.
+    pub eos: Eos<T>,
+    /// The form of the pressure sum.
+    pub form: PressureForm,
+}
+
+/// The viscosity term.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Viscosity<T, const D: usize> {
+    /// Mueller et al. 2003: `mu / rho_i sum (v_j - v_i) m_j / rho_j lap W`.
+    Mueller {
+        /// Dynamic viscosity, > 0.
+        mu: T,
+        /// The Laplacian kernel.
+        kernel: AnyLaplacianKernel<T, D>,
+    },
+    /// Monaghan 1992 artificial viscosity on the pressure kernel's
+    /// gradient (not both coefficients zero).
+    Monaghan {
+        /// Linear coefficient.
+        alpha: T,
+        /// Quadratic coefficient.
+        beta: T,
+    },
+}
+
+impl<T: Real, const D: usize> Viscosity<T, D> {
+    /// The term's name, for shader definitions and reports.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            Viscosity::Mueller { .. } => "mueller",
+            Viscosity::Monaghan { .. } => "monaghan",
+        }
+    }
+}

@@ -1,0 +1,225 @@
+//! Explicit weakly compressible SPH (Monaghan 1994; Becker & Teschner
+//! 2007), the step of DESIGN section 4: neighbours, density and the
+//! equation of state, forces, the time step, symplectic Euler, guard and
+//! stability checks, commit.
+
+mod forces;
+
+use super::{Node, Scheme};
+use crate::cpu_solver::CpuSolver;
+use crate::executor::Executor;
+use crate::physics::{self, State};
+use crate::step::Bad;
+use sph_core::model::Model;
+use sph_core::{Real, SolverError};
+
+/// The wcsph step for `model`: only the stages its terms need (the
+/// continuity stage only with the continuity equation's density).
+pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
+    model: &Model<T, D>,
+) -> Scheme<CpuSolver<T, D, X>> {
+    let mut nodes: Vec<Node<CpuSolver<T, D, X>>> = vec![
+        Node::stage("reorder", CpuSolver::reorder_stage),
+        Node::stage("neighbours", |s| {
+            s.neighbour_stage();
+            Ok(())
+        }),
+        Node::stage("density", |s| {
+            s.density_stage();
+            Ok(())
+        }),
+        Node::stage("check density", CpuSolver::check_density_stage),
+        Node::stage("forces", |s| {
+            s.force_stage();
+            Ok(())
+        }),
+        Node::stage("time step", CpuSolver::time_step_stage),
+        Node::stage("kick", kick),
+    ];
+    if model.density.continuity.is_some() {
+        nodes.push(Node::stage("continuity", continuity));
+    }
+    nodes.push(Node::stage("drift", drift));
+    nodes.push(Node::stage("commit", commit));
+    Scheme {
+        name: "wcsph",
+        nodes,
+    }
+}
+
+impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
+    /// Stage 4: the acceleration of every particle from the densities and
+    /// pressures of [`density_stage`](Self::density_stage), with the
+    /// per-particle factors of the pair terms formed once. Public for stage
+    /// benchmarks.
+    pub fn force_stage(&mut self) {
+        let (m, rho, p) = (&self.m, &self.rho_new, &self.p_new);
+        self.exec.for_chunks2(
+            &mut self.p_over_rho2,
+            &mut self.volume,
+            |start, pr2, vol| {
+                for k in 0..pr2.len() {
+                    let i = start + k;
+                    pr2[k] = p[i] / (rho[i] * rho[i]);
+                    vol[k] = m[i] / rho[i];
+                }
+            },
+        );
+        let (model, walls) = (&self.model, &self.walls);
+        let state = State {
+            x: &self.x,
+            v: &self.v,
+            m: &self.m,
+            rho: &self.rho_new,
+            p: &self.p_new,
+            p_over_rho2: &self.p_over_rho2,
+            volume: &self.volume,
+        };
+        let (nb, wall) = (&self.neighbours, &self.wall);
+        self.exec.for_chunks(&mut self.a, |start, out| {
+            for (k, a) in out.iter_mut().enumerate() {
+                let i = start + k;
+                *a = forces::acceleration(
+                    model,
+                    walls,
+                    i,
+                    nb.of(i),
+                    &state,
+                    wall.get(i).and_then(Option::as_ref),
+                );
+            }
+        });
+    }
+}
+
+/// Velocities first (symplectic Euler): `v + a dt`, relaxed while the
+/// scene's damping lasts (`v <- (v + a dt) / (1 + rate dt)`). The
+/// continuity equation then moves the density with the velocities the
+/// positions will move with.
+fn kick<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    let dt = s.current.dt;
+    let relax = match s.model.damping {
+        Some(d) if s.time < d.until => T::of(1.0 / (1.0 + d.rate * dt.as_f64())),
+        _ => T::one(),
+    };
+    let (v, a) = (&s.v, &s.a);
+    s.exec.for_chunks(&mut s.v_new, |start, vs| {
+        for (k, vn) in vs.iter_mut().enumerate() {
+            let i = start + k;
+            *vn = (v[i] + a[i] * dt) * relax;
+        }
+    });
+    Ok(())
+}
+
+/// The continuity equation's density at the end of the step, from the
+/// kicked velocities at the step's positions.
+fn continuity<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    let Some(c) = s.model.density.continuity else {
+        return Ok(());
+    };
+    let dt = s.current.dt;
+    let n = s.x.len();
+    let (model, walls) = (&s.model, &s.walls);
+    s.drho_q.resize(n, T::zero());
+    let rho = &s.rho;
+    s.exec.for_chunks(&mut s.drho_q, |start, out| {
+        for (k, q) in out.iter_mut().enumerate() {
+            let r = rho[start + k];
+            *q = r * model.pressure.eos.drho_dp(r);
+        }
+    });
+    let (x, m, nb, wall, vn, q) = (&s.x, &s.m, &s.neighbours, &s.wall, &s.v_new, &s.drho_q);
+    s.rho_next.resize(n, T::zero());
+    s.exec.for_chunks(&mut s.rho_next, |start, out| {
+        for (k, r) in out.iter_mut().enumerate() {
+            let i = start + k;
+            let w = wall.get(i).and_then(Option::as_ref);
+            *r = rho[i]
+                + dt * physics::density_rate(model, walls, &c, i, nb.of(i), x, vn, m, rho, q, w);
+        }
+    });
+    match s.first_bad_density(&s.rho_next) {
+        Some(b) => Err(s.unstable(b)),
+        None => Ok(()),
+    }
+}
+
+/// Positions `x + v dt` with the kicked velocities, then the guard, the
+/// stability check (finite position, speed below the limit) and the count
+/// of particles inside the solid.
+fn drift<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    let dt = s.current.dt;
+    let limit2 = s.model.speed_limit * s.model.speed_limit;
+    let (x, ids, walls) = (&s.x, &s.id, &s.walls);
+    let results = s
+        .exec
+        .for_chunks2(&mut s.x_new, &mut s.v_new, |start, xs, vs| {
+            let mut guarded = 0u64;
+            let mut outside = 0u64;
+            let mut bad: Bad = None;
+            let mut vmax2 = T::zero();
+            for k in 0..xs.len() {
+                let i = start + k;
+                let mut vn = vs[k];
+                let mut xn = x[i] + vn * dt;
+                if walls.guard(&mut xn, &mut vn) {
+                    guarded += 1;
+                }
+                outside += u64::from(walls.is_outside(&xn));
+                let v2 = vn.norm_squared();
+                let problem = if !xn.iter().all(|c| c.finite()) {
+                    Some(("position", xn.norm().as_f64()))
+                } else if !v2.finite() || v2 > limit2 {
+                    Some(("velocity", v2.sqrt().as_f64()))
+                } else {
+                    None
+                };
+                if let Some((q, val)) = problem
+                    && bad.is_none_or(|b| ids[i] < b.0)
+                {
+                    bad = Some((ids[i], q, val));
+                }
+                vmax2 = vmax2.max(v2);
+                xs[k] = xn;
+                vs[k] = vn;
+            }
+            (guarded, outside, bad, vmax2)
+        });
+    s.current.guarded = results.iter().map(|r| r.0).sum();
+    s.current.outside = results.iter().map(|r| r.1).sum();
+    s.current.vmax = results.iter().map(|r| r.3).fold(T::zero(), T::max).sqrt();
+    match s.first_bad(results.into_iter().map(|r| r.2).collect()) {
+        Some(b) => Err(s.unstable(b)),
+        None => Ok(()),
+    }
+}
+
+/// Every check passed: the new state replaces the old, and the step is
+/// booked.
+fn commit<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    std::mem::swap(&mut s.x, &mut s.x_new);
+    std::mem::swap(&mut s.v, &mut s.v_new);
+    if s.model.density.continuity.is_some() {
+        std::mem::swap(&mut s.rho, &mut s.rho_next);
+        let (rho, eos) = (&s.rho, &s.model.pressure.eos);
+        s.exec.for_chunks(&mut s.p, |start, p| {
+            for (k, p) in p.iter_mut().enumerate() {
+                *p = eos.pressure(rho[start + k]);
+            }
+        });
+    } else {
+        std::mem::swap(&mut s.rho, &mut s.rho_new);
+        std::mem::swap(&mut s.p, &mut s.p_new);
+    }
+    s.book_step();
+    Ok(())
+}
