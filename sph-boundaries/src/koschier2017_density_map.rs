@@ -278,6 +278,12 @@ impl<T: Real, const D: usize> DensityMap<T, D> {
         (normal * (gn.min(T::zero()) * an), gt * at)
     }
 
+    /// The table's intervals of `[0, h]` (its samples number one more).
+    #[must_use]
+    pub fn intervals(&self) -> usize {
+        self.intervals
+    }
+
     /// The support h: the wall does nothing for `phi >= h`.
     pub fn range(&self) -> T {
         self.h

@@ -8,7 +8,8 @@ use crate::status;
 use nalgebra::SVector;
 use sph_boundaries::DensityMap;
 use sph_core::SolverError;
-use sph_core::scene::{BoundaryModel, Scene};
+use sph_core::model::{Model, SchemeKind};
+use sph_core::scene::Particles;
 use wgpu::util::DeviceExt;
 
 /// Every buffer of one solver.
@@ -45,6 +46,11 @@ pub struct Buffers {
     pub params: wgpu::Buffer,
     nbr_count: wgpu::Buffer,
     nbr_list: wgpu::Buffer,
+    /// The scheme's carried field (the relaxation's weights).
+    pub carried: wgpu::Buffer,
+    carried_tmp: wgpu::Buffer,
+    /// Intervals of the density-map table (1 without a map).
+    pub table_intervals: u32,
 }
 
 const STORAGE: wgpu::BufferUsages = wgpu::BufferUsages::STORAGE
@@ -77,11 +83,14 @@ fn max_binding(ctx: &GpuContext) -> u64 {
 }
 
 impl Buffers {
-    /// The buffers for `scene`'s particles (lists empty until
+    /// The buffers for `model`'s `particles` (lists empty until
     /// [`resize_lists`](Self::resize_lists)), or a capacity error naming the
     /// most particles the device can hold.
-    pub fn new<const D: usize>(ctx: &GpuContext, scene: &Scene) -> Result<Self, SolverError> {
-        let particles = scene.particles::<f32, D>();
+    pub fn new<const D: usize>(
+        ctx: &GpuContext,
+        model: &Model<f32, D>,
+        particles: &Particles<f32, D>,
+    ) -> Result<Self, SolverError> {
         let n = particles.positions.len();
         let buckets = (2 * n.max(1)).next_power_of_two();
         let per_particle = 16u64;
@@ -106,24 +115,31 @@ impl Buffers {
         let mut v0 = vec4(&particles.velocities);
         // Continuity density is state, in the velocities' w (ping-ponged
         // and reordered with them), from rho0.
-        if !scene.physics.density.is_summation() {
+        if model.density.continuity.is_some() {
             for v in &mut v0 {
-                v[3] = scene.physics.rest_density as f32;
+                v[3] = model.rest_density;
             }
         }
         let ids: Vec<u32> = (0..n as u32).collect();
-        let table_data: Vec<[f32; 4]> = match scene.boundary.model {
-            BoundaryModel::DensityMap { resolution, .. } => {
-                let map = DensityMap::<f64, D>::for_scene(scene, resolution)?;
-                (0..=resolution)
-                    .map(|i| {
-                        let (g, s) = map.table_entry(i);
-                        let (an, at) = map.moment_entry(i);
-                        [g as f32, s as f32, an as f32, at as f32]
-                    })
-                    .collect()
-            }
-            _ => vec![[0.0; 4]; 2],
+        let (table_data, table_intervals): (Vec<[f32; 4]>, u32) =
+            match DensityMap::<f64, D>::for_walls(&model.walls)? {
+                Some(map) => {
+                    let intervals = map.intervals();
+                    let data = (0..=intervals)
+                        .map(|i| {
+                            let (g, s) = map.table_entry(i);
+                            let (an, at) = map.moment_entry(i);
+                            [g as f32, s as f32, an as f32, at as f32]
+                        })
+                        .collect();
+                    (data, intervals as u32)
+                }
+                None => (vec![[0.0; 4]; 2], 1),
+            };
+        // The relaxation's weights start at 1: the summed density.
+        let carried: Vec<f32> = match model.scheme {
+            SchemeKind::Relaxation { .. } => vec![1.0; n],
+            SchemeKind::Wcsph => Vec::new(),
         };
         let nb = n as u64;
         Ok(Self {
@@ -167,6 +183,13 @@ impl Buffers {
             }),
             nbr_count: zeros(device, "neighbour counts", nb * 4),
             nbr_list: zeros(device, "neighbour lists", 16),
+            carried: if carried.is_empty() {
+                zeros(device, "carried field", 16)
+            } else {
+                init(device, "carried field", bytemuck::cast_slice(&carried))
+            },
+            carried_tmp: zeros(device, "carried field in bucket order", nb.max(4) * 4),
+            table_intervals,
         })
     }
 
@@ -186,6 +209,11 @@ impl Buffers {
         }
         self.nbr_list = list;
         Ok(true)
+    }
+
+    /// The buffer bound at `binding` for ping-pong parity `c`.
+    pub fn at(&self, binding: u32, c: usize) -> Option<&wgpu::Buffer> {
+        Buf::at(binding).map(|b| self.get(b, c))
     }
 
     /// The buffer `buf` for ping-pong parity `c`.
@@ -211,6 +239,8 @@ impl Buffers {
             Buf::Status => &self.status,
             Buf::NbrCount => &self.nbr_count,
             Buf::NbrList => &self.nbr_list,
+            Buf::Carried => &self.carried,
+            Buf::CarriedTmp => &self.carried_tmp,
         }
     }
 }

@@ -1,10 +1,18 @@
 //! The GPU context: instance, adapter, device and queue, built once.
 
+use crate::pipelines::{Compiled, compute_pipeline};
+use crate::shaders::bindings_of;
 use sph_core::SolverError;
+use std::collections::HashMap;
+use std::sync::Mutex;
 
 /// A wgpu device on the Vulkan backend, with the adapter it came from.
 /// Built once and shared by every pipeline; tests may build their own from
 /// a device and queue they already hold ([`GpuContext::from_parts`]).
+///
+/// It keeps the pipelines it has compiled, by their composed shader: two
+/// solvers whose scenes make the same choices (a resized scene, another
+/// rest density) share them.
 #[derive(Debug)]
 pub struct GpuContext {
     /// The logical device.
@@ -13,6 +21,14 @@ pub struct GpuContext {
     pub queue: wgpu::Queue,
     /// What the adapter says about itself (name, driver, type).
     pub info: wgpu::AdapterInfo,
+    pipelines: Mutex<PipelineCache>,
+}
+
+/// Compiled pipelines by the text of their composed shader and entry.
+#[derive(Debug, Default)]
+struct PipelineCache {
+    compiled: HashMap<(String, String), Compiled>,
+    misses: u64,
 }
 
 impl GpuContext {
@@ -51,11 +67,7 @@ impl GpuContext {
                 info.name
             ))
         })?;
-        Ok(Self {
-            device,
-            queue,
-            info,
-        })
+        Ok(Self::from_parts(device, queue, info))
     }
 
     /// A context over a device and queue the caller already holds.
@@ -65,7 +77,58 @@ impl GpuContext {
             device,
             queue,
             info,
+            pipelines: Mutex::new(PipelineCache::default()),
         }
+    }
+
+    /// The pipeline of entry `entry` of the composed, validated `module`
+    /// (named `label`), compiled on first use and kept; its bind-group
+    /// layout is read from the module's own bindings.
+    pub fn pipeline(
+        &self,
+        label: &str,
+        module: &naga::Module,
+        entry: &str,
+    ) -> Result<Compiled, SolverError> {
+        // The module's WGSL is its identity: equal text, equal pipeline.
+        let info = naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::default(),
+        )
+        .validate(module)
+        .map_err(|e| SolverError::Device(format!("shader {label} does not validate: {e:?}")))?;
+        let text = naga::back::wgsl::write_string(
+            module,
+            &info,
+            naga::back::wgsl::WriterFlags::empty(),
+        )
+        .map_err(|e| SolverError::Device(format!("shader {label} cannot be written: {e}")))?;
+        let key = (text, entry.to_owned());
+        let mut cache = self.pipelines.lock().map_err(|_| {
+            SolverError::Device("the pipeline cache was poisoned by a panic".into())
+        })?;
+        if let Some(c) = cache.compiled.get(&key) {
+            return Ok(c.clone());
+        }
+        let bindings =
+            bindings_of(module, entry, label).map_err(|e| SolverError::Device(e.to_string()))?;
+        let shader = self
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(module.clone())),
+            });
+        let compiled = compute_pipeline(&self.device, &shader, entry, &bindings);
+        cache.misses += 1;
+        cache.compiled.insert(key, compiled.clone());
+        Ok(compiled)
+    }
+
+    /// How many pipelines this context has compiled (each distinct shader
+    /// once, however many solvers use it).
+    #[must_use]
+    pub fn pipelines_compiled(&self) -> u64 {
+        self.pipelines.lock().map_or(0, |c| c.misses)
     }
 
     /// `name (driver, device type)`, for reports.

@@ -3,23 +3,25 @@
 use crate::buffers::Buffers;
 use crate::context::GpuContext;
 use crate::layout::Params;
-use crate::passes::{self, Buf, NeighbourMode, Pass};
-use crate::pipelines::{compute_pipeline, dispatch_size};
+use crate::passes::{Buf, NeighbourMode, Pass};
+use crate::pipelines::{Compiled, dispatch_size};
 use crate::scan::Scan;
+use crate::scheme::{self, GpuScheme, PassNode};
+use crate::shaders::{ShaderDefs, ShaderLibrary};
 use crate::status::{self as st, f32_at, u64_at};
-use crate::{WORKGROUP_SIZE, readback, step_wgsl};
+use crate::{WORKGROUP_SIZE, readback};
 use nalgebra::SVector;
-use sph_boundaries::Walls;
+use sph_core::geometry::Sdf;
+use sph_core::model::{Model, SchemeKind, Setup};
 use sph_core::scene::Scene;
-use sph_core::{NeighbourStats, ParameterError, Snapshot, Solver, SolverError, StepStats};
+use sph_core::{NeighbourStats, Snapshot, Solver, SolverError, StepStats, has_landed};
 use std::sync::Arc;
 
 /// A pass's pipeline and its bind groups, one per parity of the
 /// position/velocity ping-pong.
 struct Prepared {
     pass: Pass,
-    pipeline: wgpu::ComputePipeline,
-    layout: wgpu::BindGroupLayout,
+    compiled: Compiled,
     bind: Option<[wgpu::BindGroup; 2]>,
 }
 
@@ -30,15 +32,21 @@ struct Batch {
     halt: u32,
 }
 
+/// The most dispatches one submission records (a scheme with long
+/// iterated groups takes fewer steps per batch).
+const MAX_DISPATCHES: usize = 8192;
+
 /// SPH on a GPU through wgpu (f32).
 ///
-/// The whole step runs on the device: hashing with `atomicAdd` counts, a
-/// multi-level scan, scatter into bucket order, periodic reordering of the
-/// particle arrays into that order, neighbour lists (or the 3^D cells on the
-/// fly, [`NeighbourMode`]), density, forces, the CFL step and integration.
-/// Steps are submitted in batches of up to 64 with one readback of a few
-/// hundred status bytes per batch; `snapshot` reads the state, in original
-/// particle order.
+/// Built from the resolved model ([`Setup`]); a step runs the model's
+/// scheme ([`scheme`](crate::scheme)) as passes composed from the shader
+/// files ([`ShaderLibrary`]). The whole step runs on the device: hashing
+/// with `atomicAdd` counts, a multi-level scan, scatter into bucket order,
+/// periodic reordering of the particle arrays into that order, neighbour
+/// lists (or the 3^D cells on the fly, [`NeighbourMode`]), density, forces,
+/// the CFL step and integration. Steps are submitted in batches of up to 64
+/// with one readback of a few hundred status bytes per batch; `snapshot`
+/// reads the state, in original particle order.
 ///
 /// Neighbour lists have one capacity for all particles, taken from the last
 /// maximum with a margin. A step whose lists overflow stops the batch before
@@ -47,9 +55,11 @@ struct Batch {
 /// buffer limits, the solver falls back to on-the-fly neighbours.
 pub struct GpuSolver<const D: usize> {
     ctx: Arc<GpuContext>,
-    scene: Scene,
+    model: Model<f32, D>,
+    library: ShaderLibrary,
+    scheme: GpuScheme,
+    params: Params,
     n: u32,
-    mask: u32,
     mode: NeighbourMode,
     cap: u32,
     regrows: u64,
@@ -60,17 +70,17 @@ pub struct GpuSolver<const D: usize> {
     time: f64,
     stats: StepStats,
     speed_bits: u32,
-    walls: Walls<f64, D>,
 }
 
 impl<const D: usize> std::fmt::Debug for GpuSolver<D> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "GpuSolver<{D}>({} particles on {}, {:?} neighbours)",
+            "GpuSolver<{D}>({} particles on {}, {:?} neighbours, {})",
             self.n,
             self.ctx.describe(),
-            self.mode
+            self.mode,
+            self.scheme.name
         )
     }
 }
@@ -78,6 +88,10 @@ impl<const D: usize> std::fmt::Debug for GpuSolver<D> {
 /// The list capacity for a largest neighbour count of `max`.
 fn capacity_for(max: u32) -> u32 {
     max + max / 4 + 4
+}
+
+fn shader_error(e: crate::shaders::ShaderError) -> SolverError {
+    SolverError::Device(e.to_string())
 }
 
 impl<const D: usize> GpuSolver<D> {
@@ -93,30 +107,49 @@ impl<const D: usize> GpuSolver<D> {
         ctx: Arc<GpuContext>,
         mode: NeighbourMode,
     ) -> Result<Self, SolverError> {
+        Self::from_setup(Setup::new(scene)?, ctx, mode)
+    }
+
+    /// Builds the solver for a resolved model and its initial particles on
+    /// `ctx`, finding neighbours by `mode`.
+    pub fn from_setup(
+        setup: Setup<f32, D>,
+        ctx: Arc<GpuContext>,
+        mode: NeighbourMode,
+    ) -> Result<Self, SolverError> {
         sph_core::constants::assert_dimension::<D>();
-        scene.validate().map_err(SolverError::InvalidScene)?;
-        if scene.dimension != D {
-            return Err(ParameterError::plain(
-                "dimension",
-                &format!("the scene is {}D, the solver {D}D", scene.dimension),
-            )
-            .into());
+        let Setup { model, particles } = setup;
+        if model.domain.is_periodic() {
+            return Err(SolverError::Unsupported(
+                "periodic domains: the GPU neighbour search does not wrap yet".into(),
+            ));
         }
-        let walls = Walls::<f64, D>::from_scene(scene)?;
+        let outside = {
+            let sdf = model.walls.geometry.build::<f32, D>()?;
+            particles
+                .positions
+                .iter()
+                .filter(|x| sdf.distance(x) < 0.0)
+                .count() as u64
+        };
+        let mut library = ShaderLibrary::new::<D>(&model.walls.geometry).map_err(shader_error)?;
         let device = &ctx.device;
         // Errors in creating buffers and pipelines come back as errors, not
         // as wgpu's default panic.
         let oom_scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation_scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let bufs = Buffers::new::<D>(&ctx, scene)?;
+        let bufs = Buffers::new::<D>(&ctx, &model, &particles)?;
         let n = bufs.n;
-        let mask = bufs.buckets - 1;
-        let scan = Scan::new(&ctx, &bufs.counts, bufs.buckets + 1);
+        let scan = Scan::new(&ctx, &mut library, &bufs.counts, bufs.buckets + 1)?;
+        let params = Params::new(&model, n, bufs.buckets - 1, u32::MAX, bufs.table_intervals)?;
+        let scheme = Self::scheme_for(&model, mode);
         let mut solver = Self {
             ctx: ctx.clone(),
-            scene: scene.clone(),
+            model,
+            library,
+            scheme,
+            params,
             n,
-            mask,
             mode,
             cap: 0,
             regrows: 0,
@@ -125,11 +158,13 @@ impl<const D: usize> GpuSolver<D> {
             scan,
             parity: 0,
             time: 0.0,
-            stats: StepStats::default(),
+            stats: StepStats {
+                particles_outside: outside,
+                ..StepStats::default()
+            },
             speed_bits: 0,
-            walls,
         };
-        solver.prepare_passes();
+        let prepared = solver.prepare_passes();
         solver.write_params();
         solver.bind();
         if let Some(e) = pollster::block_on(validation_scope.pop()) {
@@ -142,6 +177,7 @@ impl<const D: usize> GpuSolver<D> {
                 "out of device memory for {n} particles: {e}"
             )));
         }
+        prepared?;
         // Densities (and the neighbour lists' size) of the initial state, so
         // that snapshot 0 has them.
         loop {
@@ -158,9 +194,27 @@ impl<const D: usize> GpuSolver<D> {
         Ok(solver)
     }
 
+    fn scheme_for(model: &Model<f32, D>, mode: NeighbourMode) -> GpuScheme {
+        match model.scheme {
+            SchemeKind::Wcsph => scheme::wcsph::scheme(model, mode),
+            SchemeKind::Relaxation { .. } => scheme::relaxation::scheme(model, mode),
+        }
+    }
+
     /// The device this solver runs on.
     pub fn context(&self) -> &GpuContext {
         &self.ctx
+    }
+
+    /// The model this solver was built with.
+    pub fn model(&self) -> &Model<f32, D> {
+        &self.model
+    }
+
+    /// The passes of one step, in order.
+    #[must_use]
+    pub fn scheme_outline(&self) -> Vec<String> {
+        self.scheme.outline()
     }
 
     /// How neighbours are found (lists may have fallen back to on the fly
@@ -180,73 +234,64 @@ impl<const D: usize> GpuSolver<D> {
         self.regrows
     }
 
-    /// Compiles the pipelines of the current mode.
-    fn prepare_passes(&mut self) {
-        let device = &self.ctx.device;
-        self.passes = Pass::ALL
-            .iter()
-            .filter(|&&p| p != Pass::Neighbours || self.mode == NeighbourMode::Lists)
-            .filter(|&&p| p != Pass::Continuity || !self.scene.physics.density.is_summation())
-            .map(|&pass| {
-                let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some(pass.name()),
-                    source: wgpu::ShaderSource::Wgsl(
-                        step_wgsl::pass::<D>(&self.scene, pass, self.mode).into(),
-                    ),
-                });
-                let kinds: Vec<_> = passes::bindings(pass, self.mode)
-                    .iter()
-                    .map(|b| b.kind)
-                    .collect();
-                let (pipeline, layout) = compute_pipeline(device, &module, "main", &kinds);
-                Prepared {
-                    pass,
-                    pipeline,
-                    layout,
-                    bind: None,
-                }
-            })
-            .collect();
+    /// Composes and compiles (or takes from the context's cache) the
+    /// pipelines of the current scheme and mode.
+    fn prepare_passes(&mut self) -> Result<(), SolverError> {
+        let defs = ShaderDefs::for_model(&self.model, self.mode);
+        let mut prepared = Vec::new();
+        for pass in self.scheme.passes() {
+            let mut d = defs.clone();
+            if let Pass::IterationCheck(group) = pass {
+                d.set("GROUP", group);
+            }
+            let module = self.library.compose(pass, &d).map_err(shader_error)?;
+            let compiled = self.ctx.pipeline(pass.name(), &module, "main")?;
+            prepared.push(Prepared {
+                pass,
+                compiled,
+                bind: None,
+            });
+        }
+        self.passes = prepared;
+        Ok(())
     }
 
     /// (Re)creates every bind group from the current buffers.
     fn bind(&mut self) {
         let device = &self.ctx.device;
         for p in &mut self.passes {
-            let binds = passes::bindings(p.pass, self.mode);
+            let bindings = &p.compiled.bindings;
+            let bufs = &self.bufs;
+            let layout = &p.compiled.layout;
+            let name = p.pass.name();
             p.bind = Some([0, 1].map(|c| {
-                let entries: Vec<wgpu::BindGroupEntry<'_>> = binds
+                let entries: Vec<wgpu::BindGroupEntry<'_>> = bindings
                     .iter()
-                    .enumerate()
-                    .map(|(k, b)| wgpu::BindGroupEntry {
-                        binding: k as u32,
-                        resource: self.bufs.get(b.buf, c).as_entire_binding(),
+                    .filter_map(|b| {
+                        bufs.at(b.binding, c).map(|buf| wgpu::BindGroupEntry {
+                            binding: b.binding,
+                            resource: buf.as_entire_binding(),
+                        })
                     })
                     .collect();
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some(p.pass.name()),
-                    layout: &p.layout,
+                    label: Some(name),
+                    layout,
                     entries: &entries,
                 })
             }));
         }
     }
 
-    fn write_params(&self) {
-        self.ctx.queue.write_buffer(
-            &self.bufs.params,
-            0,
-            bytemuck::bytes_of(&Params {
-                n: self.n,
-                mask: self.mask,
-                cap: if self.mode == NeighbourMode::Lists {
-                    self.cap
-                } else {
-                    u32::MAX
-                },
-                pad: 0,
-            }),
-        );
+    fn write_params(&mut self) {
+        self.params.cap = if self.mode == NeighbourMode::Lists {
+            self.cap
+        } else {
+            u32::MAX
+        };
+        self.ctx
+            .queue
+            .write_buffer(&self.bufs.params, 0, bytemuck::bytes_of(&self.params));
     }
 
     /// Lists with room for `max` neighbours (and a margin), or on-the-fly
@@ -258,7 +303,8 @@ impl<const D: usize> GpuSolver<D> {
         } else {
             self.mode = NeighbourMode::OnTheFly;
             self.cap = 0;
-            self.prepare_passes();
+            self.scheme = Self::scheme_for(&self.model, self.mode);
+            self.prepare_passes()?;
         }
         self.write_params();
         self.bind();
@@ -273,7 +319,7 @@ impl<const D: usize> GpuSolver<D> {
         let Some(bind) = &p.bind else {
             return;
         };
-        cpass.set_pipeline(&p.pipeline);
+        cpass.set_pipeline(&p.compiled.pipeline);
         cpass.set_bind_group(0, &bind[c], &[]);
         if pass.single() {
             cpass.dispatch_workgroups(1, 1, 1);
@@ -283,39 +329,55 @@ impl<const D: usize> GpuSolver<D> {
         }
     }
 
-    /// Records the grid and density passes (and, for a whole step, the rest)
-    /// of one step starting from parity `c`; `reorder` permutes the state
-    /// into bucket order first.
-    fn record_step(&self, enc: &mut wgpu::CommandEncoder, c: usize, whole: bool, reorder: bool) {
+    /// Records `nodes` from parity `c`; `reorder` records the reorder
+    /// passes.
+    fn record_nodes(
+        &self,
+        cpass: &mut wgpu::ComputePass<'_>,
+        nodes: &[PassNode],
+        c: usize,
+        reorder: bool,
+    ) {
+        for node in nodes {
+            match node {
+                PassNode::Pass(p) => self.record(cpass, *p, c),
+                PassNode::Scan => self.scan.record(cpass),
+                PassNode::OnReorder(ps) => {
+                    if reorder {
+                        for &p in ps {
+                            self.record(cpass, p, c);
+                        }
+                    }
+                }
+                PassNode::Iterate { group, body, max } => {
+                    self.record(cpass, Pass::IterationBegin, c);
+                    for _ in 0..*max {
+                        for &p in body {
+                            self.record(cpass, p, c);
+                        }
+                        self.record(cpass, Pass::IterationCheck(*group), c);
+                    }
+                    self.record(cpass, Pass::IterationEnd, c);
+                }
+            }
+        }
+    }
+
+    /// Records one step (or, with `initial`, the initial state's grid and
+    /// densities) from parity `c`.
+    fn record_step(&self, enc: &mut wgpu::CommandEncoder, c: usize, initial: bool, reorder: bool) {
         enc.clear_buffer(&self.bufs.counts, 0, None);
         enc.clear_buffer(&self.bufs.cursor, 0, None);
         let mut cpass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("step"),
+            label: Some(if initial { "initial state" } else { "step" }),
             timestamp_writes: None,
         });
-        self.record(&mut cpass, Pass::Begin, c);
-        self.record(&mut cpass, Pass::Hash, c);
-        self.scan.record(&mut cpass);
-        self.record(&mut cpass, Pass::Scatter, c);
-        if reorder {
-            self.record(&mut cpass, Pass::Reorder, c);
-            self.record(&mut cpass, Pass::Commit, c);
-        }
-        if self.mode == NeighbourMode::Lists {
-            self.record(&mut cpass, Pass::Neighbours, c);
-        }
-        self.record(&mut cpass, Pass::Density, c);
-        if whole {
-            for pass in [
-                Pass::Forces,
-                Pass::Control,
-                Pass::Continuity,
-                Pass::Integrate,
-                Pass::End,
-            ] {
-                self.record(&mut cpass, pass, c);
-            }
-        }
+        let nodes = if initial {
+            &self.scheme.initial
+        } else {
+            &self.scheme.step
+        };
+        self.record_nodes(&mut cpass, nodes, c, reorder);
     }
 
     /// Runs the grid and density of the current state (no step).
@@ -326,8 +388,14 @@ impl<const D: usize> GpuSolver<D> {
             bytemuck::cast_slice(&st::initial(f32::INFINITY, 0, 0.0)),
         );
         let mut enc = self.encoder();
-        self.record_step(&mut enc, self.parity, false, false);
+        self.record_step(&mut enc, self.parity, true, false);
         self.finish(enc)
+    }
+
+    /// The most steps one submission takes.
+    fn batch_limit(&self) -> u64 {
+        let per_step = self.scheme.dispatches_per_step().max(1);
+        ((MAX_DISPATCHES / per_step).clamp(1, st::MAX_BATCH)) as u64
     }
 
     /// Runs up to `k` (<= MAX_BATCH) steps, the batch stopping when a step
@@ -339,18 +407,17 @@ impl<const D: usize> GpuSolver<D> {
             bytemuck::cast_slice(&st::initial(
                 remaining,
                 self.speed_bits,
-                self.scene
-                    .physics
+                self.model
                     .damping
                     .map_or(0.0, |d| (d.until - self.time) as f32),
             )),
         );
-        let every = self.scene.numerics.reorder_every.max(1);
+        let every = self.model.reorder_every.max(1);
         let mut enc = self.encoder();
         for s in 0..k {
             let global = self.stats.step + s + 1;
             let c = (self.parity + s as usize) % 2;
-            self.record_step(&mut enc, c, true, global.is_multiple_of(every));
+            self.record_step(&mut enc, c, false, global.is_multiple_of(every));
         }
         self.finish(enc)
     }
@@ -378,15 +445,14 @@ impl<const D: usize> GpuSolver<D> {
         while steps > 0 {
             let remaining = match until {
                 Some(t) => {
-                    let left = t - self.time;
-                    if left <= 1e-6 * self.stats.dt.max(f64::MIN_POSITIVE) {
+                    if has_landed(self.time, t, self.stats.dt) {
                         break;
                     }
-                    left as f32
+                    (t - self.time) as f32
                 }
                 None => f32::INFINITY,
             };
-            let k = steps.min(st::MAX_BATCH as u64);
+            let k = steps.min(self.batch_limit());
             let batch = self.submit_steps(k, remaining)?;
             self.commit(&batch);
             steps -= batch.steps;
@@ -448,6 +514,13 @@ impl<const D: usize> GpuSolver<D> {
         let hi = dts.iter().copied().fold(0.0, f64::max);
         self.time += dts.iter().sum::<f64>();
         let n = self.n as usize;
+        let last = |k: usize, prev: u64| {
+            if halted_in_step {
+                prev
+            } else {
+                u64::from(w[k])
+            }
+        };
         self.stats = StepStats {
             step: self.stats.step + batch.steps,
             time: self.time,
@@ -471,8 +544,8 @@ impl<const D: usize> GpuSolver<D> {
                 mean_density_error(w, n)
             },
             guard_activations: self.stats.guard_activations + u64::from(w[st::GUARD]),
-            particles_outside: 0,
-            iterations: 0,
+            particles_outside: last(st::OUTSIDE, self.stats.particles_outside),
+            iterations: last(st::ITERATIONS, u64::from(self.stats.iterations)) as u32,
         };
     }
 
@@ -523,6 +596,21 @@ impl<const D: usize> GpuSolver<D> {
             sets[id as usize] = set;
         }
         Ok(sets)
+    }
+
+    /// The field the scheme carries from step to step (the relaxation's
+    /// weights), in id order; empty for schemes without one.
+    pub fn carried(&self) -> Result<Vec<f64>, SolverError> {
+        if !matches!(self.model.scheme, SchemeKind::Relaxation { .. }) {
+            return Ok(Vec::new());
+        }
+        let n = u64::from(self.n);
+        let ids = readback::read::<u32>(&self.ctx, &self.bufs.ids, n * 4)?;
+        let values: Vec<f64> = readback::read::<f32>(&self.ctx, &self.bufs.carried, n * 4)?
+            .into_iter()
+            .map(f64::from)
+            .collect();
+        Ok(by_id(&ids, &values))
     }
 
     fn read_vec(&self, buf: &wgpu::Buffer) -> Result<Vec<SVector<f64, D>>, SolverError> {
@@ -609,20 +697,10 @@ impl<const D: usize> Solver<D> for GpuSolver<D> {
         })
     }
 
+    /// The statistics the latest batch's status words gave: no readback of
+    /// particle state.
     fn stats(&self) -> StepStats {
-        let outside = self
-            .snapshot()
-            .map(|s| {
-                s.positions
-                    .iter()
-                    .filter(|x| self.walls.is_outside(x))
-                    .count() as u64
-            })
-            .unwrap_or(0);
-        StepStats {
-            particles_outside: outside,
-            ..self.stats
-        }
+        self.stats
     }
 
     fn backend(&self) -> &'static str {

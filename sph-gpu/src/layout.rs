@@ -1,9 +1,15 @@
 //! Host-side mirrors of the WGSL uniform structs: `#[repr(C)]`, `Pod`,
-//! padded explicitly, sizes asserted at compile time.
+//! padded explicitly, sizes asserted at compile time, and each member's
+//! offset compared with naga's layout of the WGSL struct by a test.
 
 use bytemuck::{Pod, Zeroable};
+use sph_core::ParameterError;
+use sph_core::eos::Eos;
+use sph_core::model::{Model, SchemeKind, TimeStepping, Viscosity, WallKind};
 
-/// Per-dispatch parameters of the step shaders (`struct Params` in WGSL).
+/// The solver's parameters (`struct Params` in `shaders/common/params.wgsl`):
+/// every scalar of the resolved model, so that shaders depend only on the
+/// model's choices (shader defs), never on its numbers.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Params {
@@ -11,18 +17,247 @@ pub struct Params {
     pub n: u32,
     /// Hash table size minus one (a power of two minus one).
     pub mask: u32,
-    /// Capacity of each particle's neighbour list (lists mode).
+    /// Capacity of each particle's neighbour list (`u32::MAX` on the fly).
     pub cap: u32,
-    /// Explicit padding to 16 bytes (uniform alignment).
-    pub pad: u32,
+    /// Intervals of the density-map table.
+    pub dm_n: u32,
+    /// Gravity (w unused).
+    pub gravity: [f32; 4],
+    /// Density kernel: (h, 1/h, sigma/h^D, sigma/h^(D+2)).
+    pub kd: [f32; 4],
+    /// Pressure kernel, likewise.
+    pub kp: [f32; 4],
+    /// Viscosity kernel, likewise.
+    pub kv: [f32; 4],
+    /// Equation of state: linear (k, 1/k, 0, 0); Tait (B, gamma, 1/c0^2,
+    /// gamma - 1).
+    pub eos: [f32; 4],
+    /// Each iterated group's tolerance.
+    pub iter_tolerance: [f32; 4],
+    /// Each iterated group's most iterations.
+    pub iter_max: [u32; 4],
+    /// Support h.
+    pub h: f32,
+    /// 1 / h.
+    pub inv_h: f32,
+    /// h^2.
+    pub h_sq: f32,
+    /// Rest density.
+    pub rest_density: f32,
+    /// Mueller viscosity mu.
+    pub mu: f32,
+    /// Monaghan alpha.
+    pub alpha: f32,
+    /// Monaghan beta.
+    pub beta: f32,
+    /// Speed of sound at rest density.
+    pub sound_speed: f32,
+    /// Penalty stiffness.
+    pub pen_k: f32,
+    /// Penalty radius.
+    pub pen_r: f32,
+    /// The guard's margin.
+    pub margin: f32,
+    /// The stability limit on speed.
+    pub speed_limit: f32,
+    /// The fixed dt (with CFL: `dt_max`).
+    pub dt_fixed: f32,
+    /// CFL factor l_v.
+    pub lambda_v: f32,
+    /// CFL factor l_f.
+    pub lambda_f: f32,
+    /// CFL factor l_nu.
+    pub lambda_nu: f32,
+    /// CFL lower bound.
+    pub dt_min: f32,
+    /// CFL upper bound.
+    pub dt_max: f32,
+    /// Kinematic viscosity of the CFL viscous limit.
+    pub nu: f32,
+    /// `rho0 |g| h`, floored above zero.
+    pub surface_p: f32,
+    /// Damping rate.
+    pub damp_rate: f32,
+    /// Continuity diffusion factor `2 delta h_s c0`.
+    pub diffusion: f32,
+    /// `0.01 h_s^2`.
+    pub eta_sq: f32,
+    /// Wall friction's kinematic viscosity.
+    pub fr_nu: f32,
+    /// Wall friction's least wall distance.
+    pub fr_ymin: f32,
+    /// Explicit padding to a multiple of 16 bytes.
+    pub pad_a: f32,
+    /// Padding.
+    pub pad_b: f32,
+    /// Padding.
+    pub pad_c: f32,
 }
 
-const _: () = assert!(size_of::<Params>() == 16);
+const _: () = assert!(size_of::<Params>() == 240);
 
-/// The WGSL declaration matching [`Params`].
-pub const PARAMS_WGSL: &str = "struct Params { n: u32, mask: u32, cap: u32, pad: u32 }\n";
+impl Params {
+    /// The parameters of `model` for `n` particles, a hash table of
+    /// `mask + 1` buckets, lists of `cap` entries and a density-map table
+    /// of `dm_n` intervals.
+    pub fn new<const D: usize>(
+        model: &Model<f32, D>,
+        n: u32,
+        mask: u32,
+        cap: u32,
+        dm_n: u32,
+    ) -> Result<Self, ParameterError> {
+        let coefficients =
+            |kind: sph_core::kernels::KernelKind| -> Result<[f32; 4], ParameterError> {
+                let c = kind.coefficients::<f32, D>(model.h)?;
+                Ok([c.h, c.inv_h, c.w, c.l])
+            };
+        let mut p = Self {
+            n,
+            mask,
+            cap,
+            dm_n,
+            h: model.h,
+            inv_h: 1.0 / model.h,
+            h_sq: model.h * model.h,
+            rest_density: model.rest_density,
+            sound_speed: model.sound_speed,
+            speed_limit: model.speed_limit,
+            nu: model.kinematic_viscosity,
+            fr_nu: 1.0,
+            fr_ymin: 1.0,
+            ..Self::default()
+        };
+        if let Some(g) = &model.gravity {
+            for k in 0..D {
+                p.gravity[k] = g[k];
+            }
+        }
+        p.kd = coefficients(model.density.kernel.kind())?;
+        p.kp = coefficients(model.pressure.kernel.kind())?;
+        p.eos = match model.pressure.eos {
+            Eos::Linear(l) => [l.stiffness, 1.0 / l.stiffness, 0.0, 0.0],
+            Eos::Tait(t) => [
+                t.b(),
+                t.gamma,
+                1.0 / (t.sound_speed * t.sound_speed),
+                t.gamma - 1.0,
+            ],
+        };
+        match &model.viscosity {
+            Some(Viscosity::Mueller { mu, kernel }) => {
+                p.mu = *mu;
+                p.kv = coefficients(kernel.kind())?;
+            }
+            Some(Viscosity::Monaghan { alpha, beta }) => {
+                p.alpha = *alpha;
+                p.beta = *beta;
+            }
+            None => {}
+        }
+        if let WallKind::Penalty {
+            stiffness,
+            particle_radius,
+        } = model.walls.kind
+        {
+            p.pen_k = stiffness as f32;
+            p.pen_r = particle_radius as f32;
+        }
+        p.margin = model.walls.guard_margin.unwrap_or(0.0) as f32;
+        p.surface_p = (model.walls.surface_pressure as f32).max(f32::MIN_POSITIVE);
+        if let Some(f) = model.walls.friction {
+            p.fr_nu = f.kinematic_viscosity as f32;
+            p.fr_ymin = f.min_distance as f32;
+        }
+        match model.time_step {
+            TimeStepping::Fixed { dt } => {
+                p.dt_fixed = dt as f32;
+                p.dt_min = dt as f32;
+                p.dt_max = dt as f32;
+            }
+            TimeStepping::Cfl {
+                lambda_v,
+                lambda_f,
+                lambda_nu,
+                dt_min,
+                dt_max,
+            } => {
+                p.dt_fixed = dt_max as f32;
+                p.lambda_v = lambda_v;
+                p.lambda_f = lambda_f;
+                p.lambda_nu = lambda_nu;
+                p.dt_min = dt_min as f32;
+                p.dt_max = dt_max as f32;
+            }
+        }
+        p.damp_rate = model.damping.map_or(0.0, |d| d.rate as f32);
+        if let Some(c) = &model.density.continuity {
+            p.diffusion = c.diffusion;
+            p.eta_sq = c.eta2;
+        }
+        if let SchemeKind::Relaxation {
+            tolerance,
+            max_iterations,
+        } = model.scheme
+        {
+            p.iter_tolerance[0] = tolerance as f32;
+            p.iter_max[0] = max_iterations.max(1);
+        }
+        Ok(p)
+    }
 
-/// Parameters of one level of the prefix scan (`struct ScanParams`).
+    /// The members' byte offsets, by name, as the WGSL struct names them.
+    #[must_use]
+    pub fn offsets() -> Vec<(&'static str, usize)> {
+        macro_rules! offsets {
+            ($($f:ident),*) => { vec![$((stringify!($f), std::mem::offset_of!(Params, $f))),*] };
+        }
+        offsets!(
+            n,
+            mask,
+            cap,
+            dm_n,
+            gravity,
+            kd,
+            kp,
+            kv,
+            eos,
+            iter_tolerance,
+            iter_max,
+            h,
+            inv_h,
+            h_sq,
+            rest_density,
+            mu,
+            alpha,
+            beta,
+            sound_speed,
+            pen_k,
+            pen_r,
+            margin,
+            speed_limit,
+            dt_fixed,
+            lambda_v,
+            lambda_f,
+            lambda_nu,
+            dt_min,
+            dt_max,
+            nu,
+            surface_p,
+            damp_rate,
+            diffusion,
+            eta_sq,
+            fr_nu,
+            fr_ymin,
+            pad_a,
+            pad_b,
+            pad_c
+        )
+    }
+}
+
+/// Parameters of one level of the prefix scan (`struct ScanParams` in
+/// `shaders/grid/scan.wgsl`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct ScanParams {
@@ -35,7 +270,3 @@ pub struct ScanParams {
 }
 
 const _: () = assert!(size_of::<ScanParams>() == 16);
-
-/// The WGSL declaration matching [`ScanParams`].
-pub const SCAN_PARAMS_WGSL: &str =
-    "struct ScanParams { len: u32, groups_x: u32, pad0: u32, pad1: u32 }\n";

@@ -1,25 +1,25 @@
-//! The step's passes and what each binds: one table from which both the
-//! bind-group layouts (host) and the WGSL declarations are generated, so the
-//! two cannot disagree.
+//! The passes a scheme records, each a `.wgsl` file under
+//! `sph-gpu/shaders/`, and the buffers their binding numbers stand for.
+//!
+//! Every buffer has one binding number for all passes ([`Buf::binding`]);
+//! a pass declares the buffers it uses at those numbers (read-only or
+//! read-write as it needs them), and the bind-group layout is read from
+//! the composed shader itself ([`bindings_of`](crate::shaders::bindings_of)),
+//! so the host never restates a shader's bindings.
 
-use crate::pipelines::Binding;
-
-/// How the density and force passes find neighbours.
+/// How the GPU finds neighbours.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum NeighbourMode {
-    /// A `neighbours` pass writes each particle's list once per step
-    /// (capacity from the last maximum, regrown on overflow); density and
-    /// forces read it. The default: it was faster at every size measured on
-    /// lavapipe (BENCHMARKS.md); `scripts/gpu-bench.sh` times both on a
-    /// real GPU.
+    /// Per-step lists of capacity `cap` (grown on overflow); the density,
+    /// force and continuity passes read them.
     #[default]
     Lists,
-    /// Density and forces each iterate the 3^D cells around the particle.
+    /// Every pass walks the 3^D cells itself.
     OnTheFly,
 }
 
-/// One of the step's passes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// A pass: one compute shader file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Pass {
     /// Per-step status words reset (one thread).
     Begin,
@@ -31,61 +31,86 @@ pub enum Pass {
     Reorder,
     /// The permuted state copied back, the bucket order made the identity.
     Commit,
-    /// Neighbour lists (only with [`NeighbourMode::Lists`]).
+    /// Neighbour lists (lists mode).
     Neighbours,
+    /// Neighbour statistics on the fly (schemes that do not count).
+    Count,
     /// Density and pressure.
     Density,
     /// Accelerations.
     Forces,
-    /// Overflow check and the step's dt (one thread).
+    /// Overflow and failure checks, the step's dt (one thread).
     Control,
-    /// The continuity equation's density at the end of the step, from the
-    /// velocities the integration will give (only with continuity density).
+    /// The continuity equation's density at the end of the step.
     Continuity,
     /// Symplectic Euler, guard, stability check.
     Integrate,
-    /// Commits the step in the status words (one thread).
+    /// Books the step in the status words (one thread).
     End,
+    /// Opens an iterated group (one thread).
+    IterationBegin,
+    /// Closes one iteration of group `k`: convergence test (one thread).
+    IterationCheck(u32),
+    /// Ends an iterated group (one thread).
+    IterationEnd,
+    /// Relaxation test scheme: weighted density and residual.
+    WeightedDensity,
+    /// Relaxation test scheme: Richardson's update of the weights.
+    UpdateWeights,
+    /// Relaxation test scheme: pressures and speeds of the relaxed state.
+    RelaxationCommit,
 }
 
 impl Pass {
-    /// Every pass, in a fixed order.
-    pub const ALL: [Pass; 12] = [
-        Pass::Begin,
-        Pass::Hash,
-        Pass::Scatter,
-        Pass::Reorder,
-        Pass::Commit,
-        Pass::Neighbours,
-        Pass::Density,
-        Pass::Forces,
-        Pass::Control,
-        Pass::Continuity,
-        Pass::Integrate,
-        Pass::End,
-    ];
-
-    /// Whether the pass runs as one thread.
-    pub fn single(self) -> bool {
-        matches!(self, Pass::Begin | Pass::Control | Pass::End)
+    /// The shader file under `sph-gpu/shaders/` and its text.
+    #[must_use]
+    pub fn source(self) -> (&'static str, &'static str) {
+        macro_rules! file {
+            ($p:literal) => {
+                ($p, include_str!(concat!("../shaders/", $p)))
+            };
+        }
+        match self {
+            Pass::Begin => file!("grid/begin.wgsl"),
+            Pass::Hash => file!("grid/hash.wgsl"),
+            Pass::Scatter => file!("grid/scatter.wgsl"),
+            Pass::Reorder => file!("grid/reorder.wgsl"),
+            Pass::Commit => file!("grid/commit.wgsl"),
+            Pass::Neighbours => file!("grid/neighbours.wgsl"),
+            Pass::Count => file!("grid/count.wgsl"),
+            Pass::Density => file!("wcsph/density.wgsl"),
+            Pass::Forces => file!("wcsph/forces.wgsl"),
+            Pass::Control => file!("wcsph/control.wgsl"),
+            Pass::Continuity => file!("wcsph/continuity.wgsl"),
+            Pass::Integrate => file!("wcsph/integrate.wgsl"),
+            Pass::End => file!("grid/end.wgsl"),
+            Pass::IterationBegin => file!("iteration/begin.wgsl"),
+            Pass::IterationCheck(_) => file!("iteration/check.wgsl"),
+            Pass::IterationEnd => file!("iteration/end.wgsl"),
+            Pass::WeightedDensity => file!("relaxation/weighted_density.wgsl"),
+            Pass::UpdateWeights => file!("relaxation/update_weights.wgsl"),
+            Pass::RelaxationCommit => file!("relaxation/commit.wgsl"),
+        }
     }
 
-    /// The label of the pass.
+    /// Whether the pass runs as one thread.
+    #[must_use]
+    pub fn single(self) -> bool {
+        matches!(
+            self,
+            Pass::Begin
+                | Pass::Control
+                | Pass::End
+                | Pass::IterationBegin
+                | Pass::IterationCheck(_)
+                | Pass::IterationEnd
+        )
+    }
+
+    /// The label of the pass (its file's name).
+    #[must_use]
     pub fn name(self) -> &'static str {
-        match self {
-            Pass::Begin => "begin",
-            Pass::Hash => "hash",
-            Pass::Scatter => "scatter",
-            Pass::Reorder => "reorder",
-            Pass::Commit => "commit",
-            Pass::Neighbours => "neighbours",
-            Pass::Density => "density",
-            Pass::Forces => "forces",
-            Pass::Control => "control",
-            Pass::Continuity => "continuity",
-            Pass::Integrate => "integrate",
-            Pass::End => "end",
-        }
+        self.source().0
     }
 }
 
@@ -98,14 +123,18 @@ pub enum Side {
     Next,
 }
 
-/// A buffer of the solver.
+/// A buffer of the solver, by the binding number every pass gives it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Buf {
     /// `Params` uniform.
     Params,
+    /// Status words.
+    Status,
+    /// Density-map table.
+    Table,
     /// Positions (vec4 per particle).
     Pos(Side),
-    /// Velocities (vec4 per particle).
+    /// Velocities (vec4 per particle; w carries the continuity density).
     Vel(Side),
     /// Masses.
     Mass,
@@ -131,162 +160,56 @@ pub enum Buf {
     Cursor,
     /// Particles in bucket order.
     Sorted,
-    /// Density-map table.
-    Table,
-    /// Status words.
-    Status,
     /// Neighbours per particle (the true count, even past capacity).
     NbrCount,
     /// Neighbour lists, entry `k` of particle `i` at `k * n + i`.
     NbrList,
+    /// A field the scheme carries from step to step.
+    Carried,
+    /// The carried field in bucket order (reorder scratch).
+    CarriedTmp,
 }
 
-/// One binding of a pass: buffer, WGSL name, WGSL type, access.
-#[derive(Clone, Copy, Debug)]
-pub struct Bind {
-    /// The buffer.
-    pub buf: Buf,
-    /// Its name in the WGSL.
-    pub name: &'static str,
-    /// Its WGSL type.
-    pub ty: &'static str,
-    /// Uniform, read-only or read-write storage.
-    pub kind: Binding,
-}
+impl Buf {
+    /// Every buffer, in binding order.
+    pub const ALL: [Buf; 23] = [
+        Buf::Params,
+        Buf::Status,
+        Buf::Table,
+        Buf::Pos(Side::Cur),
+        Buf::Pos(Side::Next),
+        Buf::Vel(Side::Cur),
+        Buf::Vel(Side::Next),
+        Buf::Mass,
+        Buf::MassTmp,
+        Buf::Ids,
+        Buf::IdsTmp,
+        Buf::Rho,
+        Buf::RhoNext,
+        Buf::Prs,
+        Buf::Acc,
+        Buf::Bucket,
+        Buf::Counts,
+        Buf::Cursor,
+        Buf::Sorted,
+        Buf::NbrCount,
+        Buf::NbrList,
+        Buf::Carried,
+        Buf::CarriedTmp,
+    ];
 
-const VEC4S: &str = "array<vec4<f32>>";
-const F32S: &str = "array<f32>";
-const U32S: &str = "array<u32>";
-const ATOMICS: &str = "array<atomic<u32>>";
-
-fn b(buf: Buf, name: &'static str, ty: &'static str, kind: Binding) -> Bind {
-    Bind {
-        buf,
-        name,
-        ty,
-        kind,
+    /// The binding number every pass declares this buffer at.
+    #[must_use]
+    pub fn binding(self) -> u32 {
+        Self::ALL
+            .iter()
+            .position(|&b| b == self)
+            .map_or(u32::MAX, |k| k as u32)
     }
-}
 
-/// The bindings of `pass`, binding k being entry k.
-pub fn bindings(pass: Pass, mode: NeighbourMode) -> Vec<Bind> {
-    use Binding::{ReadOnly as R, Storage as S, Uniform as U};
-    use Side::{Cur, Next};
-    let params = b(Buf::Params, "params", "Params", U);
-    let status = b(Buf::Status, "status", ATOMICS, S);
-    let mut v = vec![params];
-    let lists = mode == NeighbourMode::Lists;
-    let finder = |v: &mut Vec<Bind>| {
-        if lists {
-            v.push(b(Buf::NbrCount, "nbr_count", U32S, R));
-            v.push(b(Buf::NbrList, "nbr_list", U32S, R));
-        } else {
-            v.push(b(Buf::Counts, "offsets", U32S, R));
-            v.push(b(Buf::Sorted, "sorted", U32S, R));
-        }
-    };
-    match pass {
-        Pass::Begin | Pass::Control | Pass::End => {}
-        Pass::Hash => {
-            v.push(b(Buf::Pos(Cur), "pos", VEC4S, R));
-            v.push(b(Buf::Bucket, "bucket", U32S, S));
-            v.push(b(Buf::Counts, "counts", ATOMICS, S));
-        }
-        Pass::Scatter => {
-            v.push(b(Buf::Bucket, "bucket", U32S, R));
-            v.push(b(Buf::Counts, "offsets", U32S, R));
-            v.push(b(Buf::Cursor, "cursor", ATOMICS, S));
-            v.push(b(Buf::Sorted, "sorted", U32S, S));
-        }
-        Pass::Reorder => {
-            v.push(b(Buf::Sorted, "sorted", U32S, R));
-            v.push(b(Buf::Pos(Cur), "pos", VEC4S, R));
-            v.push(b(Buf::Vel(Cur), "vel", VEC4S, R));
-            v.push(b(Buf::Mass, "mass", F32S, R));
-            v.push(b(Buf::Ids, "ids", U32S, R));
-            v.push(b(Buf::Pos(Next), "pos_out", VEC4S, S));
-            v.push(b(Buf::Vel(Next), "vel_out", VEC4S, S));
-            v.push(b(Buf::MassTmp, "mass_out", F32S, S));
-            v.push(b(Buf::IdsTmp, "ids_out", U32S, S));
-        }
-        Pass::Commit => {
-            v.push(b(Buf::Pos(Next), "pos_in", VEC4S, R));
-            v.push(b(Buf::Vel(Next), "vel_in", VEC4S, R));
-            v.push(b(Buf::MassTmp, "mass_in", F32S, R));
-            v.push(b(Buf::IdsTmp, "ids_in", U32S, R));
-            v.push(b(Buf::Pos(Cur), "pos", VEC4S, S));
-            v.push(b(Buf::Vel(Cur), "vel", VEC4S, S));
-            v.push(b(Buf::Mass, "mass", F32S, S));
-            v.push(b(Buf::Ids, "ids", U32S, S));
-            v.push(b(Buf::Sorted, "sorted", U32S, S));
-        }
-        Pass::Neighbours => {
-            v.push(b(Buf::Pos(Cur), "pos", VEC4S, R));
-            v.push(b(Buf::Counts, "offsets", U32S, R));
-            v.push(b(Buf::Sorted, "sorted", U32S, R));
-            v.push(b(Buf::NbrCount, "nbr_count", U32S, S));
-            v.push(b(Buf::NbrList, "nbr_list", U32S, S));
-        }
-        Pass::Density => {
-            v.push(b(Buf::Pos(Cur), "pos", VEC4S, R));
-            // Continuity density is state: the velocities' w.
-            v.push(b(Buf::Vel(Cur), "vel", VEC4S, R));
-            v.push(b(Buf::Mass, "mass", F32S, R));
-            finder(&mut v);
-            v.push(b(Buf::Table, "table", VEC4S, R));
-            v.push(b(Buf::Rho, "rho", F32S, S));
-            v.push(b(Buf::Prs, "prs", F32S, S));
-        }
-        Pass::Forces => {
-            v.push(b(Buf::Pos(Cur), "pos", VEC4S, R));
-            v.push(b(Buf::Vel(Cur), "vel", VEC4S, R));
-            v.push(b(Buf::Mass, "mass", F32S, R));
-            v.push(b(Buf::Rho, "rho", F32S, R));
-            v.push(b(Buf::Prs, "prs", F32S, R));
-            finder(&mut v);
-            v.push(b(Buf::Table, "table", VEC4S, R));
-            v.push(b(Buf::Acc, "acc", VEC4S, S));
-        }
-        Pass::Continuity => {
-            v.push(b(Buf::Pos(Cur), "pos", VEC4S, R));
-            v.push(b(Buf::Vel(Cur), "vel", VEC4S, R));
-            v.push(b(Buf::Acc, "acc", VEC4S, R));
-            v.push(b(Buf::Mass, "mass", F32S, R));
-            v.push(b(Buf::Rho, "rho", F32S, R));
-            finder(&mut v);
-            v.push(b(Buf::Table, "table", VEC4S, R));
-            v.push(b(Buf::RhoNext, "rho_next", F32S, S));
-        }
-        Pass::Integrate => {
-            v.push(b(Buf::Pos(Cur), "pos", VEC4S, R));
-            v.push(b(Buf::Vel(Cur), "vel", VEC4S, R));
-            v.push(b(Buf::Acc, "acc", VEC4S, R));
-            v.push(b(Buf::Pos(Next), "pos_out", VEC4S, S));
-            v.push(b(Buf::Vel(Next), "vel_out", VEC4S, S));
-            v.push(b(Buf::RhoNext, "rho_next", F32S, R));
-            v.push(b(Buf::Rho, "rho", F32S, S));
-            v.push(b(Buf::Prs, "prs", F32S, S));
-        }
+    /// The buffer bound at `binding`.
+    #[must_use]
+    pub fn at(binding: u32) -> Option<Buf> {
+        Self::ALL.get(binding as usize).copied()
     }
-    v.push(status);
-    v
-}
-
-/// The WGSL declarations of `binds`.
-pub fn declarations(binds: &[Bind]) -> String {
-    binds
-        .iter()
-        .enumerate()
-        .map(|(k, bind)| {
-            let space = match bind.kind {
-                Binding::Uniform => "uniform",
-                Binding::ReadOnly => "storage, read",
-                Binding::Storage => "storage, read_write",
-            };
-            format!(
-                "@group(0) @binding({k}) var<{space}> {}: {};\n",
-                bind.name, bind.ty
-            )
-        })
-        .collect()
 }

@@ -1,4 +1,7 @@
-//! Explicit bind-group layouts and compute pipelines.
+//! Explicit bind-group layouts (read from the composed shaders) and
+//! compute pipelines, compiled once per context for each distinct shader.
+
+use crate::shaders::BindingUse;
 
 /// What a binding holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -11,22 +14,33 @@ pub enum Binding {
     Storage,
 }
 
-/// The bind-group layout for `bindings` (binding k is entry k) and a compute
-/// pipeline for `entry` of `module` over it.
+/// A compiled pass: its pipeline, its bind-group layout and the bindings
+/// the layout has.
+#[derive(Clone, Debug)]
+pub struct Compiled {
+    /// The pipeline.
+    pub pipeline: wgpu::ComputePipeline,
+    /// Its bind-group layout (group 0).
+    pub layout: wgpu::BindGroupLayout,
+    /// The bindings of the layout, by number.
+    pub bindings: Vec<BindingUse>,
+}
+
+/// The bind-group layout for `bindings` and a compute pipeline for `entry`
+/// of `module` over it.
 pub fn compute_pipeline(
     device: &wgpu::Device,
     module: &wgpu::ShaderModule,
     entry: &str,
-    bindings: &[Binding],
-) -> (wgpu::ComputePipeline, wgpu::BindGroupLayout) {
+    bindings: &[BindingUse],
+) -> Compiled {
     let entries: Vec<wgpu::BindGroupLayoutEntry> = bindings
         .iter()
-        .enumerate()
-        .map(|(k, b)| wgpu::BindGroupLayoutEntry {
-            binding: k as u32,
+        .map(|b| wgpu::BindGroupLayoutEntry {
+            binding: b.binding,
             visibility: wgpu::ShaderStages::COMPUTE,
             ty: wgpu::BindingType::Buffer {
-                ty: match b {
+                ty: match b.kind {
                     Binding::Uniform => wgpu::BufferBindingType::Uniform,
                     Binding::ReadOnly => wgpu::BufferBindingType::Storage { read_only: true },
                     Binding::Storage => wgpu::BufferBindingType::Storage { read_only: false },
@@ -55,7 +69,11 @@ pub fn compute_pipeline(
         compilation_options: wgpu::PipelineCompilationOptions::default(),
         cache: None,
     });
-    (pipeline, layout)
+    Compiled {
+        pipeline,
+        layout,
+        bindings: bindings.to_vec(),
+    }
 }
 
 /// A 2D workgroup grid covering `groups` workgroups (at most 65535 per

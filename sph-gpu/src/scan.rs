@@ -5,47 +5,14 @@
 
 use crate::WORKGROUP_SIZE;
 use crate::context::GpuContext;
-use crate::layout::{SCAN_PARAMS_WGSL, ScanParams};
-use crate::pipelines::{Binding, compute_pipeline, dispatch_size};
+use crate::layout::ScanParams;
+use crate::pipelines::dispatch_size;
+use crate::shaders::{ShaderDefs, ShaderLibrary};
+use sph_core::SolverError;
 use wgpu::util::DeviceExt;
 
-fn source() -> String {
-    format!(
-        "{SCAN_PARAMS_WGSL}
-@group(0) @binding(0) var<uniform> sp: ScanParams;
-@group(0) @binding(1) var<storage, read_write> data: array<u32>;
-@group(0) @binding(2) var<storage, read_write> sums: array<u32>;
-var<workgroup> tile: array<u32, {WG}>;
-
-@compute @workgroup_size({WG})
-fn scan_blocks(@builtin(local_invocation_id) lid: vec3<u32>, @builtin(workgroup_id) wid: vec3<u32>) {{
-  let block = wid.x + wid.y * sp.groups_x;
-  let i = block * {WG}u + lid.x;
-  var v = 0u;
-  if (i < sp.len) {{ v = data[i]; }}
-  tile[lid.x] = v;
-  workgroupBarrier();
-  for (var off = 1u; off < {WG}u; off = off * 2u) {{
-    var t = 0u;
-    if (lid.x >= off) {{ t = tile[lid.x - off]; }}
-    workgroupBarrier();
-    tile[lid.x] = tile[lid.x] + t;
-    workgroupBarrier();
-  }}
-  if (i < sp.len) {{ data[i] = tile[lid.x] - v; }}
-  if (lid.x == {WG}u - 1u) {{ sums[block] = tile[lid.x]; }}
-}}
-
-@compute @workgroup_size({WG})
-fn add_blocks(@builtin(local_invocation_id) lid: vec3<u32>, @builtin(workgroup_id) wid: vec3<u32>) {{
-  let block = wid.x + wid.y * sp.groups_x;
-  let i = block * {WG}u + lid.x;
-  if (i < sp.len) {{ data[i] = data[i] + sums[block]; }}
-}}
-",
-        WG = WORKGROUP_SIZE
-    )
-}
+/// The scan's shader file.
+const SOURCE: (&str, &str) = ("grid/scan.wgsl", include_str!("../shaders/grid/scan.wgsl"));
 
 /// One level: the data it scans and its block sums.
 struct Level {
@@ -70,15 +37,20 @@ impl std::fmt::Debug for Scan {
 
 impl Scan {
     /// Prepares the exclusive scan of the first `len` `u32`s of `data`.
-    pub fn new(ctx: &GpuContext, data: &wgpu::Buffer, len: u32) -> Self {
+    pub fn new(
+        ctx: &GpuContext,
+        library: &mut ShaderLibrary,
+        data: &wgpu::Buffer,
+        len: u32,
+    ) -> Result<Self, SolverError> {
         let device = &ctx.device;
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("scan"),
-            source: wgpu::ShaderSource::Wgsl(source().into()),
-        });
-        let bindings = [Binding::Uniform, Binding::Storage, Binding::Storage];
-        let (scan, layout) = compute_pipeline(device, &module, "scan_blocks", &bindings);
-        let (add, _) = compute_pipeline(device, &module, "add_blocks", &bindings);
+        let module = library
+            .compose_source(SOURCE.0, SOURCE.1, &ShaderDefs::base::<2>())
+            .map_err(|e| SolverError::Device(e.to_string()))?;
+        let scan = ctx.pipeline(SOURCE.0, &module, "scan_blocks")?;
+        let add = ctx.pipeline(SOURCE.0, &module, "add_blocks")?.pipeline;
+        let layout = scan.layout.clone();
+        let scan = scan.pipeline;
         let mut levels = Vec::new();
         let mut buffers = Vec::new();
         let mut current: Option<wgpu::Buffer> = None;
@@ -136,12 +108,12 @@ impl Scan {
             current = Some(sums);
             n = blocks;
         }
-        Self {
+        Ok(Self {
             scan,
             add,
             levels,
             _buffers: buffers,
-        }
+        })
     }
 
     /// Records the scan into `pass`.

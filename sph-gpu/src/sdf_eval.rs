@@ -1,14 +1,21 @@
-//! Evaluating the emitted SDF on the device, for conformance tests and
-//! debugging: the same WGSL the solver's shaders include.
+//! Evaluating the generated SDF on the device, for conformance tests and
+//! debugging: the same `sph::geometry` module the solver's shaders import,
+//! called by `shaders/tools/sdf_eval.wgsl`.
 
 use crate::context::GpuContext;
-use crate::sdf_wgsl;
+use crate::shaders::{ShaderDefs, ShaderLibrary};
 use crate::{WORKGROUP_SIZE, readback};
 use sph_core::SolverError;
 use sph_core::geometry::SdfSpec;
 use wgpu::util::DeviceExt;
 
-/// `(phi, grad)` of the emitted SDF of `spec` at each point, computed on
+/// The evaluation shader.
+const SOURCE: (&str, &str) = (
+    "tools/sdf_eval.wgsl",
+    include_str!("../shaders/tools/sdf_eval.wgsl"),
+);
+
+/// `(phi, grad)` of the generated SDF of `spec` at each point, computed on
 /// the device in f32.
 pub fn evaluate<const D: usize>(
     ctx: &GpuContext,
@@ -19,22 +26,13 @@ pub fn evaluate<const D: usize>(
     if n == 0 {
         return Ok(Vec::new());
     }
-    let source = format!(
-        "{sdf}\n@group(0) @binding(0) var<storage, read> pts: array<vec4<f32>>;\n\
-         @group(0) @binding(1) var<storage, read_write> res: array<vec4<f32>>;\n\
-         @compute @workgroup_size({WORKGROUP_SIZE})\n\
-         fn main(@builtin(global_invocation_id) id: vec3<u32>) {{\n\
-         \x20 let i = id.x;\n  if (i >= arrayLength(&pts)) {{ return; }}\n\
-         \x20 let q = pts[i];\n  let e = sdf(vec{D}<f32>({args}));\n\
-         \x20 var o = vec4<f32>(0.0);\n  for (var k = 0u; k < {D}u; k++) {{ o[k] = e.grad[k]; }}\n  o.w = e.phi;\n  res[i] = o;\n}}\n",
-        sdf = sdf_wgsl::emit::<D>(spec),
-        args = if D == 2 { "q.x, q.y" } else { "q.x, q.y, q.z" },
-    );
+    let device_error = |e: crate::shaders::ShaderError| SolverError::Device(e.to_string());
+    let mut library = ShaderLibrary::new::<D>(spec).map_err(device_error)?;
+    let module = library
+        .compose_source(SOURCE.0, SOURCE.1, &ShaderDefs::base::<D>())
+        .map_err(device_error)?;
+    let compiled = ctx.pipeline(SOURCE.0, &module, "main")?;
     let device = &ctx.device;
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("sdf_eval"),
-        source: wgpu::ShaderSource::Wgsl(source.into()),
-    });
     let padded: Vec<[f32; 4]> = points
         .iter()
         .map(|p| std::array::from_fn(|k| if k < D { p[k] } else { 0.0 }))
@@ -51,34 +49,16 @@ pub fn evaluate<const D: usize>(
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
         mapped_at_creation: false,
     });
-    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("sdf_eval layout"),
-        entries: &[storage_entry(0, true), storage_entry(1, false)],
-    });
-    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some("sdf_eval"),
-        layout: Some(
-            &device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("sdf_eval"),
-                bind_group_layouts: &[Some(&layout)],
-                immediate_size: 0,
-            }),
-        ),
-        module: &module,
-        entry_point: Some("main"),
-        compilation_options: wgpu::PipelineCompilationOptions::default(),
-        cache: None,
-    });
     let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("sdf_eval"),
-        layout: &layout,
+        layout: &compiled.layout,
         entries: &[
             wgpu::BindGroupEntry {
-                binding: 0,
+                binding: 30,
                 resource: input.as_entire_binding(),
             },
             wgpu::BindGroupEntry {
-                binding: 1,
+                binding: 31,
                 resource: output.as_entire_binding(),
             },
         ],
@@ -91,7 +71,7 @@ pub fn evaluate<const D: usize>(
             label: Some("sdf_eval"),
             timestamp_writes: None,
         });
-        pass.set_pipeline(&pipeline);
+        pass.set_pipeline(&compiled.pipeline);
         pass.set_bind_group(0, &bind, &[]);
         pass.dispatch_workgroups((n as u32).div_ceil(WORKGROUP_SIZE), 1, 1);
     }
@@ -101,18 +81,4 @@ pub fn evaluate<const D: usize>(
         .into_iter()
         .map(|o| (o[3], std::array::from_fn(|k| o[k])))
         .collect())
-}
-
-/// A storage-buffer entry visible to compute shaders.
-pub fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
 }

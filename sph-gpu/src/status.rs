@@ -1,6 +1,6 @@
 //! The status buffer: the words the step's shaders write, shared by the
-//! host and the WGSL (emitted from here), so that a batch of steps runs with
-//! one readback at its end.
+//! host and the WGSL (`shaders/common/status.wgsl`, compared by a test), so
+//! that a batch of steps runs with one readback at its end.
 //!
 //! Per-step words are reset by the `begin` pass of each step; batch words
 //! persist across the steps of one submission. Once `HALT` is non-zero every
@@ -45,8 +45,21 @@ pub const FAILED_DT: usize = 17;
 /// Batch: simulated time left in the damping phase (f32 bits; <= 0 when
 /// over or without damping).
 pub const DAMP_LEFT: usize = 18;
+/// Per step: particles inside the solid after the step.
+pub const OUTSIDE: usize = 19;
+/// Iterations of the iterated group under way.
+pub const ITER_COUNT: usize = 20;
+/// 1 once the iterated group under way has converged or reached its most
+/// iterations: its remaining passes do nothing.
+pub const ITER_DONE: usize = 21;
+/// The iterated group's residual sum (units of 2^-20), low and high words.
+pub const ITER_RESIDUAL: usize = 22;
+/// Per step: iterations of every iterated group.
+pub const ITERATIONS: usize = 24;
+/// The last iteration's residual (f32 bits).
+pub const ITER_LAST: usize = 25;
 /// Words before the dt log.
-pub const WORDS: usize = 20;
+pub const WORDS: usize = 32;
 /// Most steps in one batch; the dt of completed step `k` is word
 /// `WORDS + k`.
 pub const MAX_BATCH: usize = 64;
@@ -67,35 +80,44 @@ pub const HALT_LANDED: u32 = 4;
 /// Fixed-point scale of [`DERR_SUM`].
 pub const DERR_SCALE: f64 = (1u64 << 20) as f64;
 
-/// The WGSL constants for the words above, and the helpers the passes use.
-pub fn wgsl() -> String {
-    format!(
-        "const S_GUARD: u32 = {GUARD}u;
-const S_FAIL: u32 = {FAIL}u;
-const S_MAX_SPEED: u32 = {MAX_SPEED}u;
-const S_MAX_DERR: u32 = {MAX_DENSITY_ERR}u;
-const S_NBR_MAX: u32 = {NBR_MAX}u;
-const S_NBR_MIN: u32 = {NBR_MIN}u;
-const S_NBR_SUM: u32 = {NBR_SUM}u;
-const S_MAX_ACC: u32 = {MAX_ACC}u;
-const S_HALT: u32 = {HALT}u;
-const S_STEPS: u32 = {STEPS}u;
-const S_DT: u32 = {DT}u;
-const S_REMAINING: u32 = {REMAINING}u;
-const S_PREV_SPEED: u32 = {PREV_SPEED}u;
-const S_DERR_SUM: u32 = {DERR_SUM}u;
-const S_LANDED: u32 = {LANDED}u;
-const S_FAILED_DT: u32 = {FAILED_DT}u;
-const S_DAMP_LEFT: u32 = {DAMP_LEFT}u;
-const S_WORDS: u32 = {WORDS}u;
-const NO_FAILURE: u32 = {NO_FAILURE}u;
-const HALT_FAILED: u32 = {HALT_FAILED}u;
-const HALT_DT: u32 = {HALT_DT}u;
-const HALT_OVERFLOW: u32 = {HALT_OVERFLOW}u;
-const HALT_LANDED: u32 = {HALT_LANDED}u;
-const DERR_SCALE: f32 = {DERR_SCALE:.1};
-"
-    )
+/// The word indices and codes above by the names `shaders/common/status.wgsl`
+/// gives them, for the test that compares the two.
+#[must_use]
+pub fn named() -> Vec<(&'static str, u64)> {
+    vec![
+        ("S_GUARD", GUARD as u64),
+        ("S_FAIL", FAIL as u64),
+        ("S_MAX_SPEED", MAX_SPEED as u64),
+        ("S_MAX_DERR", MAX_DENSITY_ERR as u64),
+        ("S_NBR_MAX", NBR_MAX as u64),
+        ("S_NBR_MIN", NBR_MIN as u64),
+        ("S_NBR_SUM", NBR_SUM as u64),
+        ("S_MAX_ACC", MAX_ACC as u64),
+        ("S_HALT", HALT as u64),
+        ("S_STEPS", STEPS as u64),
+        ("S_DT", DT as u64),
+        ("S_REMAINING", REMAINING as u64),
+        ("S_PREV_SPEED", PREV_SPEED as u64),
+        ("S_DERR_SUM", DERR_SUM as u64),
+        ("S_LANDED", LANDED as u64),
+        ("S_FAILED_DT", FAILED_DT as u64),
+        ("S_DAMP_LEFT", DAMP_LEFT as u64),
+        ("S_OUTSIDE", OUTSIDE as u64),
+        ("S_ITER_COUNT", ITER_COUNT as u64),
+        ("S_ITER_DONE", ITER_DONE as u64),
+        ("S_ITER_RESIDUAL", ITER_RESIDUAL as u64),
+        ("S_ITERATIONS", ITERATIONS as u64),
+        ("S_ITER_LAST", ITER_LAST as u64),
+        ("S_WORDS", WORDS as u64),
+        ("NO_FAILURE", u64::from(NO_FAILURE)),
+        ("HALT_FAILED", u64::from(HALT_FAILED)),
+        ("HALT_DT", u64::from(HALT_DT)),
+        ("HALT_OVERFLOW", u64::from(HALT_OVERFLOW)),
+        ("HALT_LANDED", u64::from(HALT_LANDED)),
+        ("FAIL_POSITION", 1),
+        ("FAIL_VELOCITY", 2),
+        ("FAIL_DENSITY", 3),
+    ]
 }
 
 /// Reads the f32 stored in word `k`.

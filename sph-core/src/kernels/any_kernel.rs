@@ -135,6 +135,17 @@ impl<T: Real, const D: usize> AnyLaplacianKernel<T, D> {
             KernelKind::WendlandC2 => Self::WendlandC2(WendlandC2::new(h)?),
         })
     }
+
+    /// Which kernel this is.
+    #[must_use]
+    pub fn kind(&self) -> KernelKind {
+        match self {
+            Self::Poly6(_) => KernelKind::Poly6,
+            Self::Viscosity(_) => KernelKind::Viscosity,
+            Self::CubicSpline(_) => KernelKind::CubicSpline,
+            Self::WendlandC2(_) => KernelKind::WendlandC2,
+        }
+    }
 }
 
 impl<T: Real, const D: usize> Kernel<T, D> for AnyLaplacianKernel<T, D> {

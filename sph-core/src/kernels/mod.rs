@@ -6,6 +6,7 @@
 //! to 1e4 in `f32` and `f64`: the powers of h are formed once, in `f64`.
 
 mod any_kernel;
+mod coefficients;
 mod cubic_spline;
 mod kernel;
 mod kind;
@@ -17,6 +18,7 @@ mod viscosity;
 mod wendland_c2;
 
 pub use any_kernel::{AnyKernel, AnyLaplacianKernel, KernelVisitor};
+pub use coefficients::KernelCoefficients;
 pub use cubic_spline::CubicSpline;
 pub use kernel::{Kernel, KernelLaplacian};
 pub use kind::KernelKind;

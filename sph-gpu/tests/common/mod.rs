@@ -2,7 +2,6 @@
 //! built-in scenes, and the differences between two snapshots.
 #![allow(dead_code, clippy::unwrap_used)]
 
-use sph_core::Snapshot;
 use sph_core::scene::Scene;
 use sph_gpu::GpuContext;
 use std::sync::{Arc, OnceLock};
@@ -26,15 +25,5 @@ pub fn builtin(name: &str) -> Scene {
     Scene::from_toml_str(&text).unwrap()
 }
 
-/// Largest position difference in units of `h`, and largest relative
-/// density difference, between two snapshots of the same particles.
-pub fn differences<const D: usize>(a: &Snapshot<D>, b: &Snapshot<D>, h: f64) -> (f64, f64) {
-    let dx = (0..a.len())
-        .map(|k| (a.positions[k] - b.positions[k]).norm())
-        .fold(0.0, f64::max)
-        / h;
-    let drho = (0..a.len())
-        .map(|k| ((a.densities[k] - b.densities[k]) / a.densities[k]).abs())
-        .fold(0.0, f64::max);
-    (dx, drho)
-}
+#[allow(unused_imports)] // not every test binary compares snapshots
+pub use sph_test_support::compare::differences;

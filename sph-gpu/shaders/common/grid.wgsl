@@ -1,0 +1,36 @@
+// The hashed grid of cells of side h (the CPU's spatial hash).
+#define_import_path sph::grid
+
+#import sph::params::params
+
+#if DIM == 2
+const STENCIL: u32 = 9u;
+#else
+const STENCIL: u32 = 27u;
+#endif
+
+fn cell_of(x: vec#{DIM}<f32>) -> vec#{DIM}<i32> {
+  return vec#{DIM}<i32>(floor(x * params.inv_h));
+}
+
+fn bucket_of(c: vec#{DIM}<i32>) -> u32 {
+  var h = 0x9e3779b9u;
+  for (var k = 0u; k < #{DIM}u; k++) {
+    h = (h ^ bitcast<u32>(c[k])) * 0x85ebca6bu;
+    h = h ^ (h >> 13u);
+  }
+  h = h * 0xc2b2ae35u;
+  h = h ^ (h >> 16u);
+  return h & params.mask;
+}
+
+// Cell k of the 3^DIM stencil around a cell, as an offset.
+fn stencil_offset(k: u32) -> vec#{DIM}<i32> {
+  var o = vec#{DIM}<i32>(0);
+  var m = k;
+  for (var d = 0u; d < #{DIM}u; d++) {
+    o[d] = i32(m % 3u) - 1;
+    m = m / 3u;
+  }
+  return o;
+}

@@ -1,0 +1,24 @@
+// Starts a step (one thread): the per-step status words are reset, the
+// largest speed of the last step kept for the CFL limit.
+#import sph::status as st
+
+@compute @workgroup_size(1)
+fn main() {
+  if (st::halted()) {
+    return;
+  }
+  st::set_word(st::S_PREV_SPEED, st::word(st::S_MAX_SPEED));
+  st::set_word(st::S_MAX_SPEED, 0u);
+  st::set_word(st::S_FAIL, st::NO_FAILURE);
+  st::set_word(st::S_MAX_DERR, 0u);
+  st::set_word(st::S_NBR_MAX, 0u);
+  st::set_word(st::S_NBR_MIN, 0xffffffffu);
+  st::clear_wide(st::S_NBR_SUM);
+  st::set_word(st::S_MAX_ACC, 0u);
+  st::clear_wide(st::S_DERR_SUM);
+  st::set_word(st::S_LANDED, 0u);
+  st::set_word(st::S_OUTSIDE, 0u);
+  st::set_word(st::S_ITERATIONS, 0u);
+  st::set_word(st::S_ITER_DONE, 0u);
+  st::set_word(st::S_ITER_COUNT, 0u);
+}

@@ -1,0 +1,32 @@
+// Neighbour statistics without lists, for schemes whose passes do not
+// count as they go: every j within h of i from the 3^DIM cells.
+#import sph::params::{params, thread_index}
+#import sph::status as st
+#import sph::reduce::{wg_max, wg_min, wg_sum}
+#import sph::particles::position
+#import sph::cells
+
+@compute @workgroup_size(#{WG})
+fn main(
+  @builtin(global_invocation_id) gid: vec3<u32>,
+  @builtin(num_workgroups) nw: vec3<u32>,
+  @builtin(local_invocation_index) lid: u32,
+) {
+  let i = thread_index(gid, nw);
+  let live = i < params.n && !st::halted();
+  var count = 0u;
+  if (live) {
+    var nb = cells::start(i, position(i));
+    while (cells::next(&nb)) {
+      count++;
+    }
+  }
+  let nmax = wg_max(lid, count);
+  let nmin = wg_min(lid, select(0xffffffffu, count, live));
+  let nsum = wg_sum(lid, count);
+  if (lid == 0u) {
+    st::max_word(st::S_NBR_MAX, nmax);
+    st::min_word(st::S_NBR_MIN, nmin);
+    st::add_wide(st::S_NBR_SUM, nsum);
+  }
+}

@@ -1,0 +1,41 @@
+// Neighbour lists (lists mode): every j within h of i (i itself included)
+// from the 3^DIM cells around it; the first `cap` stored, all counted, so
+// that an overflow is seen (the control pass then halts the batch and the
+// host regrows the lists).
+#import sph::params::{params, thread_index}
+#import sph::status as st
+#import sph::reduce::{wg_max, wg_min, wg_sum}
+#import sph::particles::position
+#import sph::cells
+
+@group(0) @binding(19) var<storage, read_write> nbr_count: array<u32>;
+@group(0) @binding(20) var<storage, read_write> nbr_list: array<u32>;
+
+@compute @workgroup_size(#{WG})
+fn main(
+  @builtin(global_invocation_id) gid: vec3<u32>,
+  @builtin(num_workgroups) nw: vec3<u32>,
+  @builtin(local_invocation_index) lid: u32,
+) {
+  let i = thread_index(gid, nw);
+  let live = i < params.n && !st::halted();
+  var count = 0u;
+  if (live) {
+    var nb = cells::start(i, position(i));
+    while (cells::next(&nb)) {
+      if (count < params.cap) {
+        nbr_list[count * params.n + i] = nb.j;
+      }
+      count++;
+    }
+    nbr_count[i] = count;
+  }
+  let nmax = wg_max(lid, count);
+  let nmin = wg_min(lid, select(0xffffffffu, count, live));
+  let nsum = wg_sum(lid, count);
+  if (lid == 0u) {
+    st::max_word(st::S_NBR_MAX, nmax);
+    st::min_word(st::S_NBR_MIN, nmin);
+    st::add_wide(st::S_NBR_SUM, nsum);
+  }
+}

@@ -1,0 +1,79 @@
+// Density and pressure of every particle: summed over its neighbours (and
+// the walls' share), or with CONTINUITY the continuity equation's density
+// carried in the velocities' w. Reduces the density error; without
+// neighbour lists it also counts the neighbours.
+#import sph::params::{params, thread_index}
+#import sph::status as st
+#import sph::reduce::{wg_max, wg_min, wg_sum}
+#import sph::particles::{mass, vel, position}
+#import sph::roles::density_w
+#import sph::eos::pressure
+#import sph::geometry::{sdf, wall_terms}
+#ifdef NEIGHBOUR_LISTS
+#import sph::lists as nbrs
+#else
+#import sph::cells as nbrs
+#endif
+
+@group(0) @binding(11) var<storage, read_write> rho_out: array<f32>;
+@group(0) @binding(13) var<storage, read_write> prs_out: array<f32>;
+
+@compute @workgroup_size(#{WG})
+fn main(
+  @builtin(global_invocation_id) gid: vec3<u32>,
+  @builtin(num_workgroups) nw: vec3<u32>,
+  @builtin(local_invocation_index) lid: u32,
+) {
+  let i = thread_index(gid, nw);
+  let live = i < params.n && !st::halted();
+  var count = 0u;
+  var err = 0.0;
+  if (live) {
+    let xi = position(i);
+    var sum = 0.0;
+#ifdef CONTINUITY
+#ifndef NEIGHBOUR_LISTS
+    var nb = nbrs::start(i, xi);
+    while (nbrs::next(&nb)) {
+      count++;
+    }
+#endif
+    sum = vel[i].w;
+#else
+    var nb = nbrs::start(i, xi);
+    while (nbrs::next(&nb)) {
+      sum += mass[nb.j] * density_w(sqrt(nb.dist_sq));
+      count++;
+    }
+#ifdef WALLS_DENSITY_MAP
+    let e = sdf(xi);
+    if (e.phi < params.h) {
+      sum += params.rest_density * wall_terms(xi, e).share;
+    }
+#endif
+#endif
+    rho_out[i] = sum;
+    prs_out[i] = pressure(sum);
+    err = abs(sum - params.rest_density) / params.rest_density;
+    if (!st::finite(sum) || sum <= 0.0) {
+      st::fail(i, st::FAIL_DENSITY);
+      err = 1.0;
+    }
+  }
+#ifndef NEIGHBOUR_LISTS
+  let nmax = wg_max(lid, count);
+  let nmin = wg_min(lid, select(0xffffffffu, count, live));
+  let nsum = wg_sum(lid, count);
+  if (lid == 0u) {
+    st::max_word(st::S_NBR_MAX, nmax);
+    st::min_word(st::S_NBR_MIN, nmin);
+    st::add_wide(st::S_NBR_SUM, nsum);
+  }
+#endif
+  let emax = wg_max(lid, bitcast<u32>(err));
+  let esum = wg_sum(lid, u32(min(err, 1.0) * st::DERR_SCALE));
+  if (lid == 0u) {
+    st::max_word(st::S_MAX_DERR, emax);
+    st::add_wide(st::S_DERR_SUM, esum);
+  }
+}

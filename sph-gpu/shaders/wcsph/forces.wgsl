@@ -1,0 +1,78 @@
+// The acceleration of every particle: its force terms (`sph::terms`, and
+// the generated walls), one line each, as `sph_cpu::scheme::wcsph::forces`
+// adds them. Reduces the largest |a| for the CFL step.
+#import sph::params::{params, thread_index, gravity}
+#import sph::status as st
+#import sph::reduce::wg_max
+#import sph::particles::{rho, prs, position, velocity, vec4_of}
+#import sph::roles::pressure_gf
+#import sph::terms
+#import sph::geometry::{sdf, wall_terms, wall_friction}
+#ifdef NEIGHBOUR_LISTS
+#import sph::lists as nbrs
+#else
+#import sph::cells as nbrs
+#endif
+
+@group(0) @binding(14) var<storage, read_write> acc_out: array<vec4<f32>>;
+
+@compute @workgroup_size(#{WG})
+fn main(
+  @builtin(global_invocation_id) gid: vec3<u32>,
+  @builtin(num_workgroups) nw: vec3<u32>,
+  @builtin(local_invocation_index) lid: u32,
+) {
+  let i = thread_index(gid, nw);
+  let live = i < params.n && !st::halted();
+  var amag = 0.0;
+  if (live) {
+    let xi = position(i);
+    let vi = velocity(i);
+    let rhoi = rho[i];
+    let pi = prs[i];
+    let pr2i = pi / (rhoi * rhoi);
+    var sum_p = vec#{DIM}<f32>(0.0);
+    var sum_v = vec#{DIM}<f32>(0.0);
+    var nb = nbrs::start(i, xi);
+    while (nbrs::next(&nb)) {
+      let j = nb.j;
+      if (j == i || nb.dist_sq >= params.h_sq) {
+        continue;
+      }
+      let d = sqrt(nb.dist_sq);
+      let gf = pressure_gf(d);
+      sum_p += terms::pressure_pair(i, j, nb.r, gf, pi, pr2i);
+#ifdef VISCOSITY
+      sum_v += terms::viscosity_pair(i, j, nb.r, nb.dist_sq, d, gf, vi, rhoi);
+#endif
+    }
+    var a = terms::pressure_acceleration(sum_p, rhoi);
+#ifdef VISCOSITY
+    a += terms::viscosity_acceleration(sum_v, rhoi);
+#endif
+#ifdef GRAVITY
+    a += gravity();
+#endif
+#ifdef WALLS_PENALTY
+    a += terms::penalty_acceleration(sdf(xi));
+#endif
+#ifdef WALLS_DENSITY_MAP
+    let e = sdf(xi);
+    if (e.phi < params.h) {
+      a += terms::wall_pressure_acceleration(wall_terms(xi, e), pi, rhoi);
+#ifdef WALL_FRICTION
+      a += wall_friction(xi, e, vi);
+#endif
+    }
+#endif
+    acc_out[i] = vec4_of(a);
+    amag = length(a);
+    if (!st::finite(amag)) {
+      amag = st::infinity();
+    }
+  }
+  let amax = wg_max(lid, bitcast<u32>(amag));
+  if (lid == 0u) {
+    st::max_word(st::S_MAX_ACC, amax);
+  }
+}

@@ -1,0 +1,94 @@
+// Symplectic Euler into the other side of the position/velocity ping-pong
+// (v + a dt, relaxed while the damping lasts; x + v dt), the guard
+// (GUARD), the stability check, the count of particles inside the solid;
+// with CONTINUITY the new density rides in the velocities' w. Reduces the
+// largest speed and the guard's activations.
+#import sph::params::{params, thread_index}
+#import sph::status as st
+#import sph::reduce::{wg_max, wg_sum}
+#import sph::particles::{position, velocity, acceleration, vec4_of}
+#import sph::eos::pressure
+#import sph::geometry::sdf
+
+@group(0) @binding(4) var<storage, read_write> pos_out: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read_write> vel_out: array<vec4<f32>>;
+#ifdef CONTINUITY
+@group(0) @binding(11) var<storage, read_write> rho: array<f32>;
+@group(0) @binding(12) var<storage, read> rho_next: array<f32>;
+@group(0) @binding(13) var<storage, read_write> prs: array<f32>;
+#endif
+
+@compute @workgroup_size(#{WG})
+fn main(
+  @builtin(global_invocation_id) gid: vec3<u32>,
+  @builtin(num_workgroups) nw: vec3<u32>,
+  @builtin(local_invocation_index) lid: u32,
+) {
+  let i = thread_index(gid, nw);
+  let live = i < params.n && !st::halted();
+  var speed = 0.0;
+  var guarded = 0u;
+  var outside = 0u;
+  if (live) {
+    let dt = st::f32_word(st::S_DT);
+    var v = velocity(i) + acceleration(i) * dt;
+#ifdef DAMPING
+    if (st::f32_word(st::S_DAMP_LEFT) > 0.0) {
+      v = v * (1.0 / (1.0 + params.damp_rate * dt));
+    }
+#endif
+    var x = position(i) + v * dt;
+    var e = sdf(x);
+#ifdef GUARD
+    if (e.phi < params.margin) {
+      guarded = 1u;
+      for (var it = 0u; it < 4u; it++) {
+        x += e.grad * (params.margin - e.phi);
+        e = sdf(x);
+        if (e.phi >= params.margin) {
+          break;
+        }
+      }
+      let vn = dot(v, e.grad);
+      if (vn < 0.0) {
+        v -= e.grad * vn;
+      }
+    }
+#endif
+    outside = select(0u, 1u, e.phi < 0.0);
+    var ok_x = true;
+    for (var k = 0u; k < #{DIM}u; k++) {
+      ok_x = ok_x && st::finite(x[k]);
+    }
+    speed = length(v);
+    if (!ok_x) {
+      st::fail(i, st::FAIL_POSITION);
+    } else if (!st::finite(speed) || speed > params.speed_limit) {
+      st::fail(i, st::FAIL_VELOCITY);
+    }
+    if (!st::finite(speed)) {
+      speed = st::infinity();
+    }
+    var pv = vec4_of(v);
+#ifdef CONTINUITY
+    let rn = rho_next[i];
+    pv.w = rn;
+    rho[i] = rn;
+    prs[i] = pressure(rn);
+#endif
+    pos_out[i] = vec4_of(x);
+    vel_out[i] = pv;
+  }
+  let smax = wg_max(lid, bitcast<u32>(speed));
+  let gsum = wg_sum(lid, guarded);
+  let osum = wg_sum(lid, outside);
+  if (lid == 0u) {
+    st::max_word(st::S_MAX_SPEED, smax);
+    if (gsum > 0u) {
+      st::add_word(st::S_GUARD, gsum);
+    }
+    if (osum > 0u) {
+      st::add_word(st::S_OUTSIDE, osum);
+    }
+  }
+}

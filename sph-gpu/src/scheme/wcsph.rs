@@ -1,0 +1,41 @@
+//! Explicit weakly compressible SPH on the device: the passes of
+//! `sph_cpu::scheme::wcsph`'s stages.
+
+use super::{GpuScheme, PassNode};
+use crate::passes::{NeighbourMode, Pass};
+use sph_core::model::Model;
+
+/// The wcsph step for `model`, finding neighbours by `mode`: only the
+/// passes its terms need.
+#[must_use]
+pub fn scheme<const D: usize>(model: &Model<f32, D>, mode: NeighbourMode) -> GpuScheme {
+    let grid = || {
+        vec![
+            PassNode::Pass(Pass::Begin),
+            PassNode::Pass(Pass::Hash),
+            PassNode::Scan,
+            PassNode::Pass(Pass::Scatter),
+        ]
+    };
+    let mut initial = grid();
+    let mut step = grid();
+    step.push(PassNode::OnReorder(vec![Pass::Reorder, Pass::Commit]));
+    for s in [&mut initial, &mut step] {
+        if mode == NeighbourMode::Lists {
+            s.push(PassNode::Pass(Pass::Neighbours));
+        }
+        s.push(PassNode::Pass(Pass::Density));
+    }
+    step.push(PassNode::Pass(Pass::Forces));
+    step.push(PassNode::Pass(Pass::Control));
+    if model.density.continuity.is_some() {
+        step.push(PassNode::Pass(Pass::Continuity));
+    }
+    step.push(PassNode::Pass(Pass::Integrate));
+    step.push(PassNode::Pass(Pass::End));
+    GpuScheme {
+        name: "wcsph",
+        initial,
+        step,
+    }
+}
