@@ -5,6 +5,7 @@ use sph_core::{ParameterError, Solver, SolverError};
 use sph_cpu::{CpuSolver, Rayon, Serial};
 use std::fmt;
 use std::str::FromStr;
+use std::sync::Arc;
 
 /// Which backend runs the simulation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -107,7 +108,7 @@ impl fmt::Debug for AnySolver {
 /// };
 /// assert!(err.to_string().contains("f32"));
 /// ```
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default)]
 pub struct SolverBuilder {
     /// The backend.
     pub backend: Backend,
@@ -117,6 +118,9 @@ pub struct SolverBuilder {
     pub threads: Option<usize>,
     /// How the GPU backend finds neighbours (ignored by the CPU backends).
     pub gpu_neighbours: sph_gpu::NeighbourMode,
+    /// The device the GPU backend runs on (`None`: each build opens its
+    /// own). Solvers sharing a context share its compiled pipelines.
+    pub gpu_context: Option<Arc<sph_gpu::GpuContext>>,
 }
 
 impl SolverBuilder {
@@ -128,6 +132,17 @@ impl SolverBuilder {
             precision,
             threads: None,
             gpu_neighbours: sph_gpu::NeighbourMode::default(),
+            gpu_context: None,
+        }
+    }
+
+    /// With the GPU backend on `ctx` (shared, with its compiled pipelines,
+    /// by every solver built with it).
+    #[must_use]
+    pub fn gpu_context(self, ctx: Arc<sph_gpu::GpuContext>) -> Self {
+        Self {
+            gpu_context: Some(ctx),
+            ..self
         }
     }
 
@@ -178,7 +193,10 @@ impl SolverBuilder {
             )
             .into()),
             (Backend::Gpu, Precision::F32) => {
-                let ctx = std::sync::Arc::new(sph_gpu::GpuContext::new()?);
+                let ctx = match &self.gpu_context {
+                    Some(ctx) => Arc::clone(ctx),
+                    None => Arc::new(sph_gpu::GpuContext::new()?),
+                };
                 Ok(Box::new(sph_gpu::GpuSolver::<D>::with_mode(
                     scene,
                     ctx,

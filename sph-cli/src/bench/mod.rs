@@ -109,11 +109,23 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
             args.out.display()
         ))
     })?;
+    // One device for every GPU run: the resized scenes share its compiled
+    // pipelines (their shaders differ only in uniform parameters).
+    let gpu = if backends.contains(&BackendArg::Gpu) {
+        Some(std::sync::Arc::new(
+            sph::gpu::GpuContext::new().map_err(|e| CliError::Run(format!("bench on gpu: {e}")))?,
+        ))
+    } else {
+        None
+    };
     let mut sizes = Vec::new();
     let mut steps = Vec::new();
     for scene in &scenes {
         for &b in &backends {
-            let builder = builder(b, precision, args.threads);
+            let mut builder = builder(b, precision, args.threads);
+            if let (BackendArg::Gpu, Some(ctx)) = (b, &gpu) {
+                builder = builder.gpu_context(std::sync::Arc::clone(ctx));
+            }
             for &n in &args.particles {
                 let s = sph::scenes::resized(scene, n as u64);
                 let point = time_size(&builder, &s, args.measure_steps)?;

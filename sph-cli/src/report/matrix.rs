@@ -66,13 +66,18 @@ pub fn plans(quick: bool, gpu: bool) -> Result<Vec<Plan>, CliError> {
                 builder,
                 measure,
             };
-        out.push(plan(base.clone(), "baseline", "rayon f64".into(), rayon64));
+        out.push(plan(
+            base.clone(),
+            "baseline",
+            "rayon f64".into(),
+            rayon64.clone(),
+        ));
         for n in levels.into_iter().filter(|&n| n != base_n) {
             out.push(plan(
                 sph::scenes::resized(&scene, n),
                 "resolution",
                 format!("{n} particles"),
-                rayon64,
+                rayon64.clone(),
             ));
         }
         out.push(plan(
@@ -111,7 +116,12 @@ pub fn plans(quick: bool, gpu: bool) -> Result<Vec<Plan>, CliError> {
                 dt_min,
                 dt_max,
             };
-            out.push(plan(s, "time step", "CFL factors x0.5".into(), rayon64));
+            out.push(plan(
+                s,
+                "time step",
+                "CFL factors x0.5".into(),
+                rayon64.clone(),
+            ));
         }
         let other = if base.physics.kernels.density == KernelKind::CubicSpline {
             KernelKind::WendlandC2
@@ -122,7 +132,7 @@ pub fn plans(quick: bool, gpu: bool) -> Result<Vec<Plan>, CliError> {
         s.physics.kernels.density = other;
         s.physics.kernels.pressure = other;
         s.physics.kernels.viscosity = other;
-        out.push(plan(s, "kernel", format!("{other}"), rayon64));
+        out.push(plan(s, "kernel", format!("{other}"), rayon64.clone()));
         // The other density model.
         let mut s = base.clone();
         let label = if base.physics.density.is_summation() {
@@ -135,7 +145,7 @@ pub fn plans(quick: bool, gpu: bool) -> Result<Vec<Plan>, CliError> {
             s.physics.density = DensitySpec::Summation;
             "summed density"
         };
-        out.push(plan(s, "density", label.into(), rayon64));
+        out.push(plan(s, "density", label.into(), rayon64.clone()));
         // The other layering of density-map walls.
         if let BoundaryModel::DensityMap { resolution, layers } = base.boundary.model {
             let (other, label) = match layers {
@@ -147,7 +157,7 @@ pub fn plans(quick: bool, gpu: bool) -> Result<Vec<Plan>, CliError> {
                 resolution,
                 layers: other,
             };
-            out.push(plan(s, "walls", label.into(), rayon64));
+            out.push(plan(s, "walls", label.into(), rayon64.clone()));
         }
         // The other diffusion limiter of continuity density.
         if let DensitySpec::Continuity { delta, dissipative } = base.physics.density {
@@ -161,7 +171,7 @@ pub fn plans(quick: bool, gpu: bool) -> Result<Vec<Plan>, CliError> {
             } else {
                 "dissipative diffusion"
             };
-            out.push(plan(s, "diffusion", label.into(), rayon64));
+            out.push(plan(s, "diffusion", label.into(), rayon64.clone()));
         }
         // Wall friction: Spalding's law for water (the scenes are water at
         // their own size), where the walls take it and the scene has none.
@@ -177,7 +187,7 @@ pub fn plans(quick: bool, gpu: bool) -> Result<Vec<Plan>, CliError> {
                 s,
                 "friction",
                 "wall friction (Spalding, water)".into(),
-                rayon64,
+                rayon64.clone(),
             ));
         }
         if measure == Measure::Front {
@@ -188,7 +198,7 @@ pub fn plans(quick: bool, gpu: bool) -> Result<Vec<Plan>, CliError> {
             s.physics.smoothing_length = 4.0 * dx;
             s.fluid[0].mass = None;
             s.fluid[0].volume = ParticleVolume::KernelSum;
-            out.push(plan(s, "smoothing", "h = 4 dx".into(), rayon64));
+            out.push(plan(s, "smoothing", "h = 4 dx".into(), rayon64.clone()));
         }
     }
     Ok(out)
@@ -206,7 +216,7 @@ pub fn fixed_dt_plans(baseline: &Plan, dt: f64) -> Vec<Plan> {
                 scene: s,
                 factor: "time step",
                 label: format!("fixed dt {:.2e} ({f}x the CFL mean)", f * dt),
-                builder: baseline.builder,
+                builder: baseline.builder.clone(),
                 measure: baseline.measure,
             }
         })

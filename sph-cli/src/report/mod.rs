@@ -87,7 +87,7 @@ pub fn report(args: &ReportArgs) -> Result<(), CliError> {
     if let Some(t) = args.threads {
         for p in &mut plans {
             if p.builder.backend == sph::Backend::Rayon {
-                p.builder = p.builder.threads(t);
+                p.builder = p.builder.clone().threads(t);
             }
         }
     }

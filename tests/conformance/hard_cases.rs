@@ -1,30 +1,24 @@
-//! Contract: numerically hard scenes end well. Each runs on serial f64 and
-//! rayon f32 and asserts, at every sampled state, that every value is
-//! finite and no particle is outside the container (f32: by more than
-//! 1e-6 m, the resolution of its distances), or that the solver
-//! stops with its own `Unstable` error where one is due (never a NaN in a
-//! snapshot): stiff Tait (gamma 7, c0 = 20 sqrt(g H)) with CFL steps;
+//! Contract: numerically hard scenes end well. Each runs on every backend
+//! (serial f64, rayon f32, the GPU) and asserts, at every sampled state,
+//! that every value is finite and no particle is outside the container
+//! (f32: by more than 1e-6 m, the resolution of its distances), or that
+//! the solver stops with its own `Unstable` error where one is due (never
+//! a NaN in a snapshot): stiff Tait (gamma 7, c0 = 20 sqrt(g H)) with CFL steps;
 //! coincident particles at the start; all particles in one cell; the dam
 //! break's impact on the far wall with the density-map and the penalty
 //! walls, and with wall friction (water, and 10^4 times as viscous); a
 //! particle far from the others' bounding box; bowl-3d; the
 //! continuity-density tanks and the dam break's impact with continuity
 //! density; a fixed dt far too large with either density model. seed-3 is
-//! in tests/seed_scenes_stay_in_container.rs, more of a fixed dt far too
-//! large in tests/stability_guard.rs.
+//! in `seed_containers`, more of a fixed dt far too large in
+//! `stability_guard`.
 
-#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
-
+use super::backends::{self, builtin};
 use sph::boundaries::Walls;
 use sph::core::eos::EosSpec;
 use sph::core::geometry::Sdf;
 use sph::core::scene::{BoundaryModel, DensitySpec, FluidBlock, Scene, TimeStep, WallFriction};
 use sph::core::{Snapshot, SolverError};
-use sph::{Backend, Precision, SolverBuilder};
-
-fn builtin(name: &str) -> Scene {
-    Scene::from_toml_str(sph::scenes::builtin(name).unwrap()).unwrap()
-}
 
 /// Every value finite and every particle inside the container, to within
 /// `tolerance` (the resolution of the arithmetic: an f32 box distance near
@@ -52,22 +46,13 @@ fn sound<const D: usize>(scene: &Scene, s: &Snapshot<D>, tolerance: f64, what: &
     }
 }
 
-/// Runs `scene` to `until` in `samples` stages on serial f64 and rayon f32,
-/// checking each stage.
+/// Runs `scene` to `until` in `samples` stages on every backend, checking
+/// each stage.
 fn runs_soundly<const D: usize>(scene: &Scene, until: f64, samples: u32, what: &str) {
-    for (backend, precision) in [
-        (Backend::Serial, Precision::F64),
-        (Backend::Rayon, Precision::F32),
-    ] {
-        let mut s = SolverBuilder::new(backend, precision)
-            .build::<D>(scene)
-            .unwrap();
-        let label = format!("{what} ({backend:?} {precision:?})");
-        let tolerance = if precision == Precision::F32 {
-            1e-6
-        } else {
-            0.0
-        };
+    for subject in backends::all() {
+        let mut s = subject.builder.build::<D>(scene).unwrap();
+        let label = format!("{what} ({})", subject.label);
+        let tolerance = subject.position_tolerance();
         sound(scene, &s.snapshot().unwrap(), tolerance, &label);
         for k in 1..=samples {
             s.advance_to(until * f64::from(k) / f64::from(samples))
@@ -189,23 +174,22 @@ fn a_blow_up_is_the_solvers_error_not_a_nan() {
         delta: 0.1,
         dissipative: false,
     };
-    for (scene, precision) in [
-        (&summed, Precision::F32),
-        (&summed, Precision::F64),
-        (&continuity, Precision::F32),
-        (&continuity, Precision::F64),
-    ] {
-        let mut s = SolverBuilder::new(Backend::Rayon, precision)
-            .build::<2>(scene)
-            .unwrap();
-        let err = s.steps(100, None).unwrap_err();
-        assert!(matches!(err, SolverError::Unstable { .. }), "{err}");
-        let snap = s.snapshot().unwrap();
-        assert!(
-            snap.positions
-                .iter()
-                .chain(&snap.velocities)
-                .all(|x| x.iter().all(|c| c.is_finite()))
-        );
+    for subject in backends::every_precision() {
+        for scene in [&summed, &continuity] {
+            let mut s = subject.builder.build::<2>(scene).unwrap();
+            let err = s.steps(100, None).unwrap_err();
+            assert!(
+                matches!(err, SolverError::Unstable { .. }),
+                "{}: {err}",
+                subject.label
+            );
+            let snap = s.snapshot().unwrap();
+            assert!(
+                snap.positions
+                    .iter()
+                    .chain(&snap.velocities)
+                    .all(|x| x.iter().all(|c| c.is_finite()))
+            );
+        }
     }
 }

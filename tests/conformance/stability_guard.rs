@@ -1,16 +1,14 @@
 //! Contract: a state that stops being finite or bounded ends the run with
 //! `SolverError::Unstable` naming the step, the particle and the quantity,
-//! quickly, and the state left readable is the last good one: no NaN ever
-//! reaches a snapshot.
+//! quickly, on every backend in every precision, and the state left
+//! readable is the last good one: no NaN ever reaches a snapshot.
 
-#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
-
+use super::backends::{self, builtin};
 use sph::core::SolverError;
 use sph::core::scene::{Scene, TimeStep};
-use sph::{Backend, Precision, SolverBuilder};
 
 fn seed_1_with_dt(dt: f64) -> Scene {
-    let mut s = Scene::from_toml_str(sph::scenes::builtin("seed-1").unwrap()).unwrap();
+    let mut s = builtin("seed-1");
     s.time.step = TimeStep::Fixed { dt };
     s.boundary.guard = None;
     s
@@ -18,11 +16,10 @@ fn seed_1_with_dt(dt: f64) -> Scene {
 
 #[test]
 fn far_too_large_dt_ends_unstable_with_step_and_particle() {
-    for precision in [Precision::F32, Precision::F64] {
+    for subject in backends::every_precision() {
+        let precision = &subject.label;
         let scene = seed_1_with_dt(2.0);
-        let mut solver = SolverBuilder::new(Backend::Serial, precision)
-            .build::<2>(&scene)
-            .unwrap();
+        let mut solver = subject.builder.build::<2>(&scene).unwrap();
         let mut err = None;
         for _ in 0..100 {
             match solver.step() {
@@ -93,13 +90,16 @@ fn cfl_below_its_floor_is_unstable_not_a_crawl() {
         dt_min: 1.0,
         dt_max: 2.0,
     };
-    let mut solver = SolverBuilder::new(Backend::Serial, Precision::F64)
-        .build::<2>(&scene)
-        .unwrap();
-    match solver.step() {
-        Err(SolverError::Unstable {
-            step: 1, quantity, ..
-        }) => assert!(quantity.contains("CFL")),
-        other => panic!("expected Unstable at step 1, got {other:?}"),
+    for subject in backends::all() {
+        let mut solver = subject.builder.build::<2>(&scene).unwrap();
+        match solver.step() {
+            Err(SolverError::Unstable {
+                step: 1, quantity, ..
+            }) => assert!(quantity.contains("CFL"), "{}: {quantity}", subject.label),
+            other => panic!(
+                "{}: expected Unstable at step 1, got {other:?}",
+                subject.label
+            ),
+        }
     }
 }

@@ -1,7 +1,10 @@
 //! Contract: each of the write-up's configurations (seed-1, seed-2, seed-3)
 //! and each gravity variant of seed-1 runs 2000 steps at the original
-//! program's dt = 0.02 with every value finite, every particle inside its
-//! circular container (phi >= 0), and densities within a stated band.
+//! program's dt = 0.02 on every backend (rayon f64 and f32, the GPU) with
+//! every value finite, every particle inside its circular container
+//! (`phi >= 0`, in f32 to within 1e-6 m; the solver's own count of
+//! particles outside is 0, in f32 at most those that close to the wall),
+//! and densities within a stated band.
 //!
 //! The bands are the physics of the original constants, measured and then
 //! bounded with margin: seed-1 and its variants settle at 10.0 to 10.4
@@ -9,23 +12,41 @@
 //! below its spacing 0.7 (isolated particles have density m W(0) = 10.6 >
 //! rho0), packs against the wall under its soft penalty to 18.6.
 
-#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
-
+use super::backends::{self, builtin};
 use sph::core::StepStats;
 use sph::core::geometry::Sdf;
-use sph::core::scene::Scene;
 use sph::{Backend, Precision, SolverBuilder};
 
 fn run(name: &str, band: (f64, f64)) -> StepStats {
-    let scene = Scene::from_toml_str(sph::scenes::builtin(name).unwrap()).unwrap();
-    let sdf = scene.boundary.geometry.build::<f64, 2>().unwrap();
-    let mut solver = SolverBuilder::new(Backend::Rayon, Precision::F64)
-        .build::<2>(&scene)
-        .unwrap();
-    for _ in 0..2000 {
-        solver.step().unwrap_or_else(|e| panic!("{name}: {e}"));
+    let mut last = StepStats::default();
+    let subjects = std::iter::once(SolverBuilder::new(Backend::Rayon, Precision::F64))
+        .chain(backends::all().into_iter().skip(1).map(|s| s.builder));
+    for builder in subjects {
+        let label = format!("{name} ({} {:?})", builder.backend, builder.precision);
+        last = run_on(&builder, name, &label, band);
     }
+    last
+}
+
+/// 2000 steps of `name` on `builder`. An f32 particle the guard put on the
+/// wall (phi = 0 in f32) may lie 1e-7 m inside the solid in f64: the
+/// container is checked to within 1e-6 m in f32, and the solver's own count
+/// of particles inside the solid (taken in its precision) may include only
+/// particles that close to the wall.
+fn run_on(builder: &SolverBuilder, name: &str, label: &str, band: (f64, f64)) -> StepStats {
+    let tolerance = match builder.precision {
+        Precision::F32 => 1e-6,
+        Precision::F64 => 0.0,
+    };
+    let mut near_wall = 0;
+    let scene = builtin(name);
+    let sdf = scene.boundary.geometry.build::<f64, 2>().unwrap();
+    let mut solver = builder.build::<2>(&scene).unwrap();
+    solver
+        .steps(2000, None)
+        .unwrap_or_else(|e| panic!("{label}: {e}"));
     let s = solver.snapshot().unwrap();
+    let name = label;
     assert_eq!(s.step, 2000);
     for k in 0..s.len() {
         let (x, v) = (s.positions[k], s.velocities[k]);
@@ -35,9 +56,10 @@ fn run(name: &str, band: (f64, f64)) -> StepStats {
         );
         let phi = sdf.distance(&x);
         assert!(
-            phi >= 0.0,
+            phi >= -tolerance,
             "{name}: particle {k} at {x:?} is outside the container (phi = {phi:e})"
         );
+        near_wall += u64::from(phi < tolerance);
         let rho = s.densities[k];
         assert!(
             rho >= band.0 && rho <= band.1,
@@ -48,7 +70,15 @@ fn run(name: &str, band: (f64, f64)) -> StepStats {
         assert!(s.pressures[k].is_finite());
     }
     let stats = solver.stats();
-    assert_eq!(stats.particles_outside, 0);
+    if tolerance == 0.0 {
+        assert_eq!(stats.particles_outside, 0, "{name}");
+    } else {
+        assert!(
+            stats.particles_outside <= near_wall,
+            "{name}: {} outside, {near_wall} within {tolerance:e} of the wall",
+            stats.particles_outside
+        );
+    }
     stats
 }
 

@@ -1,0 +1,31 @@
+//! The conformance suite: the physics contracts every backend must keep,
+//! run from one place over every backend present ([`backends`]): serial
+//! and rayon, and the GPU wherever a Vulkan adapter exists (CI installs
+//! Mesa's software driver; without an adapter the GPU is left out with a
+//! notice, and sph-gpu's own tests fail loudly instead).
+//!
+//! - [`momentum`]: pairwise antisymmetric forces conserve momentum to the
+//!   precision's round-off.
+//! - [`hard_cases`]: numerically hard scenes end finite and in their
+//!   container, or with the solver's own `Unstable` error.
+//! - [`seed_containers`]: the write-up's configurations stay in their
+//!   circle for 2000 steps, densities in their bands.
+//! - [`stability_guard`]: a blow-up is `Unstable` with step, particle and
+//!   quantity, and the last good state stays readable.
+//! - [`hydrostatic_settling`]: a short tank settles to the hydrostatic
+//!   pressure.
+//! - [`outside_count`]: the statistics' count of particles inside the
+//!   solid follows the particles, taken as the step moves them.
+//! - [`relaxation`]: the scheme layer's iteration construct converges to
+//!   its tolerance with the same count on every backend.
+
+#![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
+
+mod backends;
+mod hard_cases;
+mod hydrostatic_settling;
+mod momentum;
+mod outside_count;
+mod relaxation;
+mod seed_containers;
+mod stability_guard;
