@@ -49,6 +49,10 @@ const MODULES: &[(&str, &str)] = &[
         include_str!("../shaders/common/domain.wgsl"),
     ),
     (
+        "common/pairs.wgsl",
+        include_str!("../shaders/common/pairs.wgsl"),
+    ),
+    (
         "common/cells.wgsl",
         include_str!("../shaders/common/cells.wgsl"),
     ),

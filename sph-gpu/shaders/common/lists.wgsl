@@ -1,44 +1,39 @@
 // Neighbours from the lists the neighbour pass stored (entry k of particle
-// i at k n + i, at most `cap` of them): the same cursor as `sph::cells`.
+// i at k n + i, at most `cap` of them): one range, with the functions of
+// `sph::cells` (see there for the loop every pass writes).
 #define_import_path sph::lists
 
 #import sph::params::params
-#import sph::particles::position
-#import sph::domain::displacement
 
 @group(0) @binding(19) var<storage, read> nbr_count: array<u32>;
 @group(0) @binding(20) var<storage, read> nbr_list: array<u32>;
 
-struct Cursor {
-  // The neighbour found by the last `next`, x_i - x_j and |x_i - x_j|^2.
-  j: u32,
-  r: vec#{DIM}<f32>,
-  dist_sq: f32,
-  xi: vec#{DIM}<f32>,
-  i: u32,
-  k: u32,
+struct Ranges {
+  // The range the last `next_range` found.
+  start: u32,
+  end: u32,
   len: u32,
+  given: bool,
 }
 
-fn start(i: u32, xi: vec#{DIM}<f32>) -> Cursor {
-  var c: Cursor;
-  c.xi = xi;
-  c.i = i;
-  c.k = 0u;
-  c.len = min(nbr_count[i], params.cap);
-  return c;
+fn ranges(i: u32, xi: vec#{DIM}<f32>) -> Ranges {
+  var r: Ranges;
+  r.len = min(nbr_count[i], params.cap);
+  return r;
 }
 
-// Advances to the next neighbour; false when there is none left.
-fn next(c: ptr<function, Cursor>) -> bool {
-  if ((*c).k >= (*c).len) {
+// The particle's list, once.
+fn next_range(r: ptr<function, Ranges>) -> bool {
+  if ((*r).given) {
     return false;
   }
-  let j = nbr_list[(*c).k * params.n + (*c).i];
-  (*c).k += 1u;
-  let r = displacement((*c).xi, position(j));
-  (*c).j = j;
-  (*c).r = r;
-  (*c).dist_sq = dot(r, r);
+  (*r).given = true;
+  (*r).start = 0u;
+  (*r).end = (*r).len;
   return true;
+}
+
+// The neighbour at entry t of particle i's list.
+fn at(i: u32, t: u32) -> u32 {
+  return nbr_list[t * params.n + i];
 }

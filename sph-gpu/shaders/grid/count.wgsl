@@ -4,6 +4,7 @@
 #import sph::status as st
 #import sph::reduce::{wg_max, wg_min, wg_sum}
 #import sph::particles::position
+#import sph::pairs::pair
 #import sph::cells
 
 @compute @workgroup_size(#{WG})
@@ -16,9 +17,13 @@ fn main(
   let live = i < params.n && !st::halted();
   var count = 0u;
   if (live) {
-    var nb = cells::start(i, position(i));
-    while (cells::next(&nb)) {
-      count++;
+    let xi = position(i);
+    var ranges = cells::ranges(i, xi);
+    while (cells::next_range(&ranges)) {
+      for (var t = ranges.start; t < ranges.end; t++) {
+        let p = pair(xi, cells::at(i, t));
+        count += select(0u, 1u, p.dist_sq < params.h_sq);
+      }
     }
   }
   let nmax = wg_max(lid, count);

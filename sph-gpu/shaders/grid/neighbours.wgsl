@@ -6,6 +6,7 @@
 #import sph::status as st
 #import sph::reduce::{wg_max, wg_min, wg_sum}
 #import sph::particles::position
+#import sph::pairs::pair
 #import sph::cells
 
 @group(0) @binding(19) var<storage, read_write> nbr_count: array<u32>;
@@ -21,12 +22,19 @@ fn main(
   let live = i < params.n && !st::halted();
   var count = 0u;
   if (live) {
-    var nb = cells::start(i, position(i));
-    while (cells::next(&nb)) {
-      if (count < params.cap) {
-        nbr_list[count * params.n + i] = nb.j;
+    let xi = position(i);
+    var ranges = cells::ranges(i, xi);
+    while (cells::next_range(&ranges)) {
+      for (var t = ranges.start; t < ranges.end; t++) {
+        let p = pair(xi, cells::at(i, t));
+        if (p.dist_sq >= params.h_sq) {
+          continue;
+        }
+        if (count < params.cap) {
+          nbr_list[count * params.n + i] = p.j;
+        }
+        count++;
       }
-      count++;
     }
     nbr_count[i] = count;
   }

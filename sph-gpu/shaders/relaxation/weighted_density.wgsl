@@ -7,6 +7,7 @@
 #import sph::reduce::wg_sum
 #import sph::particles::{mass, position}
 #import sph::roles::density_w
+#import sph::pairs::pair
 #import sph::geometry::{sdf, wall_terms}
 #ifdef NEIGHBOUR_LISTS
 #import sph::lists as nbrs
@@ -29,9 +30,15 @@ fn main(
   if (live) {
     let xi = position(i);
     var sum = 0.0;
-    var nb = nbrs::start(i, xi);
-    while (nbrs::next(&nb)) {
-      sum += mass[nb.j] * carried[nb.j] * density_w(sqrt(nb.dist_sq));
+    var ranges = nbrs::ranges(i, xi);
+    while (nbrs::next_range(&ranges)) {
+      for (var t = ranges.start; t < ranges.end; t++) {
+        let p = pair(xi, nbrs::at(i, t));
+        if (p.dist_sq >= params.h_sq) {
+          continue;
+        }
+        sum += mass[p.j] * carried[p.j] * density_w(sqrt(p.dist_sq));
+      }
     }
 #ifdef WALLS_DENSITY_MAP
     let e = sdf(xi);

@@ -7,6 +7,7 @@
 #import sph::status as st
 #import sph::particles::{mass, rho, position, velocity, acceleration}
 #import sph::roles::density_gf
+#import sph::pairs::pair
 #import sph::eos::drho_dp
 #import sph::geometry::{sdf, wall_terms}
 #ifdef NEIGHBOUR_LISTS
@@ -42,24 +43,27 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
   let g = gravity();
   var flux = 0.0;
   var diffusion = 0.0;
-  var nb = nbrs::start(i, xi);
-  while (nbrs::next(&nb)) {
-    let j = nb.j;
-    if (j == i || nb.dist_sq >= params.h_sq) {
-      continue;
-    }
-    let r = nb.r;
-    let gf = density_gf(sqrt(nb.dist_sq));
-    flux += mass[j] * dot(vi - kicked(j, dt, relax), r) * gf;
-    let rhoj = rho[j];
-    let raw = rhoj - rhoi;
-    let ex = raw + (qi + rhoj * drho_dp(rhoj)) * 0.5 * dot(g, r);
+  var ranges = nbrs::ranges(i, xi);
+  while (nbrs::next_range(&ranges)) {
+    for (var t = ranges.start; t < ranges.end; t++) {
+      let p = pair(xi, nbrs::at(i, t));
+      let j = p.j;
+      if (j == i || p.dist_sq >= params.h_sq) {
+        continue;
+      }
+      let r = p.r;
+      let gf = density_gf(sqrt(p.dist_sq));
+      flux += mass[j] * dot(vi - kicked(j, dt, relax), r) * gf;
+      let rhoj = rho[j];
+      let raw = rhoj - rhoi;
+      let ex = raw + (qi + rhoj * drho_dp(rhoj)) * 0.5 * dot(g, r);
 #ifdef DISSIPATIVE
-    let excess = select(0.0, select(raw, ex, abs(ex) < abs(raw)), ex * raw > 0.0);
+      let excess = select(0.0, select(raw, ex, abs(ex) < abs(raw)), ex * raw > 0.0);
 #else
-    let excess = ex;
+      let excess = ex;
 #endif
-    diffusion -= excess * (mass[j] / rhoj) * nb.dist_sq * gf / (nb.dist_sq + params.eta_sq);
+      diffusion -= excess * (mass[j] / rhoj) * p.dist_sq * gf / (p.dist_sq + params.eta_sq);
+    }
   }
   var rate = flux + diffusion * params.diffusion;
 #ifdef WALLS_DENSITY_MAP

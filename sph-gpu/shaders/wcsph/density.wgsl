@@ -7,6 +7,7 @@
 #import sph::reduce::{wg_max, wg_min, wg_sum}
 #import sph::particles::{mass, vel, position}
 #import sph::roles::density_w
+#import sph::pairs::pair
 #import sph::eos::pressure
 #import sph::geometry::{sdf, wall_terms}
 #ifdef NEIGHBOUR_LISTS
@@ -33,17 +34,26 @@ fn main(
     var sum = 0.0;
 #ifdef CONTINUITY
 #ifndef NEIGHBOUR_LISTS
-    var nb = nbrs::start(i, xi);
-    while (nbrs::next(&nb)) {
-      count++;
+    var ranges = nbrs::ranges(i, xi);
+    while (nbrs::next_range(&ranges)) {
+      for (var t = ranges.start; t < ranges.end; t++) {
+        let p = pair(xi, nbrs::at(i, t));
+        count += select(0u, 1u, p.dist_sq < params.h_sq);
+      }
     }
 #endif
     sum = vel[i].w;
 #else
-    var nb = nbrs::start(i, xi);
-    while (nbrs::next(&nb)) {
-      sum += mass[nb.j] * density_w(sqrt(nb.dist_sq));
-      count++;
+    var ranges = nbrs::ranges(i, xi);
+    while (nbrs::next_range(&ranges)) {
+      for (var t = ranges.start; t < ranges.end; t++) {
+        let p = pair(xi, nbrs::at(i, t));
+        if (p.dist_sq >= params.h_sq) {
+          continue;
+        }
+        sum += mass[p.j] * density_w(sqrt(p.dist_sq));
+        count++;
+      }
     }
 #ifdef WALLS_DENSITY_MAP
     let e = sdf(xi);

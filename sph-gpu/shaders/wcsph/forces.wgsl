@@ -6,6 +6,7 @@
 #import sph::reduce::wg_max
 #import sph::particles::{rho, prs, position, velocity, vec4_of}
 #import sph::roles::pressure_gf
+#import sph::pairs::pair
 #import sph::terms
 #import sph::geometry::{sdf, wall_terms, wall_friction}
 #ifdef NEIGHBOUR_LISTS
@@ -33,18 +34,20 @@ fn main(
     let pr2i = pi / (rhoi * rhoi);
     var sum_p = vec#{DIM}<f32>(0.0);
     var sum_v = vec#{DIM}<f32>(0.0);
-    var nb = nbrs::start(i, xi);
-    while (nbrs::next(&nb)) {
-      let j = nb.j;
-      if (j == i || nb.dist_sq >= params.h_sq) {
-        continue;
-      }
-      let d = sqrt(nb.dist_sq);
-      let gf = pressure_gf(d);
-      sum_p += terms::pressure_pair(i, j, nb.r, gf, pi, pr2i);
+    var ranges = nbrs::ranges(i, xi);
+    while (nbrs::next_range(&ranges)) {
+      for (var t = ranges.start; t < ranges.end; t++) {
+        let p = pair(xi, nbrs::at(i, t));
+        if (p.j == i || p.dist_sq >= params.h_sq) {
+          continue;
+        }
+        let d = sqrt(p.dist_sq);
+        let gf = pressure_gf(d);
+        sum_p += terms::pressure_pair(i, p.j, p.r, gf, pi, pr2i);
 #ifdef VISCOSITY
-      sum_v += terms::viscosity_pair(i, j, nb.r, nb.dist_sq, d, gf, vi, rhoi);
+        sum_v += terms::viscosity_pair(i, p.j, p.r, p.dist_sq, d, gf, vi, rhoi);
 #endif
+      }
     }
     var a = terms::pressure_acceleration(sum_p, rhoi);
 #ifdef VISCOSITY
