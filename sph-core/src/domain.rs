@@ -121,11 +121,11 @@ impl<T: Real, const D: usize> Domain<T, D> {
 
     /// `x_i - x_j`, through the wrap on periodic axes (the minimum image:
     /// each periodic component in `[-L/2, L/2]`). Without periodic axes it
-    /// is the plain difference, bit for bit.
+    /// is [`open_displacement`](Self::open_displacement), bit for bit.
     #[inline(always)]
     #[must_use]
     pub fn displacement(&self, xi: &SVector<T, D>, xj: &SVector<T, D>) -> SVector<T, D> {
-        let mut r = xi - xj;
+        let mut r = Self::open_displacement(xi, xj);
         if self.any_periodic {
             for k in 0..D {
                 if self.periodic[k] {
@@ -135,6 +135,43 @@ impl<T: Real, const D: usize> Domain<T, D> {
             }
         }
         r
+    }
+
+    /// `x_i - x_j` where no axis wraps: what [`displacement`](Self::displacement)
+    /// gives on a domain that is not [periodic](Self::is_periodic), for
+    /// loops that ask once per particle rather than once per pair.
+    #[inline(always)]
+    #[must_use]
+    pub fn open_displacement(xi: &SVector<T, D>, xj: &SVector<T, D>) -> SVector<T, D> {
+        xi - xj
+    }
+}
+
+/// How a pair loop forms its displacements, chosen once per loop rather
+/// than once per pair: [`OpenAxes`] where no axis wraps (the plain
+/// difference), the `&Domain` otherwise ([`Domain::displacement`]). Loops
+/// generic over it are compiled once for each, so that the open case, the
+/// one scenes run today, tests no axis per pair.
+pub trait Displace<T, const D: usize>: Copy + Send + Sync {
+    /// `x_i - x_j`.
+    fn displacement(&self, xi: &SVector<T, D>, xj: &SVector<T, D>) -> SVector<T, D>;
+}
+
+/// A domain known to have no periodic axis.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct OpenAxes;
+
+impl<T: Real, const D: usize> Displace<T, D> for OpenAxes {
+    #[inline(always)]
+    fn displacement(&self, xi: &SVector<T, D>, xj: &SVector<T, D>) -> SVector<T, D> {
+        Domain::open_displacement(xi, xj)
+    }
+}
+
+impl<T: Real, const D: usize> Displace<T, D> for &Domain<T, D> {
+    #[inline(always)]
+    fn displacement(&self, xi: &SVector<T, D>, xj: &SVector<T, D>) -> SVector<T, D> {
+        Domain::displacement(self, xi, xj)
     }
 }
 
@@ -155,6 +192,13 @@ mod tests {
         for k in 0..3 {
             assert_eq!(r[k].to_bits(), want[k].to_bits());
         }
+    }
+
+    #[test]
+    fn open_axes_displace_as_an_open_domain() {
+        let (a, b) = (Vector3::new(0.3f64, 1.0, -2.0), Vector3::new(0.1, 0.7, 5.0));
+        let via_domain = (&Domain::<f64, 3>::open()).displacement(&a, &b);
+        assert_eq!(OpenAxes.displacement(&a, &b), via_domain);
     }
 
     #[test]

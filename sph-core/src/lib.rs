@@ -30,7 +30,7 @@ mod solver;
 mod stats;
 
 pub use cfl::{bounded_cfl_step, cfl_time_step};
-pub use domain::Domain;
+pub use domain::{Displace, Domain, OpenAxes};
 pub use error::{ParameterError, SolverError};
 pub use landing::{LANDING_TOLERANCE, has_landed};
 pub use real::Real;

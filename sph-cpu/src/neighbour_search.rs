@@ -189,9 +189,20 @@ pub fn build<T: Real, const D: usize, X: Executor>(
             chunk.indices.resize(end + chunk.candidates.len(), 0);
             let out = &mut chunk.indices[end..];
             let mut kept = 0;
-            for &j in &chunk.candidates {
-                out[kept] = j;
-                kept += usize::from(domain.displacement(&xi, &x[j as usize]).norm_squared() < h2);
+            // The domain is asked once whether an axis wraps, not per pair.
+            if domain.is_periodic() {
+                for &j in &chunk.candidates {
+                    out[kept] = j;
+                    kept +=
+                        usize::from(domain.displacement(&xi, &x[j as usize]).norm_squared() < h2);
+                }
+            } else {
+                for &j in &chunk.candidates {
+                    out[kept] = j;
+                    kept += usize::from(
+                        Domain::open_displacement(&xi, &x[j as usize]).norm_squared() < h2,
+                    );
+                }
             }
             end += kept;
             chunk.indices.truncate(end);

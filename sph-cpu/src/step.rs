@@ -9,7 +9,7 @@ use crate::physics::{self, cfl_time_step};
 use crate::reorder::{permute, z_order};
 use nalgebra::SVector;
 use sph_core::model::TimeStepping;
-use sph_core::{Real, SolverError, StepStats};
+use sph_core::{Displace, OpenAxes, Real, SolverError, StepStats};
 
 /// A particle that failed the stability check: id, quantity, value.
 pub(crate) type Bad = Option<(u32, &'static str, f64)>;
@@ -73,6 +73,16 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             self.p_new.clone_from(&self.p);
             return;
         }
+        let domain = self.model.domain;
+        if domain.is_periodic() {
+            self.summed_density(&domain);
+        } else {
+            self.summed_density(OpenAxes);
+        }
+    }
+
+    /// The summed densities and their pressures, displacements by `disp`.
+    fn summed_density<P: Displace<T, D>>(&mut self, disp: P) {
         let (model, walls) = (&self.model, &self.walls);
         let (x, m, nb, wall) = (&self.x, &self.m, &self.neighbours, &self.wall);
         self.exec
@@ -80,7 +90,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
                 for k in 0..rho.len() {
                     let i = start + k;
                     let w = wall.get(i).and_then(Option::as_ref);
-                    rho[k] = physics::density(model, walls, i, nb.of(i), x, m, w);
+                    rho[k] = physics::density(model, disp, walls, i, nb.of(i), x, m, w);
                     p[k] = model.pressure.eos.pressure(rho[k]);
                 }
             });

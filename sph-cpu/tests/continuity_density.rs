@@ -23,6 +23,7 @@
 
 use nalgebra::SVector;
 use sph_boundaries::Walls;
+use sph_core::OpenAxes;
 use sph_core::model::Model;
 use sph_core::scene::{BoundaryModel, DensitySpec, Scene, WallLayers};
 use sph_cpu::neighbour_search::{Grid, NeighbourList, build};
@@ -80,7 +81,7 @@ fn summed<const D: usize>(
     let nb = neighbours(x, model.h);
     let walls = Walls::new(&model.walls).unwrap();
     let wall = walls.sample(&x[i]);
-    physics::density(model, &walls, i, nb.of(i), x, m, wall.as_ref())
+    physics::density(model, OpenAxes, &walls, i, nb.of(i), x, m, wall.as_ref())
 }
 
 /// Pseudo-random numbers in [-1, 1) (no dependency, fixed sequence).
@@ -130,6 +131,7 @@ fn rate_is_the_summed_density_derivative<const D: usize>(origin: f64, beside_wal
         near_wall += usize::from(wall.is_some());
         let rate = physics::density_rate(
             &model,
+            OpenAxes,
             &walls,
             &c,
             i,
@@ -215,6 +217,7 @@ fn diffusion_leaves_the_hydrostatic_density_alone() {
         let rate = |q: &[f64]| {
             physics::density_rate(
                 &model,
+                OpenAxes,
                 &walls,
                 &c,
                 i,
@@ -258,7 +261,20 @@ fn diffusion_rates(
     let v = vec![SVector::zeros(); x.len()];
     let nb = neighbours(x, model.h);
     (0..x.len()).fold((0.0, 0.0), |(e, mass), i| {
-        let d = physics::density_rate(model, &walls, c, i, nb.of(i), x, &v, m, rho, &q, None);
+        let d = physics::density_rate(
+            model,
+            OpenAxes,
+            &walls,
+            c,
+            i,
+            nb.of(i),
+            x,
+            &v,
+            m,
+            rho,
+            &q,
+            None,
+        );
         let p = model.pressure.eos.pressure(rho[i]);
         (
             e + m[i] * p / (rho[i] * rho[i]) * d,

@@ -1,17 +1,19 @@
 //! Density: by summation, and the continuity equation's rate.
 
-use super::pairs::pairs;
+use super::pairs::for_each_pair;
 use nalgebra::SVector;
 use sph_boundaries::{WallSample, Walls};
-use sph_core::Real;
 use sph_core::kernels::{Kernel, KernelVisitor};
 use sph_core::model::{Continuity, Model};
+use sph_core::{Displace, Real};
 
 /// `rho_i = sum_j m_j W(|x_i - x_j|)` over the neighbours (i itself
 /// included), plus the wall's share when the boundary model has one.
 #[inline]
-pub fn density<T: Real, const D: usize>(
+#[allow(clippy::too_many_arguments)] // the particle state, split by field
+pub fn density<T: Real, const D: usize, P: Displace<T, D>>(
     model: &Model<T, D>,
+    disp: P,
     walls: &Walls<T, D>,
     i: usize,
     neighbours: &[u32],
@@ -19,8 +21,9 @@ pub fn density<T: Real, const D: usize>(
     m: &[T],
     wall: Option<&WallSample<T, D>>,
 ) -> T {
-    let mut rho = model.density.kernel.visit(Sum {
-        model,
+    let kernel = &model.density.kernel;
+    let mut rho = kernel.visit(Sum {
+        disp,
         i,
         neighbours,
         x,
@@ -36,8 +39,9 @@ pub fn density<T: Real, const D: usize>(
 /// scheme's `sum_j m_j s_j W_ij`), plus the wall's share.
 #[inline]
 #[allow(clippy::too_many_arguments)] // the particle state, split by field
-pub fn weighted_density<T: Real, const D: usize>(
+pub fn weighted_density<T: Real, const D: usize, P: Displace<T, D>>(
     model: &Model<T, D>,
+    disp: P,
     walls: &Walls<T, D>,
     i: usize,
     neighbours: &[u32],
@@ -46,8 +50,9 @@ pub fn weighted_density<T: Real, const D: usize>(
     weight: &[T],
     wall: Option<&WallSample<T, D>>,
 ) -> T {
-    let mut rho = model.density.kernel.visit(WeightedSum {
-        model,
+    let kernel = &model.density.kernel;
+    let mut rho = kernel.visit(WeightedSum {
+        disp,
         i,
         neighbours,
         x,
@@ -61,29 +66,29 @@ pub fn weighted_density<T: Real, const D: usize>(
 }
 
 /// The fluid part of the sum, monomorphised per kernel.
-struct Sum<'a, T: Real, const D: usize> {
-    model: &'a Model<T, D>,
+struct Sum<'a, T: Real, const D: usize, P> {
+    disp: P,
     i: usize,
     neighbours: &'a [u32],
     x: &'a [SVector<T, D>],
     m: &'a [T],
 }
 
-impl<T: Real, const D: usize> KernelVisitor<T, D> for Sum<'_, T, D> {
+impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D> for Sum<'_, T, D, P> {
     type Output = T;
     #[inline]
     fn visit<K: Kernel<T, D>>(self, kernel: &K) -> T {
         let mut rho = T::zero();
-        for p in pairs(&self.model.domain, self.x[self.i], self.neighbours, self.x) {
+        for_each_pair(self.disp, self.x[self.i], self.neighbours, self.x, |p| {
             rho += self.m[p.j] * kernel.w(p.d2.sqrt());
-        }
+        });
         rho
     }
 }
 
 /// The weighted sum, monomorphised per kernel.
-struct WeightedSum<'a, T: Real, const D: usize> {
-    model: &'a Model<T, D>,
+struct WeightedSum<'a, T: Real, const D: usize, P> {
+    disp: P,
     i: usize,
     neighbours: &'a [u32],
     x: &'a [SVector<T, D>],
@@ -91,14 +96,14 @@ struct WeightedSum<'a, T: Real, const D: usize> {
     weight: &'a [T],
 }
 
-impl<T: Real, const D: usize> KernelVisitor<T, D> for WeightedSum<'_, T, D> {
+impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D> for WeightedSum<'_, T, D, P> {
     type Output = T;
     #[inline]
     fn visit<K: Kernel<T, D>>(self, kernel: &K) -> T {
         let mut rho = T::zero();
-        for p in pairs(&self.model.domain, self.x[self.i], self.neighbours, self.x) {
+        for_each_pair(self.disp, self.x[self.i], self.neighbours, self.x, |p| {
             rho += self.m[p.j] * self.weight[p.j] * kernel.w(p.d2.sqrt());
-        }
+        });
         rho
     }
 }
@@ -111,8 +116,9 @@ impl<T: Real, const D: usize> KernelVisitor<T, D> for WeightedSum<'_, T, D> {
 /// hydrostatic correction).
 #[inline]
 #[allow(clippy::too_many_arguments)] // the particle state, split by field
-pub fn density_rate<T: Real, const D: usize>(
+pub fn density_rate<T: Real, const D: usize, P: Displace<T, D>>(
     model: &Model<T, D>,
+    disp: P,
     walls: &Walls<T, D>,
     c: &Continuity<T>,
     i: usize,
@@ -124,10 +130,12 @@ pub fn density_rate<T: Real, const D: usize>(
     q: &[T],
     wall: Option<&WallSample<T, D>>,
 ) -> T {
-    let mut rate = model.density.kernel.visit(Rate {
-        model,
+    let kernel = &model.density.kernel;
+    let gravity = model.gravity.unwrap_or_else(SVector::zeros);
+    let mut rate = kernel.visit(Rate {
+        disp,
         c,
-        gravity: model.gravity.unwrap_or_else(SVector::zeros),
+        gravity,
         i,
         neighbours,
         x,
@@ -143,8 +151,8 @@ pub fn density_rate<T: Real, const D: usize>(
 }
 
 /// The fluid part of the rate, monomorphised per kernel.
-struct Rate<'a, T: Real, const D: usize> {
-    model: &'a Model<T, D>,
+struct Rate<'a, T: Real, const D: usize, P> {
+    disp: P,
     c: &'a Continuity<T>,
     gravity: SVector<T, D>,
     i: usize,
@@ -156,7 +164,7 @@ struct Rate<'a, T: Real, const D: usize> {
     q: &'a [T],
 }
 
-impl<T: Real, const D: usize> KernelVisitor<T, D> for Rate<'_, T, D> {
+impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D> for Rate<'_, T, D, P> {
     type Output = T;
     #[inline]
     fn visit<K: Kernel<T, D>>(self, kernel: &K) -> T {
@@ -164,10 +172,10 @@ impl<T: Real, const D: usize> KernelVisitor<T, D> for Rate<'_, T, D> {
         let (vi, rhoi, qi) = (self.v[i], self.rho[i], self.q[i]);
         let half = T::of(0.5);
         let (mut flux, mut diffusion) = (T::zero(), T::zero());
-        for p in pairs(&self.model.domain, self.x[i], self.neighbours, self.x) {
+        for_each_pair(self.disp, self.x[i], self.neighbours, self.x, |p| {
             let (j, r, d2) = (p.j, p.r, p.d2);
             if j == i {
-                continue;
+                return;
             }
             // grad W_ij = r gf, r = x_i - x_j.
             let gf = kernel.grad_factor(d2.sqrt());
@@ -188,7 +196,7 @@ impl<T: Real, const D: usize> KernelVisitor<T, D> for Rate<'_, T, D> {
                 raw
             };
             diffusion -= excess * (self.m[j] / self.rho[j]) * d2 * gf / (d2 + c.eta2);
-        }
+        });
         flux + diffusion * c.diffusion
     }
 }

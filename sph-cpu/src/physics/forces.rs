@@ -26,6 +26,36 @@ pub struct State<'a, T, const D: usize> {
     pub volume: &'a [T],
 }
 
+/// Particle `i`'s own values in its pair loop, read once per particle.
+#[derive(Clone, Copy, Debug)]
+pub struct Own<T, const D: usize> {
+    /// Its index.
+    pub i: usize,
+    /// Velocity.
+    pub v: SVector<T, D>,
+    /// Density.
+    pub rho: T,
+    /// Pressure.
+    pub p: T,
+    /// `p / rho^2`.
+    pub p_over_rho2: T,
+}
+
+impl<T: Real, const D: usize> Own<T, D> {
+    /// Particle `i` of `s`.
+    #[inline(always)]
+    #[must_use]
+    pub fn of(s: &State<'_, T, D>, i: usize) -> Self {
+        Self {
+            i,
+            v: s.v[i],
+            rho: s.rho[i],
+            p: s.p[i],
+            p_over_rho2: s.p_over_rho2[i],
+        }
+    }
+}
+
 /// Pair `(i, j)`'s share of the pressure sum, without the form's constant
 /// factor ([`pressure_acceleration`]): seed form (Mueller et al. 2003)
 /// `(p_i + p_j) m_j / rho_j grad W_ij`, symmetric form (Monaghan 1992)
@@ -34,16 +64,16 @@ pub struct State<'a, T, const D: usize> {
 /// momentum.
 #[inline(always)]
 pub fn pressure_pair<T: Real, const D: usize, const SYMMETRIC: bool>(
+    own: &Own<T, D>,
     s: &State<'_, T, D>,
-    i: usize,
     j: usize,
     r: &SVector<T, D>,
     gf: T,
 ) -> SVector<T, D> {
     if SYMMETRIC {
-        r * (s.m[j] * (s.p_over_rho2[i] + s.p_over_rho2[j]) * gf)
+        r * (s.m[j] * (own.p_over_rho2 + s.p_over_rho2[j]) * gf)
     } else {
-        r * ((s.p[i] + s.p[j]) * s.volume[j] * gf)
+        r * ((own.p + s.p[j]) * s.volume[j] * gf)
     }
 }
 
@@ -64,31 +94,28 @@ pub fn pressure_acceleration<T: Real, const D: usize>(
 /// Pair `(i, j)`'s share of the viscosity sum, without Mueller's `mu /
 /// rho_i`: Mueller et al. (2003) `(v_j - v_i) m_j / rho_j lap W_ij`, or
 /// Monaghan's (1992) `-m_j Pi_ij grad W_ij` with `Pi_ij = (-alpha c mu +
-/// beta mu^2) / rho_bar`, `mu = h min(v_ij . r_ij, 0) / (r^2 + 0.01 h^2)`.
+/// beta mu^2) / rho_bar`, `mu = h min(v_ij . r_ij, 0) / (r^2 + eps2)`,
+/// `eps2 = 0.01 h^2` (passed in, formed once per particle).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // a pair: both particles and their geometry
 pub fn viscosity_pair<T: Real, const D: usize>(
     visc: &Viscosity<T, D>,
+    own: &Own<T, D>,
     s: &State<'_, T, D>,
-    i: usize,
     j: usize,
     r: &SVector<T, D>,
-    d2: T,
-    d: T,
-    gf: T,
-    h: T,
-    sound_speed: T,
+    (d2, d, gf): (T, T, T),
+    (h, eps2, sound_speed): (T, T, T),
 ) -> SVector<T, D> {
     match visc {
         Viscosity::Mueller { kernel, .. } => {
-            (s.v[j] - s.v[i]) * (s.volume[j] * kernel.laplacian_w(d))
+            (s.v[j] - own.v) * (s.volume[j] * kernel.laplacian_w(d))
         }
         Viscosity::Monaghan { alpha, beta } => {
             // Written with one division and no branch (approaching and
             // receding pairs alternate unpredictably).
-            let eps2 = T::of(0.01) * h * h;
-            let vr = (s.v[i] - s.v[j]).dot(r).min(T::zero());
-            let rho_bar = (s.rho[i] + s.rho[j]) * T::of(0.5);
+            let vr = (own.v - s.v[j]).dot(r).min(T::zero());
+            let rho_bar = (own.rho + s.rho[j]) * T::of(0.5);
             let inv = T::one() / ((d2 + eps2) * rho_bar);
             let mu = h * vr * rho_bar * inv;
             let pi_ij = h * vr * inv * (*beta * mu - *alpha * sound_speed);

@@ -8,7 +8,7 @@ mod pairs;
 
 pub use density::{density, density_rate, weighted_density};
 pub use forces::{
-    State, pressure_acceleration, pressure_pair, viscosity_acceleration, viscosity_pair,
+    Own, State, pressure_acceleration, pressure_pair, viscosity_acceleration, viscosity_pair,
 };
-pub use pairs::{Pair, pairs};
+pub use pairs::{Pair, for_each_pair};
 pub use sph_core::cfl_time_step;

@@ -1,7 +1,7 @@
 //! A particle's neighbours as pairs: index, displacement, squared distance.
 
 use nalgebra::SVector;
-use sph_core::{Domain, Real};
+use sph_core::{Displace, Real};
 
 /// One neighbour `j` of particle `i`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -14,22 +14,25 @@ pub struct Pair<T, const D: usize> {
     pub d2: T,
 }
 
-/// The neighbours of the particle at `xi` as [`Pair`]s, in list order: the
-/// one place the CPU forms pair displacements.
-#[inline]
-pub fn pairs<'a, T: Real, const D: usize>(
-    domain: &'a Domain<T, D>,
+/// Calls `f` with each neighbour of the particle at `xi` as a [`Pair`], in
+/// list order: the one place the CPU's pair loops form displacements,
+/// through `disp` ([`sph_core::OpenAxes`] or the `&Domain`, which the
+/// stages choose once per stage: `CpuSolver::displace`).
+#[inline(always)]
+pub fn for_each_pair<T: Real, const D: usize, P: Displace<T, D>>(
+    disp: P,
     xi: SVector<T, D>,
-    neighbours: &'a [u32],
-    x: &'a [SVector<T, D>],
-) -> impl Iterator<Item = Pair<T, D>> + 'a {
-    neighbours.iter().map(move |&j| {
+    neighbours: &[u32],
+    x: &[SVector<T, D>],
+    mut f: impl FnMut(Pair<T, D>),
+) {
+    for &j in neighbours {
         let j = j as usize;
-        let r = domain.displacement(&xi, &x[j]);
-        Pair {
+        let r = disp.displacement(&xi, &x[j]);
+        f(Pair {
             j,
             r,
             d2: r.norm_squared(),
-        }
-    })
+        });
+    }
 }

@@ -11,7 +11,7 @@ use crate::cpu_solver::CpuSolver;
 use crate::executor::Executor;
 use crate::physics;
 use sph_core::model::{Model, SchemeKind, TimeStepping};
-use sph_core::{Real, SolverError};
+use sph_core::{Displace, OpenAxes, Real, SolverError};
 
 /// The relaxation step for `model`, whose scheme is
 /// [`SchemeKind::Relaxation`].
@@ -54,13 +54,26 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
 fn weighted_density<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
+    let domain = s.model.domain;
+    if domain.is_periodic() {
+        weighted_density_with(s, &domain)
+    } else {
+        weighted_density_with(s, OpenAxes)
+    }
+}
+
+/// [`weighted_density`] with displacements by `disp`.
+fn weighted_density_with<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+    s: &mut CpuSolver<T, D, X>,
+    disp: P,
+) -> Result<(), SolverError> {
     let (model, walls) = (&s.model, &s.walls);
     let (x, m, w, nb, wall) = (&s.x, &s.m, &s.carried, &s.neighbours, &s.wall);
     s.exec.for_chunks(&mut s.rho_new, |start, rho| {
         for (k, r) in rho.iter_mut().enumerate() {
             let i = start + k;
             let sample = wall.get(i).and_then(Option::as_ref);
-            *r = physics::weighted_density(model, walls, i, nb.of(i), x, m, w, sample);
+            *r = physics::weighted_density(model, disp, walls, i, nb.of(i), x, m, w, sample);
         }
     });
     let rho0 = model.rest_density.as_f64();

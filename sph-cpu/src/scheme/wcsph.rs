@@ -10,8 +10,8 @@ use crate::cpu_solver::CpuSolver;
 use crate::executor::Executor;
 use crate::physics::{self, State};
 use crate::step::Bad;
-use sph_core::model::Model;
-use sph_core::{Real, SolverError};
+use sph_core::model::{Continuity, Model};
+use sph_core::{Displace, OpenAxes, Real, SolverError};
 
 /// The wcsph step for `model`: only the stages its terms need (the
 /// continuity stage only with the continuity equation's density).
@@ -65,6 +65,16 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
                 }
             },
         );
+        let domain = self.model.domain;
+        if domain.is_periodic() {
+            self.accelerations(&domain);
+        } else {
+            self.accelerations(OpenAxes);
+        }
+    }
+
+    /// Every particle's acceleration, displacements by `disp`.
+    fn accelerations<P: Displace<T, D>>(&mut self, disp: P) {
         let (model, walls) = (&self.model, &self.walls);
         let state = State {
             x: &self.x,
@@ -81,6 +91,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
                 let i = start + k;
                 *a = forces::acceleration(
                     model,
+                    disp,
                     walls,
                     i,
                     nb.of(i),
@@ -122,6 +133,20 @@ fn continuity<T: Real, const D: usize, X: Executor>(
     let Some(c) = s.model.density.continuity else {
         return Ok(());
     };
+    let domain = s.model.domain;
+    if domain.is_periodic() {
+        continuity_with(s, &c, &domain)
+    } else {
+        continuity_with(s, &c, OpenAxes)
+    }
+}
+
+/// [`continuity`] with displacements by `disp`.
+fn continuity_with<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+    s: &mut CpuSolver<T, D, X>,
+    c: &Continuity<T>,
+    disp: P,
+) -> Result<(), SolverError> {
     let dt = s.current.dt;
     let n = s.x.len();
     let (model, walls) = (&s.model, &s.walls);
@@ -139,8 +164,11 @@ fn continuity<T: Real, const D: usize, X: Executor>(
         for (k, r) in out.iter_mut().enumerate() {
             let i = start + k;
             let w = wall.get(i).and_then(Option::as_ref);
+            let neighbours = nb.of(i);
             *r = rho[i]
-                + dt * physics::density_rate(model, walls, &c, i, nb.of(i), x, vn, m, rho, q, w);
+                + dt * physics::density_rate(
+                    model, disp, walls, c, i, neighbours, x, vn, m, rho, q, w,
+                );
         }
     });
     match s.first_bad_density(&s.rho_next) {

@@ -3,20 +3,22 @@
 //! `sph_boundaries`).
 
 use crate::physics::{
-    State, pairs, pressure_acceleration, pressure_pair, viscosity_acceleration, viscosity_pair,
+    Own, State, for_each_pair, pressure_acceleration, pressure_pair, viscosity_acceleration,
+    viscosity_pair,
 };
 use nalgebra::SVector;
 use sph_boundaries::{WallSample, Walls};
-use sph_core::Real;
 use sph_core::kernels::{Kernel, KernelVisitor};
 use sph_core::model::Model;
 use sph_core::scene::PressureForm;
+use sph_core::{Displace, Real};
 
 /// `a_i = pressure + viscosity + body + wall + wall friction` for particle
 /// `i`, with only the terms the model holds.
 #[inline]
-pub(crate) fn acceleration<T: Real, const D: usize>(
+pub(crate) fn acceleration<T: Real, const D: usize, P: Displace<T, D>>(
     model: &Model<T, D>,
+    disp: P,
     walls: &Walls<T, D>,
     i: usize,
     neighbours: &[u32],
@@ -24,7 +26,9 @@ pub(crate) fn acceleration<T: Real, const D: usize>(
     wall: Option<&WallSample<T, D>>,
 ) -> SVector<T, D> {
     let (rhoi, pi) = (s.rho[i], s.p[i]);
-    let (sum_p, sum_v) = model.pressure.kernel.visit(PairSums {
+    let kernel = &model.pressure.kernel;
+    let (sum_p, sum_v) = kernel.visit(PairSums {
+        disp,
         model,
         i,
         neighbours,
@@ -47,16 +51,17 @@ pub(crate) fn acceleration<T: Real, const D: usize>(
 }
 
 /// The pair sums of one particle in one loop over its neighbours,
-/// monomorphised per pressure kernel and form: the matches on the scene's
-/// choices happen once per particle, not once per neighbour.
-struct PairSums<'a, T: Real, const D: usize> {
+/// monomorphised per pressure kernel and form: the matches
+/// on the scene's choices happen once per particle, not once per neighbour.
+struct PairSums<'a, T: Real, const D: usize, P> {
+    disp: P,
     model: &'a Model<T, D>,
     i: usize,
     neighbours: &'a [u32],
     s: &'a State<'a, T, D>,
 }
 
-impl<T: Real, const D: usize> KernelVisitor<T, D> for PairSums<'_, T, D> {
+impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D> for PairSums<'_, T, D, P> {
     type Output = (SVector<T, D>, SVector<T, D>);
 
     #[inline]
@@ -68,7 +73,7 @@ impl<T: Real, const D: usize> KernelVisitor<T, D> for PairSums<'_, T, D> {
     }
 }
 
-impl<T: Real, const D: usize> PairSums<'_, T, D> {
+impl<T: Real, const D: usize, P: Displace<T, D>> PairSums<'_, T, D, P> {
     /// The pressure and viscosity pair sums (without their per-particle
     /// factors).
     #[inline]
@@ -77,21 +82,24 @@ impl<T: Real, const D: usize> PairSums<'_, T, D> {
         kernel: &K,
     ) -> (SVector<T, D>, SVector<T, D>) {
         let (s, model, i) = (self.s, self.model, self.i);
+        let own = Own::of(s, i);
+        let h = model.h;
+        let constants = (h, T::of(0.01) * h * h, model.sound_speed);
         let mut sum_p = SVector::<T, D>::zeros();
         let mut sum_v = SVector::<T, D>::zeros();
-        for p in pairs(&model.domain, s.x[i], self.neighbours, s.x) {
+        for_each_pair(self.disp, s.x[i], self.neighbours, s.x, |p| {
             let (j, r, d2) = (p.j, p.r, p.d2);
             if j == i {
-                continue;
+                return;
             }
             let d = d2.sqrt();
             // grad W_ij = r * gf.
             let gf = kernel.grad_factor(d);
-            sum_p += pressure_pair::<T, D, SYMMETRIC>(s, i, j, &r, gf);
+            sum_p += pressure_pair::<T, D, SYMMETRIC>(&own, s, j, &r, gf);
             if let Some(visc) = &model.viscosity {
-                sum_v += viscosity_pair(visc, s, i, j, &r, d2, d, gf, model.h, model.sound_speed);
+                sum_v += viscosity_pair(visc, &own, s, j, &r, (d2, d, gf), constants);
             }
-        }
+        });
         (sum_p, sum_v)
     }
 }
