@@ -197,7 +197,8 @@ mod tests {
     #[test]
     fn open_axes_displace_as_an_open_domain() {
         let (a, b) = (Vector3::new(0.3f64, 1.0, -2.0), Vector3::new(0.1, 0.7, 5.0));
-        let via_domain = (&Domain::<f64, 3>::open()).displacement(&a, &b);
+        let open = Domain::<f64, 3>::open();
+        let via_domain = Displace::displacement(&&open, &a, &b);
         assert_eq!(OpenAxes.displacement(&a, &b), via_domain);
     }
 
