@@ -115,10 +115,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             ));
         }
         let walls = Walls::new(&model.walls)?;
-        let scheme = Arc::new(match model.scheme {
-            SchemeKind::Wcsph => scheme::wcsph::scheme(&model),
-            SchemeKind::Relaxation { .. } => scheme::relaxation::scheme(&model),
-        });
+        let scheme = Arc::new(scheme::for_model(&model));
         let rest_density = model.rest_density;
         let rest_pressure = model.pressure.eos.pressure(rest_density);
         let n = particles.positions.len();

@@ -142,7 +142,7 @@ impl<const D: usize> GpuSolver<D> {
         let n = bufs.n;
         let scan = Scan::new(&ctx, &mut library, &bufs.counts, bufs.buckets + 1)?;
         let params = Params::new(&model, n, bufs.buckets - 1, u32::MAX, bufs.table_intervals)?;
-        let scheme = Self::scheme_for(&model, mode);
+        let scheme = scheme::for_model(&model, mode);
         let mut solver = Self {
             ctx: ctx.clone(),
             model,
@@ -192,13 +192,6 @@ impl<const D: usize> GpuSolver<D> {
             break;
         }
         Ok(solver)
-    }
-
-    fn scheme_for(model: &Model<f32, D>, mode: NeighbourMode) -> GpuScheme {
-        match model.scheme {
-            SchemeKind::Wcsph => scheme::wcsph::scheme(model, mode),
-            SchemeKind::Relaxation { .. } => scheme::relaxation::scheme(model, mode),
-        }
     }
 
     /// The device this solver runs on.
@@ -303,7 +296,7 @@ impl<const D: usize> GpuSolver<D> {
         } else {
             self.mode = NeighbourMode::OnTheFly;
             self.cap = 0;
-            self.scheme = Self::scheme_for(&self.model, self.mode);
+            self.scheme = scheme::for_model(&self.model, self.mode);
             self.prepare_passes()?;
         }
         self.write_params();

@@ -1,7 +1,7 @@
 //! The shader library: the WGSL files under `sph-gpu/shaders/`, composed
 //! with naga_oil into one naga module per pass, specialised by shader defs
 //! read from the resolved model. Only the container (`sph::geometry`) is
-//! generated ([`geometry_wgsl`](crate::geometry_wgsl)); every scalar is a
+//! generated ([`crate::geometry_wgsl`]); every scalar is a
 //! uniform parameter ([`Params`](crate::layout::Params)), so a resized or
 //! re-parameterised scene composes the same shaders.
 //!

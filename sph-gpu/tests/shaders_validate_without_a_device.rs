@@ -31,10 +31,7 @@ fn validate<const D: usize>(mut model: Model<f32, D>) -> Result<usize, String> {
     ] {
         model.scheme = scheme_kind;
         for mode in MODES {
-            let scheme: GpuScheme = match model.scheme {
-                SchemeKind::Wcsph => sph_gpu::scheme::wcsph::scheme(&model, mode),
-                SchemeKind::Relaxation { .. } => sph_gpu::scheme::relaxation::scheme(&model, mode),
-            };
+            let scheme: GpuScheme = sph_gpu::scheme::for_model(&model, mode);
             let defs = ShaderDefs::for_model(&model, mode);
             for pass in scheme.passes() {
                 let mut d = defs.clone();

@@ -8,7 +8,7 @@ use sph_core::{Displace, Real};
 pub struct Pair<T, const D: usize> {
     /// The neighbour's index (i itself included among the neighbours).
     pub j: usize,
-    /// `x_i - x_j`, through the domain's wrap ([`Domain::displacement`]).
+    /// `x_i - x_j`, through the domain's wrap ([`sph_core::Domain::displacement`]).
     pub r: SVector<T, D>,
     /// `|r|^2`.
     pub d2: T,

@@ -11,3 +11,15 @@ pub mod relaxation;
 pub mod wcsph;
 
 pub use layer::{GpuScheme, PassNode};
+
+use crate::passes::NeighbourMode;
+use sph_core::model::{Model, SchemeKind};
+
+/// The passes of `model`'s scheme, finding neighbours by `mode`.
+#[must_use]
+pub fn for_model<const D: usize>(model: &Model<f32, D>, mode: NeighbourMode) -> GpuScheme {
+    match model.scheme {
+        SchemeKind::Wcsph => wcsph::scheme(model, mode),
+        SchemeKind::Relaxation { .. } => relaxation::scheme(model, mode),
+    }
+}
