@@ -9,22 +9,14 @@
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use sph_core::Solver;
-use sph_core::kernels::KernelKind;
 use sph_core::model::{SchemeKind, Setup};
-use sph_core::scene::Scene;
 use sph_cpu::{CpuSolver, Rayon, Serial};
+use sph_test_support::scenes::relaxation_block;
 
-/// A 12 x 12 block (Wendland C2, h = 2.6 spacings: a positive definite
-/// kernel matrix) in the corner of a density-map tank.
+/// The test scene (`sph_test_support::scenes::relaxation_block`) with the
+/// relaxation scheme.
 fn setup(tolerance: f64, max_iterations: u32) -> Setup<f64, 2> {
-    let mut s =
-        Scene::from_toml_str(include_str!("../../sph-core/tests/data/minimal_2d.toml")).unwrap();
-    s.fluid[0].counts = vec![12, 12];
-    s.fluid[0].spacing = 0.05;
-    s.fluid[0].origin = vec![0.025, 0.025];
-    s.physics.smoothing_length = 0.13;
-    s.physics.kernels.density = KernelKind::WendlandC2;
-    let mut setup = Setup::new(&s).unwrap();
+    let mut setup = Setup::new(&relaxation_block()).unwrap();
     setup.model.scheme = SchemeKind::Relaxation {
         tolerance,
         max_iterations,

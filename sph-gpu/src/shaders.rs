@@ -37,6 +37,10 @@ const MODULES: &[(&str, &str)] = &[
         include_str!("../shaders/common/reduce.wgsl"),
     ),
     (
+        "common/neighbour_stats.wgsl",
+        include_str!("../shaders/common/neighbour_stats.wgsl"),
+    ),
+    (
         "common/particles.wgsl",
         include_str!("../shaders/common/particles.wgsl"),
     ),

@@ -286,6 +286,21 @@ pub fn scenes<const D: usize>(space: SceneSpace) -> impl Strategy<Value = Scene>
     })
 }
 
+/// The relaxation test scheme's scene: a 12 x 12 block of spacing 0.05 in
+/// the corner of the minimal scene's density-map tank, Wendland C2 with h
+/// = 2.6 spacings (a positive definite kernel matrix, on which
+/// Richardson's iteration converges).
+#[must_use]
+pub fn relaxation_block() -> Scene {
+    let mut s = Scene::from_toml_str(MINIMAL_2D).unwrap_or_else(|e| panic!("{e}"));
+    s.fluid[0].counts = vec![12, 12];
+    s.fluid[0].spacing = 0.05;
+    s.fluid[0].origin = vec![0.025, 0.025];
+    s.physics.smoothing_length = 0.13;
+    s.physics.kernels.density = KernelKind::WendlandC2;
+    s
+}
+
 /// The tank `[0, 1]^D` as a box (`shape` 0), a moved box (1), or a box cut
 /// by a sphere (2).
 #[must_use]

@@ -24,13 +24,24 @@ impl Subject {
         }
     }
 
-    /// The resolution of the precision's positions near a wall 1 m away:
-    /// an f32 particle may sit 1e-6 m inside the solid by rounding alone.
-    pub fn position_tolerance(&self) -> f64 {
-        match self.builder.precision {
-            Precision::F32 => 1e-6,
-            Precision::F64 => 0.0,
+    /// How far inside the solid a particle at `x` may lie by rounding
+    /// alone: in f32, where the guard puts a particle on the wall (phi = 0
+    /// in f32 arithmetic), its position and the wall's distance carry a few
+    /// units in the last place of the coordinates, `8 eps (1 + max |x_k|)`
+    /// (1.9e-6 m at 1 m, 1.6e-5 m at 15 m); 0 in f64.
+    pub fn position_tolerance(&self, x: &[f64]) -> f64 {
+        position_tolerance(self.builder.precision, x)
+    }
+}
+
+/// [`Subject::position_tolerance`] for `precision`.
+pub fn position_tolerance(precision: Precision, x: &[f64]) -> f64 {
+    match precision {
+        Precision::F32 => {
+            let scale = x.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+            8.0 * f64::from(f32::EPSILON) * (1.0 + scale)
         }
+        Precision::F64 => 0.0,
     }
 }
 

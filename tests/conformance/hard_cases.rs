@@ -1,7 +1,8 @@
 //! Contract: numerically hard scenes end well. Each runs on every backend
 //! (serial f64, rayon f32, the GPU) and asserts, at every sampled state,
 //! that every value is finite and no particle is outside the container
-//! (f32: by more than 1e-6 m, the resolution of its distances), or that
+//! (f32: by more than a few units in the last place of the coordinates),
+//! or that
 //! the solver stops with its own `Unstable` error where one is due (never
 //! a NaN in a snapshot): stiff Tait (gamma 7, c0 = 20 sqrt(g H)) with CFL steps;
 //! coincident particles at the start; all particles in one cell; the dam
@@ -13,7 +14,7 @@
 //! in `seed_containers`, more of a fixed dt far too large in
 //! `stability_guard`.
 
-use super::backends::{self, builtin};
+use super::backends::{self, Subject, builtin};
 use sph::boundaries::Walls;
 use sph::core::eos::EosSpec;
 use sph::core::geometry::Sdf;
@@ -21,9 +22,8 @@ use sph::core::scene::{BoundaryModel, DensitySpec, FluidBlock, Scene, TimeStep, 
 use sph::core::{Snapshot, SolverError};
 
 /// Every value finite and every particle inside the container, to within
-/// `tolerance` (the resolution of the arithmetic: an f32 box distance near
-/// a wall 0.4 m from the box centre is exact to 3e-8 m only).
-fn sound<const D: usize>(scene: &Scene, s: &Snapshot<D>, tolerance: f64, what: &str) {
+/// the precision's rounding of positions ([`Subject::position_tolerance`]).
+fn sound<const D: usize>(scene: &Scene, s: &Snapshot<D>, subject: &Subject, what: &str) {
     let walls = Walls::<f64, D>::from_scene(scene).unwrap();
     for i in 0..s.len() {
         let finite = s.positions[i]
@@ -38,7 +38,8 @@ fn sound<const D: usize>(scene: &Scene, s: &Snapshot<D>, tolerance: f64, what: &
             s.time
         );
         assert!(
-            walls.sdf.distance(&s.positions[i]) >= -tolerance,
+            walls.sdf.distance(&s.positions[i])
+                >= -subject.position_tolerance(s.positions[i].as_slice()),
             "{what}: particle {i} left the container at t = {}: {:?}",
             s.time,
             s.positions[i].as_slice()
@@ -52,12 +53,11 @@ fn runs_soundly<const D: usize>(scene: &Scene, until: f64, samples: u32, what: &
     for subject in backends::all() {
         let mut s = subject.builder.build::<D>(scene).unwrap();
         let label = format!("{what} ({})", subject.label);
-        let tolerance = subject.position_tolerance();
-        sound(scene, &s.snapshot().unwrap(), tolerance, &label);
+        sound(scene, &s.snapshot().unwrap(), &subject, &label);
         for k in 1..=samples {
             s.advance_to(until * f64::from(k) / f64::from(samples))
                 .unwrap_or_else(|e| panic!("{label}: {e}"));
-            sound(scene, &s.snapshot().unwrap(), tolerance, &label);
+            sound(scene, &s.snapshot().unwrap(), &subject, &label);
         }
     }
 }

@@ -4,8 +4,8 @@
 //! snapshot's on every backend. Checked on dam-break-2d without walls,
 //! whose column falls through the floor: at each of four times the count
 //! equals the particles with phi < 0 in the snapshot (in f32, to within
-//! the particles closer to the wall than 1e-6 m, which rounding may put on
-//! either side).
+//! the particles within rounding of the wall, which it may put on either
+//! side).
 
 use super::backends::{self, builtin};
 use sph::core::geometry::Sdf;
@@ -24,13 +24,17 @@ fn the_count_outside_follows_the_particles_on_every_backend() {
         for k in 1..=4 {
             let stats = solver.advance_to(0.05 * f64::from(k)).unwrap();
             let s = solver.snapshot().unwrap();
-            let tol = subject.position_tolerance();
+            let tol = |x: &nalgebra::Vector2<f64>| subject.position_tolerance(x.as_slice());
             let below = s
                 .positions
                 .iter()
-                .filter(|x| sdf.distance(x) < -tol)
+                .filter(|x| sdf.distance(x) < -tol(x))
                 .count() as u64;
-            let near = s.positions.iter().filter(|x| sdf.distance(x) < tol).count() as u64;
+            let near = s
+                .positions
+                .iter()
+                .filter(|x| sdf.distance(x) < tol(x))
+                .count() as u64;
             eprintln!(
                 "{} t = {:.2}: {} outside ({below} to {near} in the snapshot)",
                 subject.label, s.time, stats.particles_outside

@@ -9,24 +9,10 @@
 
 use super::backends;
 use sph::core::Solver;
-use sph::core::kernels::KernelKind;
 use sph::core::model::{SchemeKind, Setup};
-use sph::core::scene::Scene;
 use sph::cpu::{CpuSolver, Serial};
 use sph::{Backend, Precision};
-
-/// A 12 x 12 block (Wendland C2, h = 2.6 spacings: a positive definite
-/// kernel matrix) in the corner of a density-map tank.
-fn scene() -> Scene {
-    let mut s =
-        Scene::from_toml_str(include_str!("../../sph-core/tests/data/minimal_2d.toml")).unwrap();
-    s.fluid[0].counts = vec![12, 12];
-    s.fluid[0].spacing = 0.05;
-    s.fluid[0].origin = vec![0.025, 0.025];
-    s.physics.smoothing_length = 0.13;
-    s.physics.kernels.density = KernelKind::WendlandC2;
-    s
-}
+use sph_test_support::scenes::relaxation_block;
 
 fn relaxation(tolerance: f64, max_iterations: u32) -> SchemeKind {
     SchemeKind::Relaxation {
@@ -38,7 +24,7 @@ fn relaxation(tolerance: f64, max_iterations: u32) -> SchemeKind {
 /// Two steps of the relaxation on `subject`: the iterations of each, the
 /// densities and the weights after them.
 fn run(subject: &backends::Subject, scheme: SchemeKind) -> ([u32; 2], Vec<f64>, Vec<f64>) {
-    let s = scene();
+    let s = relaxation_block();
     match (subject.builder.backend, subject.builder.precision) {
         (Backend::Gpu, _) => {
             let mut setup = Setup::<f32, 2>::new(&s).unwrap();

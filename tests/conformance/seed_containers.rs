@@ -2,8 +2,9 @@
 //! and each gravity variant of seed-1 runs 2000 steps at the original
 //! program's dt = 0.02 on every backend (rayon f64 and f32, the GPU) with
 //! every value finite, every particle inside its circular container
-//! (`phi >= 0`, in f32 to within 1e-6 m; the solver's own count of
-//! particles outside is 0, in f32 at most those that close to the wall),
+//! (`phi >= 0`, in f32 to within the rounding of its coordinates; the
+//! solver's own count of particles outside is 0, in f32 at most those that
+//! close to the wall),
 //! and densities within a stated band.
 //!
 //! The bands are the physics of the original constants, measured and then
@@ -29,15 +30,13 @@ fn run(name: &str, band: (f64, f64)) -> StepStats {
 }
 
 /// 2000 steps of `name` on `builder`. An f32 particle the guard put on the
-/// wall (phi = 0 in f32) may lie 1e-7 m inside the solid in f64: the
-/// container is checked to within 1e-6 m in f32, and the solver's own count
-/// of particles inside the solid (taken in its precision) may include only
+/// wall (phi = 0 in f32) may lie inside the solid in f64 by a few units in
+/// the last place of its coordinates (seed-3's circle is 15 m from the
+/// origin: 1.3e-6 m measured): the container is checked to within that
+/// ([`backends::position_tolerance`]), and the solver's own count of
+/// particles inside the solid (taken in its precision) may include only
 /// particles that close to the wall.
 fn run_on(builder: &SolverBuilder, name: &str, label: &str, band: (f64, f64)) -> StepStats {
-    let tolerance = match builder.precision {
-        Precision::F32 => 1e-6,
-        Precision::F64 => 0.0,
-    };
     let mut near_wall = 0;
     let scene = builtin(name);
     let sdf = scene.boundary.geometry.build::<f64, 2>().unwrap();
@@ -55,6 +54,7 @@ fn run_on(builder: &SolverBuilder, name: &str, label: &str, band: (f64, f64)) ->
             "{name}: particle {k} not finite"
         );
         let phi = sdf.distance(&x);
+        let tolerance = backends::position_tolerance(builder.precision, x.as_slice());
         assert!(
             phi >= -tolerance,
             "{name}: particle {k} at {x:?} is outside the container (phi = {phi:e})"
@@ -70,12 +70,12 @@ fn run_on(builder: &SolverBuilder, name: &str, label: &str, band: (f64, f64)) ->
         assert!(s.pressures[k].is_finite());
     }
     let stats = solver.stats();
-    if tolerance == 0.0 {
+    if builder.precision == Precision::F64 {
         assert_eq!(stats.particles_outside, 0, "{name}");
     } else {
         assert!(
             stats.particles_outside <= near_wall,
-            "{name}: {} outside, {near_wall} within {tolerance:e} of the wall",
+            "{name}: {} outside, {near_wall} within rounding of the wall",
             stats.particles_outside
         );
     }

@@ -21,18 +21,7 @@ pub fn density<T: Real, const D: usize, P: Displace<T, D>>(
     m: &[T],
     wall: Option<&WallSample<T, D>>,
 ) -> T {
-    let kernel = &model.density.kernel;
-    let mut rho = kernel.visit(Sum {
-        disp,
-        i,
-        neighbours,
-        x,
-        m,
-    });
-    if let Some(s) = wall {
-        rho += walls.density(s);
-    }
-    rho
+    summed(model, disp, walls, i, neighbours, x, m, wall)
 }
 
 /// The summed density with each mass weighted by `weight` (the relaxation
@@ -50,14 +39,47 @@ pub fn weighted_density<T: Real, const D: usize, P: Displace<T, D>>(
     weight: &[T],
     wall: Option<&WallSample<T, D>>,
 ) -> T {
-    let kernel = &model.density.kernel;
-    let mut rho = kernel.visit(WeightedSum {
+    summed(model, disp, walls, i, neighbours, x, (m, weight), wall)
+}
+
+/// The mass particle `j` contributes to a density sum.
+trait MassOf<T>: Copy {
+    fn mass(&self, j: usize) -> T;
+}
+
+impl<T: Real> MassOf<T> for &[T] {
+    #[inline(always)]
+    fn mass(&self, j: usize) -> T {
+        self[j]
+    }
+}
+
+/// Masses weighted per particle.
+impl<T: Real> MassOf<T> for (&[T], &[T]) {
+    #[inline(always)]
+    fn mass(&self, j: usize) -> T {
+        self.0[j] * self.1[j]
+    }
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // the particle state, split by field
+fn summed<T: Real, const D: usize, P: Displace<T, D>, M: MassOf<T>>(
+    model: &Model<T, D>,
+    disp: P,
+    walls: &Walls<T, D>,
+    i: usize,
+    neighbours: &[u32],
+    x: &[SVector<T, D>],
+    m: M,
+    wall: Option<&WallSample<T, D>>,
+) -> T {
+    let mut rho = model.density.kernel.visit(Sum {
         disp,
         i,
         neighbours,
         x,
         m,
-        weight,
     });
     if let Some(s) = wall {
         rho += walls.density(s);
@@ -66,43 +88,23 @@ pub fn weighted_density<T: Real, const D: usize, P: Displace<T, D>>(
 }
 
 /// The fluid part of the sum, monomorphised per kernel.
-struct Sum<'a, T: Real, const D: usize, P> {
+struct Sum<'a, T: Real, const D: usize, P, M> {
     disp: P,
     i: usize,
     neighbours: &'a [u32],
     x: &'a [SVector<T, D>],
-    m: &'a [T],
+    m: M,
 }
 
-impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D> for Sum<'_, T, D, P> {
+impl<T: Real, const D: usize, P: Displace<T, D>, M: MassOf<T>> KernelVisitor<T, D>
+    for Sum<'_, T, D, P, M>
+{
     type Output = T;
     #[inline]
     fn visit<K: Kernel<T, D>>(self, kernel: &K) -> T {
         let mut rho = T::zero();
         for_each_pair(self.disp, self.x[self.i], self.neighbours, self.x, |p| {
-            rho += self.m[p.j] * kernel.w(p.d2.sqrt());
-        });
-        rho
-    }
-}
-
-/// The weighted sum, monomorphised per kernel.
-struct WeightedSum<'a, T: Real, const D: usize, P> {
-    disp: P,
-    i: usize,
-    neighbours: &'a [u32],
-    x: &'a [SVector<T, D>],
-    m: &'a [T],
-    weight: &'a [T],
-}
-
-impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D> for WeightedSum<'_, T, D, P> {
-    type Output = T;
-    #[inline]
-    fn visit<K: Kernel<T, D>>(self, kernel: &K) -> T {
-        let mut rho = T::zero();
-        for_each_pair(self.disp, self.x[self.i], self.neighbours, self.x, |p| {
-            rho += self.m[p.j] * self.weight[p.j] * kernel.w(p.d2.sqrt());
+            rho += self.m.mass(p.j) * kernel.w(p.d2.sqrt());
         });
         rho
     }

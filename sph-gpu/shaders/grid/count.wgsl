@@ -2,7 +2,7 @@
 // count as they go: every j within h of i from the 3^DIM cells.
 #import sph::params::{params, thread_index}
 #import sph::status as st
-#import sph::reduce::{wg_max, wg_min, wg_sum}
+#import sph::neighbour_stats
 #import sph::particles::position
 #import sph::pairs::pair
 #import sph::cells
@@ -26,12 +26,5 @@ fn main(
       }
     }
   }
-  let nmax = wg_max(lid, count);
-  let nmin = wg_min(lid, select(0xffffffffu, count, live));
-  let nsum = wg_sum(lid, count);
-  if (lid == 0u) {
-    st::max_word(st::S_NBR_MAX, nmax);
-    st::min_word(st::S_NBR_MIN, nmin);
-    st::add_wide(st::S_NBR_SUM, nsum);
-  }
+  neighbour_stats::record(lid, count, live);
 }

@@ -4,7 +4,7 @@
 // host regrows the lists).
 #import sph::params::{params, thread_index}
 #import sph::status as st
-#import sph::reduce::{wg_max, wg_min, wg_sum}
+#import sph::neighbour_stats
 #import sph::particles::position
 #import sph::pairs::pair
 #import sph::cells
@@ -38,12 +38,5 @@ fn main(
     }
     nbr_count[i] = count;
   }
-  let nmax = wg_max(lid, count);
-  let nmin = wg_min(lid, select(0xffffffffu, count, live));
-  let nsum = wg_sum(lid, count);
-  if (lid == 0u) {
-    st::max_word(st::S_NBR_MAX, nmax);
-    st::min_word(st::S_NBR_MIN, nmin);
-    st::add_wide(st::S_NBR_SUM, nsum);
-  }
+  neighbour_stats::record(lid, count, live);
 }

@@ -4,7 +4,8 @@
 // neighbour lists it also counts the neighbours.
 #import sph::params::{params, thread_index}
 #import sph::status as st
-#import sph::reduce::{wg_max, wg_min, wg_sum}
+#import sph::reduce::{wg_max, wg_sum}
+#import sph::neighbour_stats
 #import sph::particles::{mass, vel, position}
 #import sph::roles::density_w
 #import sph::pairs::pair
@@ -71,14 +72,7 @@ fn main(
     }
   }
 #ifndef NEIGHBOUR_LISTS
-  let nmax = wg_max(lid, count);
-  let nmin = wg_min(lid, select(0xffffffffu, count, live));
-  let nsum = wg_sum(lid, count);
-  if (lid == 0u) {
-    st::max_word(st::S_NBR_MAX, nmax);
-    st::min_word(st::S_NBR_MIN, nmin);
-    st::add_wide(st::S_NBR_SUM, nsum);
-  }
+  neighbour_stats::record(lid, count, live);
 #endif
   let emax = wg_max(lid, bitcast<u32>(err));
   let esum = wg_sum(lid, u32(min(err, 1.0) * st::DERR_SCALE));
