@@ -15,9 +15,12 @@ fn gpu_backend_through_the_facade() {
         panic!("f64 on the GPU was accepted");
     };
     assert!(err.to_string().contains("computes in f32"), "{err}");
-    let mut gpu = SolverBuilder::new(Backend::Gpu, Precision::F32)
-        .build::<2>(&scene)
-        .unwrap_or_else(|e| panic!("GPU tests could not run: {e}"));
+    let Some(mut gpu) = sph_test_support::gpu::or_skip(
+        SolverBuilder::new(Backend::Gpu, Precision::F32).build::<2>(&scene),
+        "the facade's GPU test",
+    ) else {
+        return;
+    };
     let mut cpu = SolverBuilder::new(Backend::Serial, Precision::F32)
         .build::<2>(&scene)
         .unwrap();

@@ -179,9 +179,14 @@ pub struct RunArgs {
     /// Simulated time to run to (instead of the scene's duration).
     #[arg(long)]
     pub until: Option<f64>,
-    /// Output directory (default: `runs/NAME`, NAME the scene's name).
+    /// Output directory (default: `runs/NAME`, NAME the scene's name made
+    /// safe as a file name).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace an earlier run in the output directory (only once the new
+    /// run's solver is built; without it such a directory is refused).
+    #[arg(long)]
+    pub force: bool,
     /// Write a frame every K steps (default: the scene's output.every).
     #[arg(long)]
     pub every: Option<u64>,

@@ -3,8 +3,9 @@
 //! `sph scenes` lists the built-in scenes; `sph run SCENE` runs one (or a
 //! TOML file) and writes a run directory that ParaView opens (DESIGN section
 //! 8); `sph render RUN_DIR` draws it to PNG frames and an animated GIF.
-//! Exit codes: 0 success, 2 invalid input, 1 a run that failed, 130
-//! interrupted.
+//! Exit codes: 0 success, 2 invalid input, 1 a run that failed, 128 + the
+//! signal's number for a run interrupted by SIGINT (130), SIGTERM (143) or
+//! SIGHUP (129).
 
 mod bench;
 mod chart;
@@ -17,7 +18,9 @@ mod progress;
 mod render;
 mod report;
 mod run;
+mod run_dir;
 mod scene_source;
+mod signals;
 
 use clap::Parser;
 use std::process::ExitCode;

@@ -4,14 +4,22 @@ use crate::cli::{BackendArg, FormatArg, PrecisionArg, RunArgs};
 use crate::error::{CliError, input};
 use crate::output::{Summary, csv, pvd, vtp, write_atomic};
 use crate::progress::Progress;
+use crate::run_dir::{RunDir, safe_name};
 use crate::scene_source::load;
-use sph::core::scene::Scene;
+use crate::signals::{self, Signals};
+use sph::core::scene::{BoundaryModel, Scene, TimeStep};
 use sph::core::{Solver, SolverError};
 use sph::{AnySolver, Backend, Precision, SolverBuilder};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
+
+/// The most rayon threads `--threads` may ask for.
+pub const MAX_THREADS: usize = 4096;
+
+/// The share of particle-steps, over one frame interval, above which the
+/// non-penetration guard's acting is reported as a warning: the guard is a
+/// last resort, and a run that leans on it is not computing wall physics.
+pub const GUARD_WARNING_SHARE: f64 = 0.10;
 
 /// When the run ends.
 #[derive(Clone, Copy, Debug)]
@@ -30,7 +38,7 @@ struct Context {
     precision: Precision,
     threads: usize,
     quiet: bool,
-    interrupted: Arc<AtomicBool>,
+    signals: Signals,
 }
 
 /// Runs `sph run`.
@@ -66,17 +74,18 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         }
         (None, None) => Stop::Time(scene.time.duration),
     };
-    if args.threads == Some(0) {
-        return Err(input("--threads: must be >= 1, got 0"));
-    }
+    check_threads(args.threads)?;
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from("runs").join(&scene.name));
-    prepare_dir(&out)?;
+        .unwrap_or_else(|| PathBuf::from("runs").join(safe_name(&scene.name)));
+    // The signals are ours from here: a SIGTERM while the solver is built
+    // ends the run before its first step, with the earlier run untouched.
+    let signals = Signals::install();
+    let dir = RunDir::claim(&out)?;
+    dir.check_reuse(args.force)?;
+    dir.check_writable()?;
     let resolved = scene.to_toml_string().map_err(input)?;
-    write_atomic(&out.join("scene.toml"), resolved.as_bytes())
-        .map_err(|e| io_error(&out.join("scene.toml"), &e))?;
     let mut builder = SolverBuilder::new(backend, precision);
     if let Some(t) = args.threads {
         builder = builder.threads(t);
@@ -87,20 +96,27 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             .threads
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)),
     };
-    let solver = builder.build_any(&scene).map_err(|e| match e {
-        SolverError::Unsupported(_) | SolverError::Parameter(_) | SolverError::InvalidScene(_) => {
+    let solver = builder.build_any(&scene).map_err(|e| {
+        if is_input_error(&e) {
             input(format!("cannot build the {backend} solver: {e}"))
+        } else {
+            CliError::Run(format!("cannot build the {backend} solver: {}", chain(&e)))
         }
-        other => CliError::Run(format!(
-            "cannot build the {backend} solver: {}",
-            chain(&other)
-        )),
     })?;
-    let interrupted = Arc::new(AtomicBool::new(false));
-    let flag = interrupted.clone();
-    // A second handler cannot be installed; in that case Ctrl-C simply
-    // ends the process, which atomic writes make safe.
-    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    if let Some(sig) = signals.received() {
+        return Err(CliError::Interrupted(
+            sig,
+            format!(
+                "{} before the first step; {} is as it was",
+                signals::name(sig),
+                out.display()
+            ),
+        ));
+    }
+    // Only now, with a solver that runs, does an earlier run give way.
+    dir.clear_earlier_run()?;
+    let scene_path = out.join("scene.toml");
+    write_atomic(&scene_path, resolved.as_bytes()).map_err(|e| io_error(&scene_path, &e))?;
     let ctx = Context {
         scene,
         out,
@@ -110,7 +126,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         precision,
         threads,
         quiet: args.quiet,
-        interrupted,
+        signals,
     };
     match solver {
         AnySolver::D2(s) => drive(s, &ctx),
@@ -124,6 +140,32 @@ impl RunArgs {
         f.dedup();
         f
     }
+}
+
+/// `--threads` within `1..=MAX_THREADS`.
+fn check_threads(threads: Option<usize>) -> Result<(), CliError> {
+    match threads {
+        Some(0) => Err(input("--threads: must be >= 1, got 0")),
+        Some(t) if t > MAX_THREADS => {
+            let cores = std::thread::available_parallelism().map_or(1, usize::from);
+            Err(input(format!(
+                "--threads: at most {MAX_THREADS}, got {t} (this machine has {cores} cores; leave --threads out to use them all)"
+            )))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Whether a solver error is the input's fault (exit 2): the scene or a
+/// parameter, a choice the backend lacks, or a size the device cannot hold.
+fn is_input_error(e: &SolverError) -> bool {
+    matches!(
+        e,
+        SolverError::Unsupported(_)
+            | SolverError::Parameter(_)
+            | SolverError::InvalidScene(_)
+            | SolverError::Capacity { .. }
+    )
 }
 
 /// The error and its sources, joined by ": ".
@@ -140,35 +182,6 @@ fn chain(e: &dyn std::error::Error) -> String {
 
 fn io_error(path: &Path, e: &std::io::Error) -> CliError {
     CliError::Run(format!("cannot write {}: {e}", path.display()))
-}
-
-/// Creates `out/frames`, removes frames of an earlier run there, and checks
-/// that files can be written, before any simulation work.
-fn prepare_dir(out: &Path) -> Result<(), CliError> {
-    let frames = out.join("frames");
-    std::fs::create_dir_all(&frames).map_err(|e| {
-        input(format!(
-            "--out {}: cannot create the output directory: {e}; choose a writable --out",
-            out.display()
-        ))
-    })?;
-    let probe = out.join(".sph-write-test");
-    write_atomic(&probe, b"ok").map_err(|e| {
-        input(format!(
-            "--out {}: the output directory is not writable: {e}; choose a writable --out",
-            out.display()
-        ))
-    })?;
-    let _ = std::fs::remove_file(&probe);
-    if let Ok(entries) = std::fs::read_dir(&frames) {
-        for e in entries.flatten() {
-            let name = e.file_name().to_string_lossy().into_owned();
-            if name.starts_with("frame_") && (name.ends_with(".vtp") || name.ends_with(".csv")) {
-                let _ = std::fs::remove_file(e.path());
-            }
-        }
-    }
-    Ok(())
 }
 
 /// Frame output of one run.
@@ -219,6 +232,113 @@ fn done<const D: usize>(stop: Stop, solver: &dyn Solver<D>, steps: u64) -> bool 
     }
 }
 
+/// The guard's share of particle-steps per frame interval, and the warning
+/// it earns above [`GUARD_WARNING_SHARE`].
+struct GuardWatch {
+    activations: u64,
+    step: u64,
+    time: f64,
+    /// Intervals over the threshold: (from, to, share).
+    over: Vec<(f64, f64, f64)>,
+}
+
+impl GuardWatch {
+    fn new() -> Self {
+        GuardWatch {
+            activations: 0,
+            step: 0,
+            time: 0.0,
+            over: Vec::new(),
+        }
+    }
+
+    /// Records the interval since the last call; the first one over the
+    /// threshold is announced on stderr at once.
+    fn interval(&mut self, stats: &sph::core::StepStats, particles: usize, scene: &Scene) {
+        let steps = stats.step.saturating_sub(self.step);
+        if steps > 0 && particles > 0 {
+            let acted = stats.guard_activations.saturating_sub(self.activations);
+            let share = acted as f64 / (steps as f64 * particles as f64);
+            if share > GUARD_WARNING_SHARE {
+                if self.over.is_empty() {
+                    crate::note(&format!(
+                        "warning: {}",
+                        guard_warning(share, self.time, stats.time, scene)
+                    ));
+                }
+                self.over.push((self.time, stats.time, share));
+            }
+        }
+        self.activations = stats.guard_activations;
+        self.step = stats.step;
+        self.time = stats.time;
+    }
+
+    /// The summary's warning, if any interval was over the threshold.
+    fn warning(&self, scene: &Scene) -> Option<String> {
+        let worst =
+            self.over
+                .iter()
+                .copied()
+                .fold(None, |w: Option<(f64, f64, f64)>, x| match w {
+                    Some(w) if w.2 >= x.2 => Some(w),
+                    _ => Some(x),
+                })?;
+        Some(format!(
+            "{} frame interval(s) over {:.0} %; the worst: {}",
+            self.over.len(),
+            100.0 * GUARD_WARNING_SHARE,
+            guard_warning(worst.2, worst.0, worst.1, scene)
+        ))
+    }
+}
+
+/// What the guard's share says, with the advice that fits the scene.
+fn guard_warning(share: f64, from: f64, to: f64, scene: &Scene) -> String {
+    let mut advice = Vec::new();
+    match scene.time.step {
+        TimeStep::Fixed { dt } => {
+            let c = scene.sound_speed();
+            let h = scene.physics.smoothing_length;
+            let cfl = 0.4 * h / c;
+            if dt > cfl {
+                advice.push(format!(
+                    "the fixed time step dt = {dt:.3e} s is above the acoustic limit 0.4 h / c = {cfl:.3e} s \
+                     (c = {c:.3e} m/s): use time.step = {{ type = \"cfl\" }} or a smaller dt"
+                ));
+            } else {
+                advice.push(format!(
+                    "use CFL time stepping (time.step = {{ type = \"cfl\" }}) in place of the fixed dt = {dt:.3e} s"
+                ));
+            }
+        }
+        TimeStep::Cfl { .. } => advice.push(
+            "lower time.step.lambda_f and lambda_v (smaller steps) or soften the equation of state \
+             (physics.eos.stiffness or sound_speed)"
+                .to_owned(),
+        ),
+    }
+    match scene.boundary.model {
+        BoundaryModel::Penalty { stiffness, .. } => advice.push(format!(
+            "stiffen the penalty walls (boundary.model.stiffness = {stiffness:.3e}) or use \
+             boundary.model = {{ type = \"density-map\" }}"
+        )),
+        BoundaryModel::None => advice.push(
+            "give the walls a model (boundary.model = { type = \"density-map\" }): without one only \
+             the guard keeps the fluid in"
+                .to_owned(),
+        ),
+        BoundaryModel::DensityMap { .. } => {}
+    }
+    format!(
+        "the non-penetration guard acted on {:.1} % of particle-steps between t = {from:.4e} s and \
+         t = {to:.4e} s: particles are pushed through the walls and the guard, a last resort, \
+         holds them; near the walls the result is not physics. To fix: {}",
+        100.0 * share,
+        advice.join("; or ")
+    )
+}
+
 fn drive<const D: usize>(mut solver: Box<dyn Solver<D>>, ctx: &Context) -> Result<(), CliError> {
     let start = Instant::now();
     let mut frames = Frames {
@@ -227,22 +347,25 @@ fn drive<const D: usize>(mut solver: Box<dyn Solver<D>>, ctx: &Context) -> Resul
         count: 0,
         last_step: None,
     };
-    frames.write(solver.as_ref())?;
     let mut progress = Progress::new(ctx.quiet);
     let every = ctx.scene.output.every;
     let n = solver.len() as f64;
     let mut stepping = Duration::ZERO;
     let mut steps = 0u64;
     let mut last_step = 0u64;
-    let mut failure: Option<SolverError> = None;
-    let mut interrupted = false;
-    while !done(ctx.stop, solver.as_ref(), steps) {
-        if ctx.interrupted.load(Ordering::SeqCst) {
-            interrupted = true;
+    let mut failure: Option<CliError> = None;
+    let mut signal: Option<i32> = None;
+    let mut guard = GuardWatch::new();
+    if let Err(e) = frames.write(solver.as_ref()) {
+        failure = Some(e);
+    }
+    while failure.is_none() && !done(ctx.stop, solver.as_ref(), steps) {
+        if let Some(sig) = ctx.signals.received() {
+            signal = Some(sig);
             break;
         }
         // Steps up to the next frame (at most BATCH, so that progress and
-        // Ctrl-C are seen), in one call: the GPU runs them as one batch.
+        // signals are seen), in one call: the GPU runs them as one batch.
         let batch = (every - last_step % every).min(BATCH);
         let t0 = Instant::now();
         let result = match ctx.stop {
@@ -260,7 +383,11 @@ fn drive<const D: usize>(mut solver: Box<dyn Solver<D>>, ctx: &Context) -> Resul
                 steps += stats.step - last_step;
                 last_step = stats.step;
                 if stats.step.is_multiple_of(every) {
-                    frames.write(solver.as_ref())?;
+                    guard.interval(&stats, solver.len(), &ctx.scene);
+                    if let Err(e) = frames.write(solver.as_ref()) {
+                        failure = Some(e);
+                        break;
+                    }
                 }
                 let fraction = match ctx.stop {
                     Stop::Steps(total) => steps as f64 / total.max(1) as f64,
@@ -274,18 +401,34 @@ fn drive<const D: usize>(mut solver: Box<dyn Solver<D>>, ctx: &Context) -> Resul
                 );
             }
             Err(e) => {
-                failure = Some(e);
+                let message = format!(
+                    "the run failed: {}\nThe last good state is frame {:06} in {}.",
+                    chain(&e),
+                    solver.stats().step,
+                    ctx.out.display()
+                );
+                failure = Some(if is_input_error(&e) {
+                    input(message)
+                } else {
+                    CliError::Run(message)
+                });
                 break;
             }
         }
     }
-    // The last (good) state is always a frame.
-    frames.write(solver.as_ref())?;
+    // The last (good) state is always a frame, unless writing is what
+    // failed.
+    if failure.is_none()
+        && let Err(e) = frames.write(solver.as_ref())
+    {
+        failure = Some(e);
+    }
     let stats = solver.stats();
+    guard.interval(&stats, solver.len(), &ctx.scene);
     let wall_s = stepping.as_secs_f64();
     let status = if failure.is_some() {
         "failed"
-    } else if interrupted {
+    } else if signal.is_some() {
         "interrupted"
     } else {
         "completed"
@@ -315,13 +458,15 @@ fn drive<const D: usize>(mut solver: Box<dyn Solver<D>>, ctx: &Context) -> Resul
         guard_activations: stats.guard_activations,
         frames: frames.count,
         status: status.to_owned(),
-        interrupted,
-        error: failure.as_ref().map(|e| chain(e)),
+        interrupted: signal.is_some(),
+        signal: signal.map(signals::name),
+        error: failure.as_ref().map(ToString::to_string),
+        warnings: guard.warning(&ctx.scene).into_iter().collect(),
         total_wall_s: start.elapsed().as_secs_f64(),
     };
     let path = ctx.out.join("summary.json");
     let json = serde_json::to_string_pretty(&summary).map_err(|e| CliError::Run(e.to_string()))?;
-    write_atomic(&path, json.as_bytes()).map_err(|e| io_error(&path, &e))?;
+    let written = write_atomic(&path, json.as_bytes()).map_err(|e| io_error(&path, &e));
     progress.finish(&format!(
         "{status}: {} steps, t = {:.6e}, {} frames in {}, {:.3e} particle-steps/s",
         stats.step,
@@ -330,20 +475,21 @@ fn drive<const D: usize>(mut solver: Box<dyn Solver<D>>, ctx: &Context) -> Resul
         ctx.out.display(),
         summary.particle_steps_per_s
     ));
-    if let Some(e) = failure {
-        return Err(CliError::Run(format!(
-            "the run failed: {}\nThe last good state is frame {:06} in {}.",
-            chain(&e),
-            stats.step,
-            ctx.out.display()
-        )));
+    match (failure, written) {
+        (Some(e), Ok(())) => Err(e),
+        (Some(e), Err(w)) => Err(CliError::Run(format!("{e}\nand the summary: {w}"))),
+        (None, Err(w)) => Err(w),
+        (None, Ok(())) => match signal {
+            Some(sig) => Err(CliError::Interrupted(
+                sig,
+                format!(
+                    "{} at step {}; the run directory {} is complete up to it",
+                    signals::name(sig),
+                    stats.step,
+                    ctx.out.display()
+                ),
+            )),
+            None => Ok(()),
+        },
     }
-    if interrupted {
-        return Err(CliError::Interrupted(format!(
-            "interrupted at step {}; the run directory {} is complete up to it",
-            stats.step,
-            ctx.out.display()
-        )));
-    }
-    Ok(())
 }

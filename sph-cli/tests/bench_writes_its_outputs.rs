@@ -33,6 +33,12 @@ fn small_bench(tag: &str, scenes: &str, backends: &str) -> std::path::PathBuf {
     out
 }
 
+/// Whether a GPU is here; otherwise the test returns (one notice), or
+/// fails where `SPH_REQUIRE_GPU` is set (see `sph_test_support::gpu`).
+fn gpu_here() -> bool {
+    sph_test_support::gpu::or_skip(sph::gpu::GpuContext::new(), "the sph-cli GPU tests").is_some()
+}
+
 #[test]
 fn bench_writes_csv_plots_and_summary() {
     let out = small_bench("cpu", "seed-1,bowl-3d", "serial,rayon");
@@ -63,6 +69,9 @@ fn bench_writes_csv_plots_and_summary() {
 
 #[test]
 fn bench_times_the_gpu_backend() {
+    if !gpu_here() {
+        return;
+    }
     // lavapipe in CI: the figures say nothing about GPU speed, only that
     // the backend is timed like the others.
     let out = small_bench("gpu", "seed-1", "gpu");

@@ -8,8 +8,17 @@
 
 use std::process::Command;
 
+/// Whether a GPU is here; otherwise the test returns (one notice), or
+/// fails where `SPH_REQUIRE_GPU` is set (see `sph_test_support::gpu`).
+fn gpu_here() -> bool {
+    sph_test_support::gpu::or_skip(sph::gpu::GpuContext::new(), "the sph-cli GPU tests").is_some()
+}
+
 #[test]
 fn gpu_backend_runs_end_to_end() {
+    if !gpu_here() {
+        return;
+    }
     let dir = std::env::temp_dir().join(format!("sph-cli-gpu-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let o = Command::new(env!("CARGO_BIN_EXE_sph"))

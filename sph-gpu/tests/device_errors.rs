@@ -16,6 +16,9 @@ use std::sync::Arc;
 
 #[test]
 fn too_many_particles_for_the_device_says_how_many_fit() {
+    if common::gpu().is_none() {
+        return;
+    }
     // A device that binds at most 64 KiB per buffer holds 4096 particles
     // (16 bytes of position each); seed-40k needs 40000.
     let limits = wgpu::Limits {
@@ -43,10 +46,12 @@ fn too_many_particles_for_the_device_says_how_many_fit() {
 
 #[test]
 fn invalid_scene_is_refused_before_device_work() {
+    if common::gpu().is_none() {
+        return;
+    }
     let mut scene = builtin("seed-1");
     scene.physics.smoothing_length = -1.0;
-    let ctx =
-        Arc::new(GpuContext::new().unwrap_or_else(|e| panic!("GPU tests could not run: {e}")));
+    let ctx = common::ctx();
     let err = GpuSolver::<2>::new(&scene, ctx).unwrap_err();
     assert!(
         err.to_string().contains("physics.smoothing_length"),

@@ -17,6 +17,9 @@ use common::{builtin, ctx, differences};
 
 #[test]
 fn lists_regrow_when_particles_crowd_and_match_the_cpu() {
+    if common::gpu().is_none() {
+        return;
+    }
     // seed-1 starts at a tenth of its rest density and collapses: the
     // neighbour counts grow past the lists' first capacity.
     let scene = builtin("seed-1");
@@ -47,6 +50,9 @@ fn lists_regrow_when_particles_crowd_and_match_the_cpu() {
 
 #[test]
 fn batched_cfl_steps_land_on_the_end_time_like_the_cpu() {
+    if common::gpu().is_none() {
+        return;
+    }
     let scene = builtin("dam-break-2d");
     let t = 0.01;
     let mut cpu = CpuSolver::<f32, 2, Serial>::new(&scene, Serial).unwrap();
@@ -85,6 +91,9 @@ fn batched_cfl_steps_land_on_the_end_time_like_the_cpu() {
 
 #[test]
 fn reordering_every_step_keeps_original_order() {
+    if common::gpu().is_none() {
+        return;
+    }
     let mut scene = builtin("dam-break-2d");
     scene.time.step = TimeStep::Fixed { dt: 1e-4 };
     scene.numerics.reorder_every = 1;
@@ -102,6 +111,9 @@ fn reordering_every_step_keeps_original_order() {
 
 #[test]
 fn a_blow_up_inside_a_batch_stops_at_the_cpus_step_with_the_last_good_state() {
+    if common::gpu().is_none() {
+        return;
+    }
     // dam-break-2d with a fixed dt 50 times its CFL step.
     let mut scene = builtin("dam-break-2d");
     scene.time.step = TimeStep::Fixed { dt: 6e-3 };

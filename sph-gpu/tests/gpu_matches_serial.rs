@@ -106,6 +106,9 @@ fn with_fixed_dt(mut scene: Scene, dt: f64) -> Scene {
 
 #[test]
 fn seed_scenes_agree_with_serial_f32() {
+    if common::gpu().is_none() {
+        return;
+    }
     for name in ["seed-1", "seed-2", "seed-3"] {
         let scene = builtin(name);
         let (_, drho0) = compare::<2>(&scene, 0);
@@ -127,6 +130,9 @@ fn seed_scenes_agree_with_serial_f32() {
 
 #[test]
 fn dam_break_2d_agrees_with_serial_f32() {
+    if common::gpu().is_none() {
+        return;
+    }
     // The GPU backend takes fixed steps; the CFL step of this scene is ~1.2e-4.
     let scene = with_fixed_dt(builtin("dam-break-2d"), 1e-4);
     let (_, drho0) = compare::<2>(&scene, 0);
@@ -137,6 +143,9 @@ fn dam_break_2d_agrees_with_serial_f32() {
 
 #[test]
 fn wall_friction_agrees_with_serial_f32() {
+    if common::gpu().is_none() {
+        return;
+    }
     // dam-break-2d sliding along the floor at 3 m/s with Spalding's wall
     // friction for water: the law's Newton iterations and the weight by
     // the density map's slope on the device. The friction must move the
@@ -172,6 +181,9 @@ fn wall_friction_agrees_with_serial_f32() {
 
 #[test]
 fn bowl_3d_agrees_with_serial_f32() {
+    if common::gpu().is_none() {
+        return;
+    }
     let scene = with_fixed_dt(builtin("bowl-3d"), 4e-4);
     let (_, drho0) = compare::<3>(&scene, 0);
     assert!(drho0 < 1e-4);
@@ -181,6 +193,9 @@ fn bowl_3d_agrees_with_serial_f32() {
 
 #[test]
 fn damped_hydrostatic_tank_agrees_with_serial_f32() {
+    if common::gpu().is_none() {
+        return;
+    }
     // hydrostatic-2d: dynamic relaxation, density-map walls in the tank's
     // corners, the hydrostatic wall term; fixed dt near its CFL step; its
     // continuity density as shipped, and summed.
@@ -203,6 +218,9 @@ fn damped_hydrostatic_tank_agrees_with_serial_f32() {
 
 #[test]
 fn continuity_density_tank_3d_agrees_with_serial_f32() {
+    if common::gpu().is_none() {
+        return;
+    }
     // hydrostatic-3d: the continuity equation's density (state carried in
     // the velocities' w through reordering), its diffusion less the
     // hydrostatic part, the walls' rate on five faces, the guard.
@@ -217,6 +235,9 @@ fn continuity_density_tank_3d_agrees_with_serial_f32() {
 
 #[test]
 fn cfl_steps_agree_with_serial_f32() {
+    if common::gpu().is_none() {
+        return;
+    }
     // dam-break-2d as shipped: CFL steps chosen from the same speeds and
     // accelerations (up to f32 rounding) as the CPU's.
     let scene = builtin("dam-break-2d");
@@ -241,6 +262,9 @@ fn cfl_steps_agree_with_serial_f32() {
 
 #[test]
 fn seed_1_divergence_over_200_steps_is_bounded() {
+    if common::gpu().is_none() {
+        return;
+    }
     // seed-1's chaotic collapse amplifies rounding (see the module docs),
     // so after 200 steps the two f32 runs have decorrelated like f32 and
     // f64 do on the CPU (tests/precision_divergence.rs: 4.3 h); bounded by
@@ -318,11 +342,17 @@ mod random_scenes {
 
         #[test]
         fn random_small_2d_scenes_agree(scene in scenes::<2>(SceneSpace::smooth::<2>())) {
+            if common::gpu().is_none() {
+                return Ok(());
+            }
             agree::<2>(&scene)?;
         }
 
         #[test]
         fn random_small_3d_scenes_agree(scene in scenes::<3>(SceneSpace::smooth::<3>())) {
+            if common::gpu().is_none() {
+                return Ok(());
+            }
             agree::<3>(&scene)?;
         }
     }

@@ -15,6 +15,9 @@ use common::{builtin, ctx, differences};
 
 #[test]
 fn seed_40k_runs() {
+    if common::gpu().is_none() {
+        return;
+    }
     let mut s = GpuSolver::<2>::new(&builtin("seed-40k"), ctx()).unwrap();
     for _ in 0..3 {
         s.step().unwrap();
@@ -30,6 +33,9 @@ fn seed_40k_runs() {
 
 #[test]
 fn a_million_particles_in_2d_run() {
+    if common::gpu().is_none() {
+        return;
+    }
     // dam-break-2d's column at 1000 x 1000 particles, fixed dt (the CFL
     // step at this spacing is ~1e-6 s).
     let mut scene = builtin("dam-break-2d");
@@ -48,6 +54,9 @@ fn a_million_particles_in_2d_run() {
 
 #[test]
 fn many_particles_in_one_cell_agree_with_the_cpu() {
+    if common::gpu().is_none() {
+        return;
+    }
     // 20 x 20 particles 1/40 h apart: 400 particles in one or two cells.
     let mut scene = builtin("seed-1");
     scene.fluid[0].counts = vec![20, 20];

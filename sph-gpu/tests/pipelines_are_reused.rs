@@ -13,8 +13,7 @@ use sph_core::eos::EosSpec;
 use sph_core::kernels::KernelKind;
 use sph_core::scene::{Scene, TimeStep, ViscositySpec};
 use sph_cpu::{CpuSolver, Serial};
-use sph_gpu::{GpuContext, GpuSolver};
-use std::sync::Arc;
+use sph_gpu::GpuSolver;
 
 mod common;
 use common::{builtin, differences};
@@ -35,8 +34,10 @@ fn resized(scene: &Scene, factor: f64) -> Scene {
 
 #[test]
 fn resized_and_reparameterised_scenes_reuse_their_pipelines() {
-    let ctx =
-        Arc::new(GpuContext::new().unwrap_or_else(|e| panic!("GPU tests could not run: {e}")));
+    if common::gpu().is_none() {
+        return;
+    }
+    let ctx = common::ctx();
     let mut base = builtin("dam-break-2d");
     base.time.step = TimeStep::Fixed { dt: 1e-4 };
     let first = GpuSolver::<2>::new(&base, ctx.clone()).unwrap();

@@ -19,15 +19,21 @@ use sph_core::geometry::{Sdf, SdfSpec};
 use sph_gpu::{GpuContext, sdf_eval};
 use std::sync::OnceLock;
 
-fn ctx() -> &'static GpuContext {
-    static CTX: OnceLock<GpuContext> = OnceLock::new();
-    CTX.get_or_init(|| GpuContext::new().unwrap_or_else(|e| panic!("GPU tests could not run: {e}")))
+/// The device, opened once; `None` (each test returns at once, after one
+/// notice) where there is none and `SPH_REQUIRE_GPU` is not set.
+fn gpu() -> Option<&'static GpuContext> {
+    static CTX: OnceLock<Option<GpuContext>> = OnceLock::new();
+    CTX.get_or_init(|| sph_test_support::gpu::or_skip(GpuContext::new(), "the WGSL SDF tests"))
+        .as_ref()
 }
 
 fn check<const D: usize>(spec: &SdfSpec, points: &[[f64; D]]) -> Result<(), TestCaseError> {
     let cpu = spec.build::<f64, D>().unwrap();
     let pts: Vec<[f32; D]> = points.iter().map(|p| p.map(|c| c as f32)).collect();
-    let gpu = sdf_eval::evaluate::<D>(ctx(), spec, &pts).unwrap();
+    let Some(ctx) = gpu() else {
+        return Ok(());
+    };
+    let gpu = sdf_eval::evaluate::<D>(ctx, spec, &pts).unwrap();
     for (p, (phi, grad)) in pts.iter().zip(&gpu) {
         let x = SVector::<f64, D>::from_fn(|k, _| f64::from(p[k]));
         let (want, g) = cpu.distance_and_gradient(&x);
@@ -73,7 +79,10 @@ proptest! {
 
 #[test]
 fn the_context_names_its_adapter() {
-    let d = ctx().describe();
+    let Some(ctx) = gpu() else {
+        return;
+    };
+    let d = ctx.describe();
     assert!(!d.is_empty());
     eprintln!("GPU tests on: {d}");
 }

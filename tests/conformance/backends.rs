@@ -45,16 +45,16 @@ pub fn position_tolerance(precision: Precision, x: &[f64]) -> f64 {
     }
 }
 
-/// The device, opened once for the whole suite; `None` (with a notice)
-/// where there is no Vulkan adapter.
+/// The device, opened once for the whole suite; `None` (with one notice)
+/// where there is no Vulkan adapter, a failure where `SPH_REQUIRE_GPU` is
+/// set (as in CI; see `sph_test_support::gpu`).
 fn gpu() -> Option<Arc<GpuContext>> {
     static CTX: OnceLock<Option<Arc<GpuContext>>> = OnceLock::new();
-    CTX.get_or_init(|| match GpuContext::new() {
-        Ok(ctx) => Some(Arc::new(ctx)),
-        Err(e) => {
-            eprintln!("conformance: the GPU is left out: {e}");
-            None
-        }
+    CTX.get_or_init(|| {
+        sph_test_support::gpu::or_skip(
+            GpuContext::new().map(Arc::new),
+            "the conformance suite's GPU subject",
+        )
     })
     .clone()
 }

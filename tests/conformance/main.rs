@@ -1,8 +1,8 @@
 //! The conformance suite: the physics contracts every backend must keep,
 //! run from one place over every backend present ([`backends`]): serial
 //! and rayon, and the GPU wherever a Vulkan adapter exists (CI installs
-//! Mesa's software driver; without an adapter the GPU is left out with a
-//! notice, and sph-gpu's own tests fail loudly instead).
+//! Mesa's software driver and requires it; elsewhere, without an adapter,
+//! the GPU is left out with a notice: `sph_test_support::gpu`).
 //!
 //! - [`momentum`]: pairwise antisymmetric forces conserve momentum to the
 //!   precision's round-off.

@@ -39,11 +39,17 @@ pub struct Summary {
     pub frames: usize,
     /// `completed`, `interrupted` or `failed`.
     pub status: String,
-    /// Whether the run was interrupted (SIGINT).
+    /// Whether the run was interrupted by a signal.
     pub interrupted: bool,
+    /// The signal that interrupted it: `SIGINT`, `SIGTERM` or `SIGHUP`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub signal: Option<String>,
     /// The error of a failed run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
+    /// What the run did that makes its results doubtful, with advice (for
+    /// example a guard that acted on more than 10 % of particle-steps).
+    pub warnings: Vec<String>,
     /// Wall time of the whole run, output included.
     pub total_wall_s: f64,
 }

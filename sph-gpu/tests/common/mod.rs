@@ -6,13 +6,20 @@ use sph_core::scene::Scene;
 use sph_gpu::GpuContext;
 use std::sync::{Arc, OnceLock};
 
-/// The device, opened once; without a Vulkan adapter the test fails loudly.
-pub fn ctx() -> Arc<GpuContext> {
-    static CTX: OnceLock<Arc<GpuContext>> = OnceLock::new();
+/// The device, opened once; `None` where there is none: each test then
+/// returns at once, after one notice (a failure where `SPH_REQUIRE_GPU` is
+/// set, as in CI; see `sph_test_support::gpu`).
+pub fn gpu() -> Option<Arc<GpuContext>> {
+    static CTX: OnceLock<Option<Arc<GpuContext>>> = OnceLock::new();
     CTX.get_or_init(|| {
-        Arc::new(GpuContext::new().unwrap_or_else(|e| panic!("GPU tests could not run: {e}")))
+        sph_test_support::gpu::or_skip(GpuContext::new().map(Arc::new), "the sph-gpu tests")
     })
     .clone()
+}
+
+/// The device, in a test that asked [`gpu`] first.
+pub fn ctx() -> Arc<GpuContext> {
+    gpu().unwrap_or_else(|| panic!("a GPU test must return when gpu() is None"))
 }
 
 /// A built-in scene from `scenes/`.
