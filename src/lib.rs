@@ -6,7 +6,7 @@
 //! [`cpu`] (serial and rayon solvers) and [`gpu`] (wgpu), and turns a scene into a solver
 //! by [`Backend`] and [`Precision`] with [`SolverBuilder`]. The built-in
 //! scenes are in [`scenes`]; error measures against exact and experimental
-//! results in [`validation`].
+//! results in [`validation`]; what a run needs in memory in [`memory`].
 //!
 //! # Example
 //! ```
@@ -19,6 +19,7 @@
 #![deny(missing_docs)]
 
 mod backend;
+pub mod memory;
 pub mod scenes;
 pub mod validation;
 

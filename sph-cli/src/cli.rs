@@ -200,6 +200,11 @@ pub struct RunArgs {
     /// Rayon threads (default: one per core).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Run even where the memory the run needs (estimated before anything
+    /// is allocated) exceeds what the machine, its control group or
+    /// `ulimit -v` leaves.
+    #[arg(long)]
+    pub skip_memory_check: bool,
     /// No progress output.
     #[arg(long)]
     pub quiet: bool,

@@ -12,6 +12,7 @@ mod chart;
 mod cli;
 mod error;
 mod locate;
+mod memory_check;
 mod output;
 mod overrides;
 mod progress;

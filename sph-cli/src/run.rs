@@ -2,10 +2,11 @@
 
 use crate::cli::{BackendArg, FormatArg, PrecisionArg, RunArgs};
 use crate::error::{CliError, input};
+use crate::memory_check;
 use crate::output::{Summary, csv, pvd, vtp, write_atomic};
 use crate::progress::Progress;
 use crate::run_dir::{RunDir, safe_name};
-use crate::scene_source::load;
+use crate::scene_source::load_checked;
 use crate::signals::{self, Signals};
 use sph::core::scene::{BoundaryModel, Scene, TimeStep};
 use sph::core::{Solver, SolverError};
@@ -43,13 +44,6 @@ struct Context {
 
 /// Runs `sph run`.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
-    let mut scene = load(&args.scene, &args.set)?.scene;
-    if let Some(k) = args.every {
-        if k == 0 {
-            return Err(input("--every: must be >= 1 (steps between frames), got 0"));
-        }
-        scene.output.every = k;
-    }
     let backend = match args.backend {
         BackendArg::Serial => Backend::Serial,
         BackendArg::Rayon => Backend::Rayon,
@@ -64,6 +58,20 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         (_, Some(PrecisionArg::F32)) | (Backend::Gpu, None) => Precision::F32,
         _ => Precision::F64,
     };
+    let mut scene = load_checked(&args.scene, &args.set, &|s| {
+        if args.skip_memory_check {
+            Ok(())
+        } else {
+            memory_check::check(s, backend, precision)
+        }
+    })?
+    .scene;
+    if let Some(k) = args.every {
+        if k == 0 {
+            return Err(input("--every: must be >= 1 (steps between frames), got 0"));
+        }
+        scene.output.every = k;
+    }
     let stop = match (args.steps, args.until) {
         (Some(n), _) => Stop::Steps(n),
         (None, Some(t)) if t.is_finite() && t > 0.0 => Stop::Time(t),
@@ -143,7 +151,7 @@ impl RunArgs {
 }
 
 /// `--threads` within `1..=MAX_THREADS`.
-fn check_threads(threads: Option<usize>) -> Result<(), CliError> {
+pub fn check_threads(threads: Option<usize>) -> Result<(), CliError> {
     match threads {
         Some(0) => Err(input("--threads: must be >= 1, got 0")),
         Some(t) if t > MAX_THREADS => {

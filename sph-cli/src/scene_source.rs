@@ -28,6 +28,17 @@ pub fn list_scenes() {
 /// Resolves `arg` (a built-in name or a file), applies `sets`, parses and
 /// validates.
 pub fn load(arg: &str, sets: &[String]) -> Result<Loaded, CliError> {
+    load_checked(arg, sets, &|_| Ok(()))
+}
+
+/// [`load`], with `before_validation` run on the parsed scene before it is
+/// validated (validation walks every particle: a check of the scene's size
+/// goes first).
+pub fn load_checked(
+    arg: &str,
+    sets: &[String],
+    before_validation: &dyn Fn(&Scene) -> Result<(), CliError>,
+) -> Result<Loaded, CliError> {
     let (origin, text) = if let Some(text) = sph::scenes::builtin(arg) {
         (format!("built-in scene `{arg}`"), text.to_owned())
     } else if Path::new(arg).is_file() {
@@ -56,6 +67,7 @@ pub fn load(arg: &str, sets: &[String]) -> Result<Loaded, CliError> {
                 input(format!("{origin} with --set {joined}: {}", e.message()))
             })?
     };
+    before_validation(&scene)?;
     if let Err(problems) = scene.validate() {
         let mut lines = vec![format!("{origin}: invalid scene:")];
         for p in &problems.0 {

@@ -91,13 +91,26 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
     if args.measure_steps == 0 {
         return Err(input("--measure-steps: must be >= 1, got 0"));
     }
-    if args.threads == Some(0) {
-        return Err(input("--threads: must be >= 1, got 0"));
-    }
+    crate::run::check_threads(args.threads)?;
     let precision = match args.precision {
         PrecisionArg::F32 => Precision::F32,
         PrecisionArg::F64 => Precision::F64,
     };
+    // Every size must fit before the first is timed.
+    for scene in &scenes {
+        for &b in &args.backend {
+            let (backend, p) = match b {
+                BackendArg::Serial => (Backend::Serial, precision),
+                BackendArg::Rayon => (Backend::Rayon, precision),
+                BackendArg::Gpu => (Backend::Gpu, Precision::F32),
+            };
+            for &n in &args.particles {
+                let resized = sph::scenes::resized(scene, n as u64);
+                crate::memory_check::check(&resized, backend, p)
+                    .map_err(|e| input(format!("--particles {n}: {e}")))?;
+            }
+        }
+    }
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
