@@ -72,7 +72,8 @@ pub fn estimate(scene: &Scene, backend: Backend, precision: Precision) -> Memory
         .map(|b| b.counts.iter().try_fold(1u64, |acc, c| acc.checked_mul(*c)))
         .try_fold(0u64, |acc, c| acc.checked_add(c?))
         .unwrap_or(u64::MAX);
-    let neighbours = neighbours_at_rest(scene);
+    // No particle has more neighbours than there are particles.
+    let neighbours = neighbours_at_rest(scene).min(n as f64);
     let real = match (backend, precision) {
         (Backend::Gpu, _) | (_, Precision::F32) => 4.0,
         (_, Precision::F64) => 8.0,

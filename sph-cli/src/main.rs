@@ -22,6 +22,7 @@ mod run;
 mod run_dir;
 mod scene_source;
 mod signals;
+mod toml_error;
 
 use clap::Parser;
 use std::process::ExitCode;

@@ -3,8 +3,10 @@
 use crate::error::{CliError, input};
 
 /// Applies one `KEY=VALUE` to the scene table. VALUE is TOML (`0.5`,
-/// `[0, -2]`, `"spiky"`, `{ type = "none" }`); a bare word is taken as a
-/// string. Types are checked when the scene is deserialised.
+/// `[0, -2]`, `"spiky"`, `{ type = "none" }`); a bare word of letters,
+/// digits, `-`, `_` and `.` (`spiky`, `dam-break`) is taken as a string;
+/// anything else that is not TOML is an error. Types are checked when the
+/// scene is deserialised.
 pub fn apply_set(table: &mut toml::Table, arg: &str) -> Result<(), CliError> {
     let Some((key, raw)) = arg.split_once('=') else {
         return Err(input(format!(
@@ -15,7 +17,15 @@ pub fn apply_set(table: &mut toml::Table, arg: &str) -> Result<(), CliError> {
     let raw = raw.trim();
     let value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
         Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(raw.to_owned())),
-        Err(_) => toml::Value::String(raw.to_owned()),
+        Err(_) if is_bare_word(raw) => toml::Value::String(raw.to_owned()),
+        Err(e) => {
+            return Err(input(format!(
+                "--set {key}: `{}` is not a TOML value ({}); write numbers as 0.5 or 1e-3, \
+                 arrays as [0, -2], strings in quotes as '\"text\"'",
+                cut(raw, 60),
+                e.message().trim_end()
+            )));
+        }
     };
     let parts: Vec<&str> = key.split('.').collect();
     if parts.iter().any(|p| p.is_empty()) {
@@ -77,6 +87,24 @@ pub fn apply_set(table: &mut toml::Table, arg: &str) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Whether `raw` is a plain word, taken as a string without quotes.
+fn is_bare_word(raw: &str) -> bool {
+    !raw.is_empty()
+        && raw
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+        && raw.chars().any(|c| c.is_ascii_alphabetic())
+}
+
+/// At most `n` characters of `s`, with `...` where cut.
+fn cut(s: &str, n: usize) -> String {
+    if s.chars().count() <= n {
+        s.to_owned()
+    } else {
+        format!("{}...", s.chars().take(n).collect::<String>())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -99,5 +127,15 @@ mod tests {
                 .contains("index 3")
         );
         assert!(apply_set(&mut t, "nonsense").is_err());
+        // Not TOML and not a plain word: an error, not a string.
+        for bad in ["physics.rest_density=[1,", "name=a b", "x={", "x=\"open"] {
+            let e = apply_set(&mut t, bad).unwrap_err().to_string();
+            assert!(e.contains("is not a TOML value"), "{bad}: {e}");
+        }
+        apply_set(&mut t, "physics.kernels.density=cubic-spline").unwrap();
+        assert_eq!(
+            t["physics"]["kernels"]["density"].as_str(),
+            Some("cubic-spline")
+        );
     }
 }

@@ -4,6 +4,7 @@
 use crate::error::{CliError, input};
 use crate::locate::locate;
 use crate::overrides::apply_set;
+use crate::toml_error::{describe, field_with_value};
 use sph::core::scene::Scene;
 use std::path::Path;
 
@@ -42,8 +43,17 @@ pub fn load_checked(
     let (origin, text) = if let Some(text) = sph::scenes::builtin(arg) {
         (format!("built-in scene `{arg}`"), text.to_owned())
     } else if Path::new(arg).is_file() {
-        let text = std::fs::read_to_string(arg)
-            .map_err(|e| input(format!("cannot read scene file {arg}: {e}")))?;
+        let bytes =
+            std::fs::read(arg).map_err(|e| input(format!("cannot read scene file {arg}: {e}")))?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let at = e.utf8_error().valid_up_to();
+            let valid = String::from_utf8_lossy(&e.as_bytes()[..at]).into_owned();
+            let (line, col) = crate::locate::line_col(&valid, at);
+            input(format!(
+                "{arg}: not UTF-8 text: the byte at offset {at} (line {line}, column {col}) is not valid UTF-8; \
+                 save the scene file as UTF-8"
+            ))
+        })?;
         (arg.to_owned(), text)
     } else {
         let names: Vec<_> = sph::scenes::names().collect();
@@ -52,20 +62,23 @@ pub fn load_checked(
             names.join(", ")
         )));
     };
+    let described = |e: toml::de::Error| input(describe(&origin, &text, &e));
     let scene: Scene = if sets.is_empty() {
-        toml::from_str(&text).map_err(|e| input(format!("{origin}: {e}")))?
+        toml::from_str(&text).map_err(described)?
     } else {
-        let mut table: toml::Table =
-            toml::from_str(&text).map_err(|e| input(format!("{origin}: {e}")))?;
+        let mut table: toml::Table = toml::from_str(&text).map_err(described)?;
         for s in sets {
             apply_set(&mut table, s)?;
         }
         let joined = sets.join(" ");
-        toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| {
-                input(format!("{origin} with --set {joined}: {}", e.message()))
-            })?
+        let doc = toml::Value::Table(table);
+        doc.clone().try_into().map_err(|e: toml::de::Error| {
+            let message = e.message().trim_end().to_owned();
+            match field_with_value(&doc, &message) {
+                Some(path) => input(format!("{origin} with --set {joined}: {path}: {message}")),
+                None => input(format!("{origin} with --set {joined}: {message}")),
+            }
+        })?
     };
     before_validation(&scene)?;
     if let Err(problems) = scene.validate() {

@@ -1,6 +1,8 @@
 //! Contract: every malformed or invalid scene file makes `sph run` exit 2
 //! with a message that names the file, where in it (line and column) and
-//! the field, and never panics.
+//! the field (inside tagged tables too), in a readable length (long lines
+//! cut, numbers short), and never panics; a file that is not UTF-8 is
+//! named with the offset of its first bad byte.
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
@@ -124,6 +126,45 @@ fn cases() -> Vec<(&'static str, String, Vec<&'static str>)> {
             vec!["line 1"],
         ),
         ("empty file", String::new(), vec!["missing field"]),
+        (
+            "wrong type inside a tagged table",
+            replace(
+                "model = { type = \"density-map\" }",
+                "model = { type = \"penalty\", stiffness = \"x\", particle_radius = 0.1 }",
+            ),
+            vec![
+                "boundary.model.stiffness (line 20",
+                "invalid type: string \"x\"",
+            ],
+        ),
+        (
+            "two identical blocks",
+            replace(
+                "[[fluid]]\norigin = [0.1, 0.1]\ncounts = [4, 4]\nspacing = 0.1\n",
+                "[[fluid]]\norigin = [0.1, 0.1]\ncounts = [4, 4]\nspacing = 0.1\n\
+                 [[fluid]]\norigin = [0.1, 0.1]\ncounts = [4, 4]\nspacing = 0.1\n",
+            ),
+            vec![
+                "fluid[1] (line",
+                "overlaps fluid[0]",
+                "on top of each other",
+            ],
+        ),
+        (
+            "coincident particles",
+            replace("spacing = 0.1", "spacing = 1e-300"),
+            vec!["fluid[0].spacing (line 8", "would coincide"],
+        ),
+        (
+            "a number of 300 digits",
+            replace("smoothing_length = 0.2", "smoothing_length = -1e300"),
+            vec!["got -1e300"],
+        ),
+        (
+            "a line of 3 MB",
+            format!("{GOOD}\nfoo = [{}]\n", "1, ".repeat(1_000_000)),
+            vec!["unknown field `foo`", "..."],
+        ),
     ]
 }
 
@@ -166,6 +207,33 @@ fn every_invalid_scene_file_is_exit_2_with_a_located_message() {
         for f in fragments {
             assert!(e.contains(f), "{what}: message lacks `{f}`\n{e}");
         }
+        assert!(e.len() < 2000, "{what}: {} bytes of message", e.len());
+        assert!(!e.contains("0000000000"), "{what}: a long number\n{e}");
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_file_that_is_not_utf8_gives_the_byte_offset() {
+    let dir = std::env::temp_dir().join(format!("sph-cli-utf8-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("latin1.toml");
+    let mut bytes = GOOD.as_bytes().to_vec();
+    let at = GOOD.find("name").unwrap() + 8;
+    bytes.insert(at, 0xE9); // a Latin-1 e-acute
+    std::fs::write(&file, &bytes).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_sph"))
+        .arg("run")
+        .arg(&file)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains(&format!("offset {at}")) && e.contains("not UTF-8"),
+        "{e}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -20,7 +20,7 @@ impl ParameterError {
     pub fn new(name: &str, message: &str, got: f64) -> Self {
         Self {
             name: name.to_owned(),
-            message: format!("{message}, got {got}"),
+            message: format!("{message}, got {}", crate::scene::short(got)),
         }
     }
 

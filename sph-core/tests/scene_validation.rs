@@ -264,7 +264,7 @@ fn invalid_scenes() -> Vec<(&'static str, String, &'static str)> {
                 "model = { type = \"density-map\" }",
                 "model = { type = \"density-map\" }\nfriction = { type = \"spalding\", kinematic_viscosity = -1e-6 }",
             ),
-            "boundary.friction.kinematic_viscosity: must be finite and > 0, got -0.000001",
+            "boundary.friction.kinematic_viscosity: must be finite and > 0, got -1e-6",
         ),
         (
             "unknown friction law",

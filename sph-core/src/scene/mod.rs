@@ -20,4 +20,4 @@ pub use model::{
     ParticleVolume, Physics, PressureForm, Scene, Time, TimeStep, ViscositySpec, WallFriction,
     WallLayers,
 };
-pub use problems::{Problem, Problems};
+pub use problems::{Problem, Problems, short};

@@ -2,6 +2,27 @@
 
 use std::fmt;
 
+/// `v` as a reader wants it in a message: plain between 1e-4 and 1e9
+/// (`0.25`, `1500`), otherwise in exponent form with the fewest digits
+/// that give `v` back (`1e300`, not three hundred digits; `1.5e-7`).
+///
+/// # Example
+/// ```
+/// use sph_core::scene::short;
+/// assert_eq!(short(1e300), "1e300");
+/// assert_eq!(short(0.25), "0.25");
+/// assert_eq!(short(-3.0e-9), "-3e-9");
+/// ```
+#[must_use]
+pub fn short(v: f64) -> String {
+    let a = v.abs();
+    if !v.is_finite() || a == 0.0 || (1e-4..1e9).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// One problem: the field's path and what is wrong with it.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Problem {
@@ -53,21 +74,21 @@ impl Problems {
     /// Requires `v` finite and > 0.
     pub fn positive(&mut self, path: &str, v: f64) {
         if !(v.is_finite() && v > 0.0) {
-            self.push(path, format!("must be finite and > 0, got {v}"));
+            self.push(path, format!("must be finite and > 0, got {}", short(v)));
         }
     }
 
     /// Requires `v` finite and >= 0.
     pub fn non_negative(&mut self, path: &str, v: f64) {
         if !(v.is_finite() && v >= 0.0) {
-            self.push(path, format!("must be finite and >= 0, got {v}"));
+            self.push(path, format!("must be finite and >= 0, got {}", short(v)));
         }
     }
 
     /// Requires `v` finite and in `(0, 1]`.
     pub fn fraction(&mut self, path: &str, v: f64) {
         if !(v.is_finite() && v > 0.0 && v <= 1.0) {
-            self.push(path, format!("must be in (0, 1], got {v}"));
+            self.push(path, format!("must be in (0, 1], got {}", short(v)));
         }
     }
 
@@ -85,7 +106,10 @@ impl Problems {
         }
         for (k, x) in v.iter().enumerate() {
             if !x.is_finite() {
-                self.push(format!("{path}[{k}]"), format!("must be finite, got {x}"));
+                self.push(
+                    format!("{path}[{k}]"),
+                    format!("must be finite, got {}", short(*x)),
+                );
             }
         }
     }

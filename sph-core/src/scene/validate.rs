@@ -1,11 +1,18 @@
 //! Scene validation: every problem at once, each with its field path.
 
-use super::{BoundaryModel, DensitySpec, Problems, Scene, TimeStep, ViscositySpec, WallFriction};
+use super::{
+    BoundaryModel, DensitySpec, Problems, Scene, TimeStep, ViscositySpec, WallFriction, short,
+};
 use crate::eos::EosSpec;
 use crate::geometry::Sdf;
 
 /// The most particles a scene may hold: ids are `u32` on the GPU.
 pub const MAX_PARTICLES: u64 = u32::MAX as u64;
+
+/// A computed coordinate for a message: six significant digits, short.
+fn rounded(v: f64) -> String {
+    short(format!("{v:.5e}").parse().unwrap_or(v))
+}
 
 impl Scene {
     /// Checks every field and every cross-field rule; `Err` lists all
@@ -57,6 +64,7 @@ impl Scene {
     }
 
     fn validate_fluid(&self, dim: usize, p: &mut Problems) {
+        let before = p.0.len();
         if self.fluid.is_empty() {
             p.push("fluid", "must hold at least one block ([[fluid]])");
         }
@@ -106,11 +114,79 @@ impl Scene {
                 p.vector(&format!("{path}.velocity"), v, dim);
             }
         }
+        if dim != 0 && p.0.len() == before {
+            self.validate_distinct(dim, p);
+        }
         if total > MAX_PARTICLES {
             p.push(
                 "fluid",
                 format!("holds {total} particles, more than the {MAX_PARTICLES} allowed"),
             );
+        }
+    }
+
+    /// Particles must start apart: a spacing the coordinates can resolve
+    /// in f32 (the GPU's and the f32 solvers' precision), and no two blocks
+    /// whose lattices share a region (identical blocks would stack every
+    /// particle on another).
+    fn validate_distinct(&self, dim: usize, p: &mut Problems) {
+        // Each block's cells: [origin - s/2, origin + (n - 1/2) s] per axis.
+        let boxes: Vec<(Vec<f64>, Vec<f64>)> = self
+            .fluid
+            .iter()
+            .map(|b| {
+                let lo = (0..dim).map(|k| b.origin[k] - 0.5 * b.spacing).collect();
+                let hi = (0..dim)
+                    .map(|k| b.origin[k] + (b.counts[k] as f64 - 0.5) * b.spacing)
+                    .collect();
+                (lo, hi)
+            })
+            .collect();
+        for (b, block) in self.fluid.iter().enumerate() {
+            let (lo, hi) = &boxes[b];
+            let reach = lo.iter().chain(hi).fold(0.0f64, |m, x| m.max(x.abs()));
+            // Apart in f32 at the block's largest coordinate, and a normal f32.
+            let finest = (64.0 * f64::from(f32::EPSILON) * reach).max(f64::from(f32::MIN_POSITIVE));
+            if block.spacing < finest {
+                p.push(
+                    format!("fluid[{b}].spacing"),
+                    format!(
+                        "{} is too fine for coordinates as large as {}: neighbouring particles \
+                         would coincide in f32; use a spacing >= {} or move the block nearer the origin",
+                        short(block.spacing),
+                        rounded(reach),
+                        rounded(finest)
+                    ),
+                );
+            }
+        }
+        for b in 1..self.fluid.len() {
+            for a in 0..b {
+                let (la, ha) = &boxes[a];
+                let (lb, hb) = &boxes[b];
+                let slack = 1e-6 * self.fluid[a].spacing.min(self.fluid[b].spacing);
+                let overlap = (0..dim).all(|k| la[k] < hb[k] - slack && lb[k] < ha[k] - slack);
+                if overlap {
+                    let region: Vec<String> = (0..dim)
+                        .map(|k| {
+                            format!(
+                                "[{}, {}]",
+                                rounded(la[k].max(lb[k])),
+                                rounded(ha[k].min(hb[k]))
+                            )
+                        })
+                        .collect();
+                    p.push(
+                        format!("fluid[{b}]"),
+                        format!(
+                            "overlaps fluid[{a}] in {}: particles of the two blocks would start on \
+                             top of each other; move `origin` or shrink `counts` so that the blocks \
+                             only touch",
+                            region.join(" x ")
+                        ),
+                    );
+                }
+            }
         }
     }
 
@@ -148,7 +224,7 @@ impl Scene {
                 if !(gamma.is_finite() && (1.0..=20.0).contains(&gamma)) {
                     p.push(
                         "physics.eos.gamma",
-                        format!("must be in [1, 20], got {gamma}"),
+                        format!("must be in [1, 20], got {}", short(gamma)),
                     );
                 }
             }
@@ -170,7 +246,7 @@ impl Scene {
         {
             p.push(
                 "physics.density.delta",
-                format!("must be in [0, 1] (0.1 is usual), got {delta}"),
+                format!("must be in [0, 1] (0.1 is usual), got {}", short(delta)),
             );
         }
     }
@@ -233,7 +309,11 @@ impl Scene {
                 if dt_min.is_finite() && dt_max.is_finite() && dt_max < dt_min {
                     p.push(
                         "time.step.dt_max",
-                        format!("must be >= dt_min ({dt_min}), got {dt_max}"),
+                        format!(
+                            "must be >= dt_min ({}), got {}",
+                            short(dt_min),
+                            short(dt_max)
+                        ),
                     );
                 }
             }
