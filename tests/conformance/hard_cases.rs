@@ -5,7 +5,8 @@
 //! or that
 //! the solver stops with its own `Unstable` error where one is due (never
 //! a NaN in a snapshot): stiff Tait (gamma 7, c0 = 20 sqrt(g H)) with CFL steps;
-//! coincident particles at the start; all particles in one cell; the dam
+//! coincident particles at the start (refused, naming the blocks); all
+//! particles in one cell; the dam
 //! break's impact on the far wall with the density-map and the penalty
 //! walls, and with wall friction (water, and 10^4 times as viscous); a
 //! particle far from the others' bounding box; bowl-3d; the
@@ -75,12 +76,26 @@ fn stiff_tait_with_cfl_steps() {
 }
 
 #[test]
-fn coincident_particles_at_the_start() {
-    // Two identical blocks: every particle has a twin at distance 0.
+fn coincident_particles_at_the_start_are_refused_naming_the_blocks() {
+    // Two identical blocks: every particle would have a twin at distance 0
+    // and stay stacked on it for ever. Every backend refuses the scene
+    // (issue 15), naming both blocks.
     let mut scene = builtin("dam-break-2d");
     scene.fluid[0].counts = vec![10, 10];
     scene.fluid.push(scene.fluid[0].clone());
-    runs_soundly::<2>(&scene, 0.05, 5, "coincident particles");
+    for subject in backends::all() {
+        match subject.builder.build::<2>(&scene) {
+            Err(SolverError::InvalidScene(p)) => {
+                let m = p.to_string();
+                assert!(
+                    m.contains("fluid[1]") && m.contains("overlaps fluid[0]"),
+                    "{m}"
+                );
+            }
+            Err(e) => panic!("{}: another error: {e}", subject.label),
+            Ok(_) => panic!("{}: coincident particles were accepted", subject.label),
+        }
+    }
 }
 
 #[test]
