@@ -110,21 +110,20 @@ pub fn field_with_value(doc: &toml::Value, message: &str) -> Option<String> {
 
 /// Every leaf of `doc` whose value is the one `message` quotes.
 fn fields_with_value(doc: &toml::Value, message: &str) -> Vec<String> {
-    fields_quoted(doc, message).unwrap_or_default()
-}
-
-fn fields_quoted(doc: &toml::Value, message: &str) -> Option<Vec<String>> {
-    let quoted = message
+    let Some(quoted) = message
         .strip_prefix("invalid type: ")
-        .or_else(|| message.strip_prefix("invalid value: "))?;
-    let quoted = quoted.split(", expected").next()?.trim();
+        .or_else(|| message.strip_prefix("invalid value: "))
+    else {
+        return Vec::new();
+    };
+    let quoted = quoted.split(", expected").next().unwrap_or(quoted).trim();
     let mut found = Vec::new();
     leaves(doc, String::new(), &mut |path, v| {
         if describes(quoted, v) {
             found.push(path.to_owned());
         }
     });
-    Some(found)
+    found
 }
 
 /// Whether serde's description of a value (`string "x"`, `integer `5``,

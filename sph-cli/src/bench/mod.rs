@@ -99,11 +99,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
     // Every size must fit before the first is timed.
     for scene in &scenes {
         for &b in &args.backend {
-            let (backend, p) = match b {
-                BackendArg::Serial => (Backend::Serial, precision),
-                BackendArg::Rayon => (Backend::Rayon, precision),
-                BackendArg::Gpu => (Backend::Gpu, Precision::F32),
-            };
+            let (backend, p) = backend_and_precision(b, precision);
             for &n in &args.particles {
                 let resized = sph::scenes::resized(scene, n as u64);
                 crate::memory_check::check(&resized, backend, p)
@@ -184,12 +180,17 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-fn builder(b: BackendArg, precision: Precision, threads: Option<usize>) -> SolverBuilder {
-    let (backend, precision) = match b {
+/// The backend of `b`, and the precision it computes in (the GPU's is f32).
+fn backend_and_precision(b: BackendArg, precision: Precision) -> (Backend, Precision) {
+    match b {
         BackendArg::Serial => (Backend::Serial, precision),
         BackendArg::Rayon => (Backend::Rayon, precision),
         BackendArg::Gpu => (Backend::Gpu, Precision::F32),
-    };
+    }
+}
+
+fn builder(b: BackendArg, precision: Precision, threads: Option<usize>) -> SolverBuilder {
+    let (backend, precision) = backend_and_precision(b, precision);
     let builder = SolverBuilder::new(backend, precision);
     match (threads, backend) {
         (Some(t), Backend::Rayon) => builder.threads(t),
