@@ -162,23 +162,56 @@ pub enum FormatArg {
     Csv,
 }
 
+impl FormatArg {
+    /// The name on the command line (`vtk`, `csv`).
+    pub fn name(self) -> &'static str {
+        match self {
+            FormatArg::Vtk => "vtk",
+            FormatArg::Csv => "csv",
+        }
+    }
+
+    /// The format of a [`name`](Self::name).
+    pub fn from_name(name: &str) -> Option<Self> {
+        [FormatArg::Vtk, FormatArg::Csv]
+            .into_iter()
+            .find(|f| f.name() == name)
+    }
+}
+
 /// `sph run` arguments.
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// A built-in scene name (see `sph scenes`) or a path to a TOML file.
-    pub scene: String,
-    /// Backend.
-    #[arg(long, value_enum, default_value = "rayon")]
-    pub backend: BackendArg,
-    /// Precision (default f64 on the CPU, f32 on the GPU).
+    #[arg(required_unless_present = "resume")]
+    pub scene: Option<String>,
+    /// Go on with the run in RUN_DIR from its checkpoint (written every
+    /// --checkpoint-every frames and at every ending): same scene, backend,
+    /// precision and output, to the run's end, --until or --steps.
+    #[arg(
+        long,
+        value_name = "RUN_DIR",
+        conflicts_with_all = ["scene", "out", "force", "every", "format", "set"]
+    )]
+    pub resume: Option<PathBuf>,
+    /// Backend [default: rayon; with --resume, the run's own].
+    #[arg(long, value_enum)]
+    pub backend: Option<BackendArg>,
+    /// Precision (default f64 on the CPU, f32 on the GPU; with --resume,
+    /// the run's own).
     #[arg(long, value_enum)]
     pub precision: Option<PrecisionArg>,
-    /// Number of steps to take (instead of the scene's duration).
+    /// Number of steps to take (instead of the scene's duration; with
+    /// --resume, steps beyond the checkpoint).
     #[arg(long, conflicts_with = "until")]
     pub steps: Option<u64>,
     /// Simulated time to run to (instead of the scene's duration).
     #[arg(long)]
     pub until: Option<f64>,
+    /// Write a checkpoint (`checkpoint.sph`, for --resume) every K frames;
+    /// one is always written at the end, however the run ends.
+    #[arg(long, value_name = "K", default_value_t = 10)]
+    pub checkpoint_every: usize,
     /// Output directory (default: `runs/NAME`, NAME the scene's name made
     /// safe as a file name).
     #[arg(long)]

@@ -1,54 +1,77 @@
-//! `sph run`: the run loop, its output and its summary.
+//! `sph run`: from the arguments (a scene, or `--resume RUN_DIR`) to a
+//! built solver in a run directory it owns; the loop is
+//! [`run_loop`](crate::run_loop).
 
 use crate::cli::{BackendArg, FormatArg, PrecisionArg, RunArgs};
 use crate::error::{CliError, input};
+use crate::guard_watch::GuardWatch;
 use crate::memory_check;
-use crate::output::{Summary, csv, pvd, vtp, write_atomic};
-use crate::progress::Progress;
+use crate::output::{pvd, write_atomic};
+use crate::resume::{self, Resumed, RunRecord, Target};
 use crate::run_dir::{RunDir, safe_name};
+use crate::run_loop::{self, Context, Stop};
 use crate::scene_source::load_checked;
 use crate::signals::{self, Signals};
-use sph::core::scene::{BoundaryModel, Scene, TimeStep};
-use sph::core::{Solver, SolverError};
+use sph::core::SolverError;
+use sph::core::scene::Scene;
 use sph::{AnySolver, Backend, Precision, SolverBuilder};
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
 
 /// The most rayon threads `--threads` may ask for.
 pub const MAX_THREADS: usize = 4096;
 
-/// The share of particle-steps, over one frame interval, above which the
-/// non-penetration guard's acting is reported as a warning: the guard is a
-/// last resort, and a run that leans on it is not computing wall physics.
-pub const GUARD_WARNING_SHARE: f64 = 0.10;
-
-/// When the run ends.
-#[derive(Clone, Copy, Debug)]
-enum Stop {
-    Steps(u64),
-    Time(f64),
-}
-
-/// Everything the loop needs besides the solver.
-struct Context {
+/// What to run, where, and from which state.
+struct Plan {
     scene: Scene,
+    /// The resolved scene as TOML (`scene.toml`, and in checkpoints).
+    resolved: String,
     out: PathBuf,
-    formats: Vec<FormatArg>,
-    stop: Stop,
     backend: Backend,
     precision: Precision,
-    threads: usize,
-    quiet: bool,
-    signals: Signals,
+    stop: Stop,
+    record: RunRecord,
+    /// The checkpoint's state, for `--resume`.
+    resumed: Option<Resumed>,
 }
 
 /// Runs `sph run`.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
-    let backend = match args.backend {
+    check_threads(args.threads)?;
+    if args.checkpoint_every == 0 {
+        return Err(input(
+            "--checkpoint-every: must be >= 1 (frames between checkpoints), got 0",
+        ));
+    }
+    let plan = match &args.resume {
+        Some(dir) => plan_resume(args, dir)?,
+        None => plan_new(args)?,
+    };
+    execute(args, plan)
+}
+
+fn backend_of(arg: BackendArg) -> Backend {
+    match arg {
         BackendArg::Serial => Backend::Serial,
         BackendArg::Rayon => Backend::Rayon,
         BackendArg::Gpu => Backend::Gpu,
+    }
+}
+
+fn precision_name(p: Precision) -> &'static str {
+    match p {
+        Precision::F32 => "f32",
+        Precision::F64 => "f64",
+    }
+}
+
+/// The plan of a new run.
+fn plan_new(args: &RunArgs) -> Result<Plan, CliError> {
+    let Some(scene_arg) = &args.scene else {
+        return Err(input(
+            "give a scene (a built-in name or a TOML file), or --resume RUN_DIR",
+        ));
     };
+    let backend = backend_of(args.backend.unwrap_or(BackendArg::Rayon));
     let precision = match (backend, args.precision) {
         (Backend::Gpu, Some(PrecisionArg::F64)) => {
             return Err(input(
@@ -58,7 +81,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         (_, Some(PrecisionArg::F32)) | (Backend::Gpu, None) => Precision::F32,
         _ => Precision::F64,
     };
-    let mut scene = load_checked(&args.scene, &args.set, &|s| {
+    let mut scene = load_checked(scene_arg, &args.set, &|s| {
         if args.skip_memory_check {
             Ok(())
         } else {
@@ -74,26 +97,183 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     }
     let stop = match (args.steps, args.until) {
         (Some(n), _) => Stop::Steps(n),
-        (None, Some(t)) if t.is_finite() && t > 0.0 => Stop::Time(t),
-        (None, Some(t)) => {
-            return Err(input(format!(
-                "--until: must be a finite time > 0, got {t}"
-            )));
-        }
+        (None, Some(t)) => Stop::Time(check_until(t)?),
         (None, None) => Stop::Time(scene.time.duration),
     };
-    check_threads(args.threads)?;
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs").join(safe_name(&scene.name)));
+    let mut formats = args.format.clone();
+    formats.dedup();
+    let record = RunRecord {
+        formats: formats.iter().map(|f| f.name().to_owned()).collect(),
+        every: scene.output.every,
+        target: match stop {
+            Stop::Steps(n) => Target::Step(n),
+            Stop::Time(t) => Target::Time(t),
+        },
+        series: Vec::new(),
+        frames: 0,
+        last_frame_step: None,
+        stepping_s: 0.0,
+        steps: 0,
+        guard: GuardWatch::new(),
+        resumed_at: Vec::new(),
+    };
+    Ok(Plan {
+        resolved: scene.to_toml_string().map_err(input)?,
+        scene,
+        out,
+        backend,
+        precision,
+        stop,
+        record,
+        resumed: None,
+    })
+}
+
+fn check_until(t: f64) -> Result<f64, CliError> {
+    if t.is_finite() && t > 0.0 {
+        Ok(t)
+    } else {
+        Err(input(format!(
+            "--until: must be a finite time > 0, got {t}"
+        )))
+    }
+}
+
+/// The plan of `--resume dir`: the checkpoint's scene, backend, precision
+/// and record; `--until` or `--steps` move the end, which is otherwise
+/// the one the run had.
+fn plan_resume(args: &RunArgs, dir: &Path) -> Result<Plan, CliError> {
+    let resumed = resume::read(dir)?;
+    let ck = &resumed.checkpoint;
+    let saved_backend = match ck.backend.as_str() {
+        "serial" => Backend::Serial,
+        "rayon" => Backend::Rayon,
+        "gpu" => Backend::Gpu,
+        other => {
+            return Err(input(format!(
+                "--resume {}: the checkpoint names an unknown backend {other:?}",
+                dir.display()
+            )));
+        }
+    };
+    let saved_precision = match ck.precision.as_str() {
+        "f32" => Precision::F32,
+        "f64" => Precision::F64,
+        other => {
+            return Err(input(format!(
+                "--resume {}: the checkpoint names an unknown precision {other:?}",
+                dir.display()
+            )));
+        }
+    };
+    // Serial and rayon take bitwise the same steps: either resumes the
+    // other. The GPU's state is its own.
+    let backend = match args.backend.map(backend_of) {
+        None => saved_backend,
+        Some(b) if b == saved_backend => b,
+        Some(b) if b != Backend::Gpu && saved_backend != Backend::Gpu => b,
+        Some(b) => {
+            return Err(input(format!(
+                "--backend {b}: the run in {} computed on {saved_backend}, and a {saved_backend} state \
+                 resumes on {saved_backend} only{}; drop --backend",
+                dir.display(),
+                if saved_backend == Backend::Gpu {
+                    ""
+                } else {
+                    " (or on serial and rayon, which agree bitwise)"
+                }
+            )));
+        }
+    };
+    let precision = match args.precision {
+        None => saved_precision,
+        Some(p) => {
+            let p = match p {
+                PrecisionArg::F32 => Precision::F32,
+                PrecisionArg::F64 => Precision::F64,
+            };
+            if p != saved_precision {
+                return Err(input(format!(
+                    "--precision {}: the run in {} computed in {}, and its state resumes in {} only; drop --precision",
+                    precision_name(p),
+                    dir.display(),
+                    ck.precision,
+                    ck.precision
+                )));
+            }
+            p
+        }
+    };
+    let scene = Scene::from_toml_str(&ck.scene).map_err(|e| {
+        input(format!(
+            "--resume {}: the checkpoint's scene does not load: {e}",
+            dir.display()
+        ))
+    })?;
+    if !args.skip_memory_check {
+        memory_check::check(&scene, backend, precision)?;
+    }
+    let (time, step) = (ck.state.time(), ck.state.stats().step);
+    let mut record = resumed.record.clone();
+    let target = match (args.steps, args.until) {
+        (Some(n), _) => Target::Step(step.saturating_add(n)),
+        (None, Some(t)) => Target::Time(check_until(t)?),
+        (None, None) => record.target,
+    };
+    let stop = match target {
+        Target::Step(k) if k > step => Stop::Steps(k - step),
+        Target::Time(t) if !run_loop::reached(t, time) => Stop::Time(t),
+        _ => {
+            return Err(input(format!(
+                "--resume {}: the run is already at step {step}, t = {time:.6e}{}; give --until T beyond it \
+                 or --steps N to take it further",
+                dir.display(),
+                match target {
+                    Target::Time(t) if args.until.is_some() => format!(", past --until {t}"),
+                    _ => ", its end".to_owned(),
+                }
+            )));
+        }
+    };
+    record.target = target;
+    record.resumed_at.push(step);
+    Ok(Plan {
+        resolved: ck.scene.clone(),
+        scene,
+        out: dir.to_owned(),
+        backend,
+        precision,
+        stop,
+        record,
+        resumed: Some(resumed),
+    })
+}
+
+/// Claims the run directory, builds the solver (restoring the checkpoint's
+/// state on `--resume`), replaces an earlier run only then, and runs.
+fn execute(args: &RunArgs, plan: Plan) -> Result<(), CliError> {
+    let Plan {
+        scene,
+        resolved,
+        out,
+        backend,
+        precision,
+        stop,
+        record,
+        resumed,
+    } = plan;
     // The signals are ours from here: a SIGTERM while the solver is built
     // ends the run before its first step, with the earlier run untouched.
     let signals = Signals::install();
     let dir = RunDir::claim(&out)?;
-    dir.check_reuse(args.force)?;
+    if resumed.is_none() {
+        dir.check_reuse(args.force)?;
+    }
     dir.check_writable()?;
-    let resolved = scene.to_toml_string().map_err(input)?;
     let mut builder = SolverBuilder::new(backend, precision);
     if let Some(t) = args.threads {
         builder = builder.threads(t);
@@ -104,13 +284,35 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             .threads
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from)),
     };
-    let solver = builder.build_any(&scene).map_err(|e| {
+    let mut solver = builder.build_any(&scene).map_err(|e| {
         if is_input_error(&e) {
             input(format!("cannot build the {backend} solver: {e}"))
         } else {
             CliError::Run(format!("cannot build the {backend} solver: {}", chain(&e)))
         }
     })?;
+    if let Some(r) = &resumed {
+        let state = &r.checkpoint.state;
+        let restored = match &mut solver {
+            AnySolver::D2(s) => state.get::<2>().map(|st| s.restore_state(st)),
+            AnySolver::D3(s) => state.get::<3>().map(|st| s.restore_state(st)),
+        };
+        let why = match restored {
+            Some(Ok(())) => None,
+            Some(Err(e)) => Some(e.to_string()),
+            None => Some(format!(
+                "it holds a {}D state for a {}D scene",
+                state.dim(),
+                scene.dimension
+            )),
+        };
+        if let Some(why) = why {
+            return Err(input(format!(
+                "--resume {}: the checkpoint does not fit its scene: {why}; the run cannot go on from it",
+                out.display()
+            )));
+        }
+    }
     if let Some(sig) = signals.received() {
         return Err(CliError::Interrupted(
             sig,
@@ -121,32 +323,47 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             ),
         ));
     }
-    // Only now, with a solver that runs, does an earlier run give way.
-    dir.clear_earlier_run()?;
-    let scene_path = out.join("scene.toml");
-    write_atomic(&scene_path, resolved.as_bytes()).map_err(|e| io_error(&scene_path, &e))?;
+    match &resumed {
+        None => {
+            // Only now, with a solver that runs, does an earlier run give
+            // way.
+            dir.clear_earlier_run()?;
+            let scene_path = out.join("scene.toml");
+            write_atomic(&scene_path, resolved.as_bytes())
+                .map_err(|e| run_loop::io_error(&scene_path, &e))?;
+        }
+        Some(r) => {
+            // The frames past the checkpoint are the lost tail: the series
+            // goes back to the checkpoint's, and they are written again.
+            resume::remove_frames_after(&out, r.checkpoint.state.stats().step)?;
+            if record.formats.iter().any(|f| f == "vtk") {
+                let series = out.join("frames.pvd");
+                write_atomic(&series, pvd(&record.series).as_bytes())
+                    .map_err(|e| run_loop::io_error(&series, &e))?;
+            }
+        }
+    }
+    let formats = record
+        .formats
+        .iter()
+        .filter_map(|f| FormatArg::from_name(f))
+        .collect();
     let ctx = Context {
         scene,
+        resolved,
         out,
-        formats: args.formats(),
+        formats,
         stop,
         backend,
         precision,
         threads,
         quiet: args.quiet,
         signals,
+        checkpoint_every: args.checkpoint_every,
     };
     match solver {
-        AnySolver::D2(s) => drive(s, &ctx),
-        AnySolver::D3(s) => drive(s, &ctx),
-    }
-}
-
-impl RunArgs {
-    fn formats(&self) -> Vec<FormatArg> {
-        let mut f = self.format.clone();
-        f.dedup();
-        f
+        AnySolver::D2(s) => run_loop::drive(s, &ctx, record),
+        AnySolver::D3(s) => run_loop::drive(s, &ctx, record),
     }
 }
 
@@ -166,7 +383,7 @@ pub fn check_threads(threads: Option<usize>) -> Result<(), CliError> {
 
 /// Whether a solver error is the input's fault (exit 2): the scene or a
 /// parameter, a choice the backend lacks, or a size the device cannot hold.
-fn is_input_error(e: &SolverError) -> bool {
+pub fn is_input_error(e: &SolverError) -> bool {
     matches!(
         e,
         SolverError::Unsupported(_)
@@ -177,7 +394,7 @@ fn is_input_error(e: &SolverError) -> bool {
 }
 
 /// The error and its sources, joined by ": ".
-fn chain(e: &dyn std::error::Error) -> String {
+pub fn chain(e: &dyn std::error::Error) -> String {
     let mut s = e.to_string();
     let mut cur = e.source();
     while let Some(c) = cur {
@@ -186,318 +403,4 @@ fn chain(e: &dyn std::error::Error) -> String {
         cur = c.source();
     }
     s
-}
-
-fn io_error(path: &Path, e: &std::io::Error) -> CliError {
-    CliError::Run(format!("cannot write {}: {e}", path.display()))
-}
-
-/// Frame output of one run.
-struct Frames<'a> {
-    ctx: &'a Context,
-    series: Vec<(f64, String)>,
-    count: usize,
-    last_step: Option<u64>,
-}
-
-impl Frames<'_> {
-    fn write<const D: usize>(&mut self, solver: &dyn Solver<D>) -> Result<(), CliError> {
-        let snap = solver.snapshot().map_err(|e| CliError::Run(chain(&e)))?;
-        if self.last_step == Some(snap.step) {
-            return Ok(());
-        }
-        let stem = format!("frame_{:06}", snap.step);
-        for f in &self.ctx.formats {
-            match f {
-                FormatArg::Vtk => {
-                    let rel = format!("frames/{stem}.vtp");
-                    let path = self.ctx.out.join(&rel);
-                    write_atomic(&path, vtp(&snap).as_bytes()).map_err(|e| io_error(&path, &e))?;
-                    self.series.push((snap.time, rel));
-                    let series = self.ctx.out.join("frames.pvd");
-                    write_atomic(&series, pvd(&self.series).as_bytes())
-                        .map_err(|e| io_error(&series, &e))?;
-                }
-                FormatArg::Csv => {
-                    let path = self.ctx.out.join(format!("frames/{stem}.csv"));
-                    write_atomic(&path, csv(&snap).as_bytes()).map_err(|e| io_error(&path, &e))?;
-                }
-            }
-        }
-        self.count += 1;
-        self.last_step = Some(snap.step);
-        Ok(())
-    }
-}
-
-/// Most steps the run loop asks for in one call.
-const BATCH: u64 = 64;
-
-fn done<const D: usize>(stop: Stop, solver: &dyn Solver<D>, steps: u64) -> bool {
-    match stop {
-        Stop::Steps(n) => steps >= n,
-        Stop::Time(t) => t - solver.time() <= 1e-12 * t.abs().max(1.0),
-    }
-}
-
-/// The guard's share of particle-steps per frame interval, and the warning
-/// it earns above [`GUARD_WARNING_SHARE`].
-struct GuardWatch {
-    activations: u64,
-    step: u64,
-    time: f64,
-    /// Intervals over the threshold: (from, to, share).
-    over: Vec<(f64, f64, f64)>,
-}
-
-impl GuardWatch {
-    fn new() -> Self {
-        GuardWatch {
-            activations: 0,
-            step: 0,
-            time: 0.0,
-            over: Vec::new(),
-        }
-    }
-
-    /// Records the interval since the last call; the first one over the
-    /// threshold is announced on stderr at once.
-    fn interval(&mut self, stats: &sph::core::StepStats, particles: usize, scene: &Scene) {
-        let steps = stats.step.saturating_sub(self.step);
-        if steps > 0 && particles > 0 {
-            let acted = stats.guard_activations.saturating_sub(self.activations);
-            let share = acted as f64 / (steps as f64 * particles as f64);
-            if share > GUARD_WARNING_SHARE {
-                if self.over.is_empty() {
-                    crate::note(&format!(
-                        "warning: {}",
-                        guard_warning(share, self.time, stats.time, scene)
-                    ));
-                }
-                self.over.push((self.time, stats.time, share));
-            }
-        }
-        self.activations = stats.guard_activations;
-        self.step = stats.step;
-        self.time = stats.time;
-    }
-
-    /// The summary's warning, if any interval was over the threshold.
-    fn warning(&self, scene: &Scene) -> Option<String> {
-        let worst =
-            self.over
-                .iter()
-                .copied()
-                .fold(None, |w: Option<(f64, f64, f64)>, x| match w {
-                    Some(w) if w.2 >= x.2 => Some(w),
-                    _ => Some(x),
-                })?;
-        Some(format!(
-            "{} frame interval(s) over {:.0} %; the worst: {}",
-            self.over.len(),
-            100.0 * GUARD_WARNING_SHARE,
-            guard_warning(worst.2, worst.0, worst.1, scene)
-        ))
-    }
-}
-
-/// What the guard's share says, with the advice that fits the scene.
-fn guard_warning(share: f64, from: f64, to: f64, scene: &Scene) -> String {
-    let mut advice = Vec::new();
-    match scene.time.step {
-        TimeStep::Fixed { dt } => {
-            let c = scene.sound_speed();
-            let h = scene.physics.smoothing_length;
-            let cfl = 0.4 * h / c;
-            if dt > cfl {
-                advice.push(format!(
-                    "the fixed time step dt = {dt:.3e} s is above the acoustic limit 0.4 h / c = {cfl:.3e} s \
-                     (c = {c:.3e} m/s): use time.step = {{ type = \"cfl\" }} or a smaller dt"
-                ));
-            } else {
-                advice.push(format!(
-                    "use CFL time stepping (time.step = {{ type = \"cfl\" }}) in place of the fixed dt = {dt:.3e} s"
-                ));
-            }
-        }
-        TimeStep::Cfl { .. } => advice.push(
-            "lower time.step.lambda_f and lambda_v (smaller steps) or soften the equation of state \
-             (physics.eos.stiffness or sound_speed)"
-                .to_owned(),
-        ),
-    }
-    match scene.boundary.model {
-        BoundaryModel::Penalty { stiffness, .. } => advice.push(format!(
-            "stiffen the penalty walls (boundary.model.stiffness = {stiffness:.3e}) or use \
-             boundary.model = {{ type = \"density-map\" }}"
-        )),
-        BoundaryModel::None => advice.push(
-            "give the walls a model (boundary.model = { type = \"density-map\" }): without one only \
-             the guard keeps the fluid in"
-                .to_owned(),
-        ),
-        BoundaryModel::DensityMap { .. } => {}
-    }
-    format!(
-        "the non-penetration guard acted on {:.1} % of particle-steps between t = {from:.4e} s and \
-         t = {to:.4e} s: particles are pushed through the walls and the guard, a last resort, \
-         holds them; near the walls the result is not physics. To fix: {}",
-        100.0 * share,
-        advice.join("; or ")
-    )
-}
-
-fn drive<const D: usize>(mut solver: Box<dyn Solver<D>>, ctx: &Context) -> Result<(), CliError> {
-    let start = Instant::now();
-    let mut frames = Frames {
-        ctx,
-        series: Vec::new(),
-        count: 0,
-        last_step: None,
-    };
-    let mut progress = Progress::new(ctx.quiet);
-    let every = ctx.scene.output.every;
-    let n = solver.len() as f64;
-    let mut stepping = Duration::ZERO;
-    let mut steps = 0u64;
-    let mut last_step = 0u64;
-    let mut failure: Option<CliError> = None;
-    let mut signal: Option<i32> = None;
-    let mut guard = GuardWatch::new();
-    if let Err(e) = frames.write(solver.as_ref()) {
-        failure = Some(e);
-    }
-    while failure.is_none() && !done(ctx.stop, solver.as_ref(), steps) {
-        if let Some(sig) = ctx.signals.received() {
-            signal = Some(sig);
-            break;
-        }
-        // Steps up to the next frame (at most BATCH, so that progress and
-        // signals are seen), in one call: the GPU runs them as one batch.
-        let batch = (every - last_step % every).min(BATCH);
-        let t0 = Instant::now();
-        let result = match ctx.stop {
-            Stop::Time(t) => solver.steps(batch, Some(t)),
-            Stop::Steps(total) => solver.steps(batch.min(total - steps), None),
-        };
-        stepping += t0.elapsed();
-        match result {
-            Ok(stats) => {
-                if stats.step == last_step {
-                    // No step left to take (the end time is reached to
-                    // within the solver's tolerance).
-                    break;
-                }
-                steps += stats.step - last_step;
-                last_step = stats.step;
-                if stats.step.is_multiple_of(every) {
-                    guard.interval(&stats, solver.len(), &ctx.scene);
-                    if let Err(e) = frames.write(solver.as_ref()) {
-                        failure = Some(e);
-                        break;
-                    }
-                }
-                let fraction = match ctx.stop {
-                    Stop::Steps(total) => steps as f64 / total.max(1) as f64,
-                    Stop::Time(t) => solver.time() / t,
-                };
-                progress.update(
-                    fraction,
-                    stats.step,
-                    solver.time(),
-                    n * steps as f64 / stepping.as_secs_f64().max(1e-12),
-                );
-            }
-            Err(e) => {
-                let message = format!(
-                    "the run failed: {}\nThe last good state is frame {:06} in {}.",
-                    chain(&e),
-                    solver.stats().step,
-                    ctx.out.display()
-                );
-                failure = Some(if is_input_error(&e) {
-                    input(message)
-                } else {
-                    CliError::Run(message)
-                });
-                break;
-            }
-        }
-    }
-    // The last (good) state is always a frame, unless writing is what
-    // failed.
-    if failure.is_none()
-        && let Err(e) = frames.write(solver.as_ref())
-    {
-        failure = Some(e);
-    }
-    let stats = solver.stats();
-    guard.interval(&stats, solver.len(), &ctx.scene);
-    let wall_s = stepping.as_secs_f64();
-    let status = if failure.is_some() {
-        "failed"
-    } else if signal.is_some() {
-        "interrupted"
-    } else {
-        "completed"
-    };
-    let summary = Summary {
-        scene: ctx.scene.name.clone(),
-        backend: ctx.backend.name().to_owned(),
-        precision: match ctx.precision {
-            Precision::F32 => "f32".to_owned(),
-            Precision::F64 => "f64".to_owned(),
-        },
-        dim: D,
-        particles: solver.len(),
-        steps: stats.step,
-        sim_time: solver.time(),
-        wall_s,
-        particle_steps_per_s: if wall_s > 0.0 {
-            n * steps as f64 / wall_s
-        } else {
-            0.0
-        },
-        threads: ctx.threads,
-        dt_min: stats.dt_min,
-        dt_max: stats.dt_max,
-        max_density_error: stats.max_density_error,
-        particles_outside: stats.particles_outside,
-        guard_activations: stats.guard_activations,
-        frames: frames.count,
-        status: status.to_owned(),
-        interrupted: signal.is_some(),
-        signal: signal.map(signals::name),
-        error: failure.as_ref().map(ToString::to_string),
-        warnings: guard.warning(&ctx.scene).into_iter().collect(),
-        total_wall_s: start.elapsed().as_secs_f64(),
-    };
-    let path = ctx.out.join("summary.json");
-    let json = serde_json::to_string_pretty(&summary).map_err(|e| CliError::Run(e.to_string()))?;
-    let written = write_atomic(&path, json.as_bytes()).map_err(|e| io_error(&path, &e));
-    progress.finish(&format!(
-        "{status}: {} steps, t = {:.6e}, {} frames in {}, {:.3e} particle-steps/s",
-        stats.step,
-        solver.time(),
-        frames.count,
-        ctx.out.display(),
-        summary.particle_steps_per_s
-    ));
-    match (failure, written) {
-        (Some(e), Ok(())) => Err(e),
-        (Some(e), Err(w)) => Err(CliError::Run(format!("{e}\nand the summary: {w}"))),
-        (None, Err(w)) => Err(w),
-        (None, Ok(())) => match signal {
-            Some(sig) => Err(CliError::Interrupted(
-                sig,
-                format!(
-                    "{} at step {}; the run directory {} is complete up to it",
-                    signals::name(sig),
-                    stats.step,
-                    ctx.out.display()
-                ),
-            )),
-            None => Ok(()),
-        },
-    }
 }

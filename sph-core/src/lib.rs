@@ -11,10 +11,12 @@
 //!   ([`model::Model`]), which every backend builds from; [`Domain`], the
 //!   simulation box and the one place pair displacements are formed.
 //! - [`Solver`], [`Snapshot`], [`StepStats`], [`SolverError`]: the contract
-//!   every backend implements.
+//!   every backend implements; [`SolverState`] and [`checkpoint`], the
+//!   state a run resumes from and its file.
 #![deny(missing_docs)]
 
 mod cfl;
+pub mod checkpoint;
 pub mod constants;
 mod domain;
 pub mod eos;
@@ -27,6 +29,7 @@ mod real;
 pub mod scene;
 mod snapshot;
 mod solver;
+mod state;
 mod stats;
 
 pub use cfl::{bounded_cfl_step, cfl_time_step};
@@ -36,4 +39,5 @@ pub use landing::{LANDING_TOLERANCE, has_landed};
 pub use real::Real;
 pub use snapshot::Snapshot;
 pub use solver::Solver;
+pub use state::SolverState;
 pub use stats::{NeighbourStats, StepStats};

@@ -1,6 +1,6 @@
 //! The trait every backend implements.
 
-use crate::{Snapshot, SolverError, StepStats};
+use crate::{Snapshot, SolverError, SolverState, StepStats};
 
 /// An SPH solver for one scene, in dimension `D`. Object safe: a
 /// `Box<dyn Solver<2>>` can hold any backend.
@@ -110,4 +110,27 @@ pub trait Solver<const D: usize>: Send {
 
     /// The backend's name: `"serial"`, `"rayon"`, `"gpu"`.
     fn backend(&self) -> &'static str;
+
+    /// The state to resume from ([`SolverState`]), between two steps. The
+    /// default, for backends that cannot resume, is `Unsupported`.
+    fn save_state(&self) -> Result<SolverState<D>, SolverError> {
+        Err(SolverError::Unsupported(format!(
+            "saving the state of the {} backend",
+            self.backend()
+        )))
+    }
+
+    /// Replaces the state by one that [`save_state`](Self::save_state) of a
+    /// solver built from the same scene returned: the next step is then the
+    /// one the saving solver would have taken (bitwise on the CPU). A state
+    /// that does not fit (another particle count, ids that are not a
+    /// permutation, values that are not finite) is a `Parameter` error and
+    /// leaves the solver as it was.
+    fn restore_state(&mut self, state: &SolverState<D>) -> Result<(), SolverError> {
+        let _ = state;
+        Err(SolverError::Unsupported(format!(
+            "restoring the state of the {} backend",
+            self.backend()
+        )))
+    }
 }

@@ -7,7 +7,7 @@ use nalgebra::SVector;
 use sph_boundaries::{WallSample, Walls};
 use sph_core::model::{Model, SchemeKind, Setup};
 use sph_core::scene::Scene;
-use sph_core::{Real, Snapshot, Solver, SolverError, StepStats, has_landed};
+use sph_core::{Real, Snapshot, Solver, SolverError, SolverState, StepStats, has_landed};
 use std::sync::Arc;
 
 /// SPH on the CPU in precision `T` and dimension `D`, driven by executor `X`
@@ -301,5 +301,13 @@ impl<T: Real, const D: usize, X: Executor> Solver<D> for CpuSolver<T, D, X> {
 
     fn backend(&self) -> &'static str {
         self.exec.name()
+    }
+
+    fn save_state(&self) -> Result<SolverState<D>, SolverError> {
+        Ok(self.save())
+    }
+
+    fn restore_state(&mut self, state: &SolverState<D>) -> Result<(), SolverError> {
+        self.restore(state)
     }
 }

@@ -12,6 +12,7 @@ pub mod executor;
 pub mod neighbour_search;
 pub mod physics;
 pub mod reorder;
+mod resume;
 pub mod scheme;
 pub mod spatial_hash;
 mod step;

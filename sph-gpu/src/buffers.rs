@@ -22,7 +22,8 @@ pub struct Buffers {
     pub pos: [wgpu::Buffer; 2],
     /// Velocities, ping-pong.
     pub vel: [wgpu::Buffer; 2],
-    mass: wgpu::Buffer,
+    /// Masses.
+    pub mass: wgpu::Buffer,
     mass_tmp: wgpu::Buffer,
     /// Original id of each slot.
     pub ids: wgpu::Buffer,

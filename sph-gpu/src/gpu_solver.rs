@@ -14,7 +14,7 @@ use nalgebra::SVector;
 use sph_core::geometry::Sdf;
 use sph_core::model::{Model, SchemeKind, Setup};
 use sph_core::scene::Scene;
-use sph_core::{NeighbourStats, Snapshot, Solver, SolverError, StepStats, has_landed};
+use sph_core::{NeighbourStats, Snapshot, Solver, SolverError, SolverState, StepStats, has_landed};
 use std::sync::Arc;
 
 /// A pass's pipeline and its bind groups, one per parity of the
@@ -54,22 +54,22 @@ const MAX_DISPATCHES: usize = 8192;
 /// never truncated. Where lists of the needed size exceed the device's
 /// buffer limits, the solver falls back to on-the-fly neighbours.
 pub struct GpuSolver<const D: usize> {
-    ctx: Arc<GpuContext>,
-    model: Model<f32, D>,
+    pub(crate) ctx: Arc<GpuContext>,
+    pub(crate) model: Model<f32, D>,
     library: ShaderLibrary,
     scheme: GpuScheme,
     params: Params,
-    n: u32,
+    pub(crate) n: u32,
     mode: NeighbourMode,
     cap: u32,
     regrows: u64,
-    bufs: Buffers,
+    pub(crate) bufs: Buffers,
     passes: Vec<Prepared>,
     scan: Scan,
-    parity: usize,
-    time: f64,
-    stats: StepStats,
-    speed_bits: u32,
+    pub(crate) parity: usize,
+    pub(crate) time: f64,
+    pub(crate) stats: StepStats,
+    pub(crate) speed_bits: u32,
 }
 
 impl<const D: usize> std::fmt::Debug for GpuSolver<D> {
@@ -606,7 +606,7 @@ impl<const D: usize> GpuSolver<D> {
         Ok(by_id(&ids, &values))
     }
 
-    fn read_vec(&self, buf: &wgpu::Buffer) -> Result<Vec<SVector<f64, D>>, SolverError> {
+    pub(crate) fn read_vec(&self, buf: &wgpu::Buffer) -> Result<Vec<SVector<f64, D>>, SolverError> {
         let raw: Vec<[f32; 4]> = readback::read(&self.ctx, buf, u64::from(self.n) * 16)?;
         Ok(raw
             .iter()
@@ -698,5 +698,13 @@ impl<const D: usize> Solver<D> for GpuSolver<D> {
 
     fn backend(&self) -> &'static str {
         "gpu"
+    }
+
+    fn save_state(&self) -> Result<SolverState<D>, SolverError> {
+        self.save()
+    }
+
+    fn restore_state(&mut self, state: &SolverState<D>) -> Result<(), SolverError> {
+        self.restore(state)
     }
 }

@@ -30,6 +30,7 @@ pub mod layout;
 pub mod passes;
 pub mod pipelines;
 mod readback;
+mod resume;
 mod scan;
 pub mod scheme;
 pub mod sdf_eval;

@@ -18,6 +18,8 @@
 //!   solid follows the particles, taken as the step moves them.
 //! - [`relaxation`]: the scheme layer's iteration construct converges to
 //!   its tolerance with the same count on every backend.
+//! - [`resume`]: a run resumed from a checkpoint takes the steps the run
+//!   that wrote it would have taken (bitwise on the CPU).
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
@@ -27,5 +29,6 @@ mod hydrostatic_settling;
 mod momentum;
 mod outside_count;
 mod relaxation;
+mod resume;
 mod seed_containers;
 mod stability_guard;

@@ -19,9 +19,10 @@ pub struct Summary {
     pub steps: u64,
     /// Simulated time reached.
     pub sim_time: f64,
-    /// Wall time spent stepping the solver (output excluded).
+    /// Wall time spent stepping the solver (output excluded), over every
+    /// part of a resumed run.
     pub wall_s: f64,
-    /// `particles * steps / wall_s`.
+    /// `particles * steps / wall_s` (the steps this run's solvers took).
     pub particle_steps_per_s: f64,
     /// Threads used.
     pub threads: usize,
@@ -50,6 +51,12 @@ pub struct Summary {
     /// What the run did that makes its results doubtful, with advice (for
     /// example a guard that acted on more than 10 % of particle-steps).
     pub warnings: Vec<String>,
-    /// Wall time of the whole run, output included.
+    /// The step of the latest checkpoint (`checkpoint.sph`) this run wrote.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub checkpoint_step: Option<u64>,
+    /// The steps at which the run was resumed (`sph run --resume`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub resumed_at: Vec<u64>,
+    /// Wall time of this invocation, output included.
     pub total_wall_s: f64,
 }

@@ -1,0 +1,132 @@
+//! The state a solver resumes from: everything a step reads that an
+//! earlier step wrote.
+
+use crate::{ParameterError, StepStats};
+use nalgebra::SVector;
+
+/// A solver's state between two steps, in the solver's **internal particle
+/// order** (`ids[k]` is the id of slot `k`), with every value in `f64`.
+///
+/// The CPU backends compute the order of their sums from the internal
+/// order, so restoring it, and the `f32` values (exact in `f64`), makes a
+/// resumed run bitwise identical to one that was never stopped. It is what
+/// [`Solver::save_state`](crate::Solver::save_state) returns and
+/// [`Solver::restore_state`](crate::Solver::restore_state) takes;
+/// [`checkpoint`](crate::checkpoint) writes it to a file.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SolverState<const D: usize> {
+    /// Simulated time.
+    pub time: f64,
+    /// The statistics of the latest step (with its totals: steps, guard
+    /// activations, smallest and largest dt).
+    pub stats: StepStats,
+    /// The id of each slot: a permutation of `0..n`.
+    pub ids: Vec<u32>,
+    /// Positions.
+    pub positions: Vec<SVector<f64, D>>,
+    /// Velocities.
+    pub velocities: Vec<SVector<f64, D>>,
+    /// Masses.
+    pub masses: Vec<f64>,
+    /// Densities (the continuity equation's state, or the latest summation).
+    pub densities: Vec<f64>,
+    /// Pressures.
+    pub pressures: Vec<f64>,
+    /// The field a scheme carries from step to step (the relaxation's
+    /// weights); empty for schemes without one.
+    pub carried: Vec<f64>,
+}
+
+impl<const D: usize> SolverState<D> {
+    /// Number of particles.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.ids.len()
+    }
+
+    /// Whether there are no particles.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.ids.is_empty()
+    }
+
+    /// Checks that the state fits a solver of `n` particles whose scheme
+    /// carries a field (`carries`): every array of length `n`, the ids a
+    /// permutation, every value finite and the masses and densities
+    /// positive.
+    pub fn check(&self, n: usize, carries: bool) -> Result<(), ParameterError> {
+        let name = "state";
+        if self.len() != n {
+            return Err(ParameterError::plain(
+                name,
+                &format!(
+                    "holds {} particles, the scene {n}: it belongs to another scene",
+                    self.len()
+                ),
+            ));
+        }
+        let lengths = [
+            ("positions", self.positions.len()),
+            ("velocities", self.velocities.len()),
+            ("masses", self.masses.len()),
+            ("densities", self.densities.len()),
+            ("pressures", self.pressures.len()),
+            ("carried", if carries { self.carried.len() } else { n }),
+        ];
+        for (what, len) in lengths {
+            if len != n {
+                return Err(ParameterError::plain(
+                    name,
+                    &format!("{what}: {len} values for {n} particles"),
+                ));
+            }
+        }
+        if !carries && !self.carried.is_empty() {
+            return Err(ParameterError::plain(
+                name,
+                "carries a field that this scene's scheme does not have",
+            ));
+        }
+        let mut seen = vec![false; n];
+        for &id in &self.ids {
+            match seen.get_mut(id as usize) {
+                Some(s) if !*s => *s = true,
+                _ => {
+                    return Err(ParameterError::plain(
+                        name,
+                        &format!("ids: {id} is repeated or not below {n}"),
+                    ));
+                }
+            }
+        }
+        let vectors = self.positions.iter().chain(&self.velocities);
+        if !vectors.flat_map(|v| v.iter()).all(|x| x.is_finite()) {
+            return Err(ParameterError::plain(
+                name,
+                "a position or velocity is not finite",
+            ));
+        }
+        let mut scalars = self.pressures.iter().chain(&self.carried);
+        if !scalars.all(|x| x.is_finite()) {
+            return Err(ParameterError::plain(
+                name,
+                "a pressure or carried value is not finite",
+            ));
+        }
+        let positive = self.masses.iter().chain(&self.densities);
+        if !positive.copied().all(|x| x.is_finite() && x > 0.0) {
+            return Err(ParameterError::plain(
+                name,
+                "a mass or density is not a finite number > 0",
+            ));
+        }
+        if !(self.time.is_finite() && self.time >= 0.0) {
+            return Err(ParameterError::new(
+                name,
+                "time must be finite and >= 0",
+                self.time,
+            ));
+        }
+        Ok(())
+    }
+}
