@@ -11,7 +11,8 @@
 //!   that lists exactly them, summary status "interrupted" with the
 //!   signal, exit 143 and 129.
 //! - A write error mid-run leaves summary.json with status "failed" and
-//!   the error, exit 1.
+//!   the error, exit 1, and a checkpoint from which the run goes on once
+//!   the directory is mended.
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
@@ -350,5 +351,20 @@ fn a_write_error_mid_run_leaves_a_failed_summary() {
     let s = summary(&out);
     assert_eq!(s["status"], "failed");
     assert!(s["error"].as_str().unwrap().contains("cannot write"), "{s}");
+    // The checkpoint of the last good state was written all the same: with
+    // the directory mended, the failed run goes on (issue 15, point 7).
+    let failed_at = s["steps"].as_u64().unwrap();
+    assert_eq!(s["checkpoint_step"].as_u64(), Some(failed_at), "{s}");
+    std::fs::remove_file(out.join("frames")).unwrap();
+    std::fs::rename(out.join("frames.moved"), out.join("frames")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(["run", "--quiet", "--steps", "20", "--resume"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    assert_eq!(s["status"], "completed");
+    assert_eq!(s["steps"].as_u64().unwrap(), failed_at + 20);
     let _ = std::fs::remove_dir_all(&out);
 }

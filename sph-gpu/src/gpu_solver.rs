@@ -85,6 +85,14 @@ impl<const D: usize> std::fmt::Debug for GpuSolver<D> {
     }
 }
 
+/// The most primitive shapes the container's SDF may hold on the GPU. The
+/// SDF is generated into the shader of every pass that evaluates it, and
+/// the driver's compile time grows faster than the tree: on lavapipe 16
+/// shapes build the solver in 1.0 s, 32 in 2.8 s, 64 in 11 s, 128 in 58 s
+/// (`sdf_compile_cost`, BENCHMARKS.md). Larger trees are refused at once
+/// with this figure, not compiled for minutes.
+pub const MAX_SDF_SHAPES: usize = 32;
+
 /// The list capacity for a largest neighbour count of `max`.
 fn capacity_for(max: u32) -> u32 {
     max + max / 4 + 4
@@ -123,6 +131,19 @@ impl<const D: usize> GpuSolver<D> {
             return Err(SolverError::Unsupported(
                 "periodic domains: the GPU neighbour search does not wrap yet".into(),
             ));
+        }
+        let shapes = model.walls.geometry.shapes();
+        if shapes > MAX_SDF_SHAPES {
+            return Err(SolverError::Capacity {
+                what: "primitive shapes in the container's SDF on the gpu backend".into(),
+                needed: shapes as u64,
+                limit: MAX_SDF_SHAPES as u64,
+                hint: "the GPU compiles the SDF into its shaders, and the driver's compile time \
+                       grows faster than the tree (lavapipe: 32 shapes 2.8 s, 128 shapes 58 s); \
+                       merge shapes (one box for a row of boxes, a half-space for a floor) or use \
+                       --backend rayon, which evaluates any tree"
+                    .into(),
+            });
         }
         let outside = {
             let sdf = model.walls.geometry.build::<f32, D>()?;

@@ -38,7 +38,7 @@ pub mod shaders;
 pub mod status;
 
 pub use context::GpuContext;
-pub use gpu_solver::GpuSolver;
+pub use gpu_solver::{GpuSolver, MAX_SDF_SHAPES};
 pub use passes::NeighbourMode;
 
 /// Threads per workgroup of every compute shader, injected into the WGSL

@@ -98,6 +98,19 @@ pub enum SdfSpec {
 }
 
 impl SdfSpec {
+    /// The number of primitive shapes (leaves) in the tree.
+    #[must_use]
+    pub fn shapes(&self) -> usize {
+        match self {
+            SdfSpec::Union { of } | SdfSpec::Intersection { of } => {
+                of.iter().map(Self::shapes).sum()
+            }
+            SdfSpec::Difference { from, subtract } => from.shapes() + subtract.shapes(),
+            SdfSpec::Translate { shape, .. } => shape.shapes(),
+            _ => 1,
+        }
+    }
+
     /// Records every problem of this tree under `path` (for example
     /// `boundary.geometry.from.radius`) for a scene of dimension `dim`.
     pub fn validate(&self, path: &str, dim: usize, problems: &mut Problems) {
