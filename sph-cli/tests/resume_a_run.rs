@@ -212,6 +212,9 @@ fn copy_run(from: &Path, to: &Path) {
     }
 }
 
+/// What spoils a copy of a good run directory.
+type Spoil = Box<dyn Fn(&Path)>;
+
 #[test]
 fn bad_checkpoints_are_refused_with_the_directory_untouched() {
     let good = temp_dir("bad-source");
@@ -235,7 +238,7 @@ fn bad_checkpoints_are_refused_with_the_directory_untouched() {
     let mut flipped = ck.clone();
     let k = flipped.len() / 2;
     flipped[k] ^= 0x01;
-    let cases: Vec<(&str, Box<dyn Fn(&Path)>, &str)> = vec![
+    let cases: Vec<(&str, Spoil, &str)> = vec![
         (
             "flipped",
             Box::new(move |d: &Path| std::fs::write(d.join("checkpoint.sph"), &flipped).unwrap()),
