@@ -62,11 +62,21 @@ pub fn load_checked(
             names.join(", ")
         )));
     };
-    let described = |e: toml::de::Error| input(describe(&origin, &text, &e));
+    load_text(&origin, &text, sets, before_validation)
+}
+
+/// [`load_checked`] of a scene file's `text`, named `origin` in messages.
+pub fn load_text(
+    origin: &str,
+    text: &str,
+    sets: &[String],
+    before_validation: &dyn Fn(&Scene) -> Result<(), CliError>,
+) -> Result<Loaded, CliError> {
+    let described = |e: toml::de::Error| input(describe(origin, text, &e));
     let scene: Scene = if sets.is_empty() {
-        toml::from_str(&text).map_err(described)?
+        toml::from_str(text).map_err(described)?
     } else {
-        let mut table: toml::Table = toml::from_str(&text).map_err(described)?;
+        let mut table: toml::Table = toml::from_str(text).map_err(described)?;
         for s in sets {
             apply_set(&mut table, s)?;
         }
@@ -91,7 +101,7 @@ pub fn load_checked(
             }) {
                 "set on the command line".to_owned()
             } else {
-                match locate(&text, &p.path) {
+                match locate(text, &p.path) {
                     Some((line, col)) => format!("line {line}, column {col}"),
                     None => "not in the file (a default)".to_owned(),
                 }
