@@ -62,9 +62,14 @@ fn every_builtin_scene_runs_on_the_gpu() {
 }
 
 #[test]
-#[ignore = "every built-in scene to its end on rayon and the GPU: minutes (the closing note reports it)"]
-fn every_builtin_scene_completes_its_duration() {
+#[ignore = "every built-in scene to its end on rayon: minutes (the closing note reports it)"]
+fn every_builtin_scene_completes_its_duration_on_rayon() {
     run_all(Backend::Rayon, Length::Full);
+}
+
+#[test]
+#[ignore = "every built-in scene to its end on the GPU: on lavapipe half an hour (the closing note reports it)"]
+fn every_builtin_scene_completes_its_duration_on_the_gpu() {
     run_all(Backend::Gpu, Length::Full);
 }
 
