@@ -9,7 +9,7 @@ use crate::memory_check;
 use crate::output::{pvd, write_atomic};
 use crate::resume::{self, Resumed, RunRecord, Target};
 use crate::run_dir::{RunDir, safe_name};
-use crate::run_loop::{self, Context, Stop};
+use crate::run_loop::{self, Context, Stop, precision_name};
 use crate::scene_source::load_checked;
 use crate::signals::{self, Signals};
 use sph::core::SolverError;
@@ -54,13 +54,6 @@ fn backend_of(arg: BackendArg) -> Backend {
         BackendArg::Serial => Backend::Serial,
         BackendArg::Rayon => Backend::Rayon,
         BackendArg::Gpu => Backend::Gpu,
-    }
-}
-
-fn precision_name(p: Precision) -> &'static str {
-    match p {
-        Precision::F32 => "f32",
-        Precision::F64 => "f64",
     }
 }
 

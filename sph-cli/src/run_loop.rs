@@ -111,7 +111,8 @@ impl Frames<'_> {
     }
 }
 
-fn precision_name(p: Precision) -> &'static str {
+/// `f32` or `f64`, as summaries and checkpoints name a precision.
+pub fn precision_name(p: Precision) -> &'static str {
     match p {
         Precision::F32 => "f32",
         Precision::F64 => "f64",
