@@ -3,9 +3,15 @@
 //! inside its geometry and the non-penetration guard acting on fewer than
 //! `GUARD_SHARE` of the particle-steps (the share at which `sph run` warns
 //! that the run is unstable). In the normal test command a scene of more
-//! than `FULL_IN_CI` particles runs its first `CI_STEPS` steps; the test
-//! marked `#[ignore]` runs every scene to its end. The list of built-in
-//! scenes is the one DESIGN section 9 names.
+//! than `FULL_IN_CI` particles runs its first `CI_STEPS` steps, a smaller
+//! one to its end; the write-up's scenes (seed-1..3 and the gravity
+//! variants) run to their end on every backend in
+//! `conformance::seed_containers`, which checks the guard's share too, and
+//! are not run twice. The tests marked `#[ignore]` run every scene to its
+//! end (`cargo test -p sph --test integration builtin_scenes_run:: --
+//! --ignored`). Every scene has its own tests, so that they spread over
+//! the test threads; the list of built-in scenes is the one DESIGN section
+//! 9 names, and every one of them is covered here.
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
@@ -21,11 +27,83 @@ const CI_STEPS: u64 = 500;
 
 /// The guard's share of particle-steps above which a run counts as
 /// unstable (`sph run` warns at 10 % over a frame interval).
-const GUARD_SHARE: f64 = 0.10;
+pub const GUARD_SHARE: f64 = 0.10;
+
+/// A scene's ignored tests: its whole duration on rayon and on the GPU.
+macro_rules! to_its_end {
+    ($name:literal) => {
+        #[test]
+        #[ignore = "a built-in scene to its end on rayon (the closing note reports it)"]
+        fn to_its_end_on_rayon() {
+            super::run_scene($name, sph::Backend::Rayon, super::Length::Full);
+        }
+        #[test]
+        #[ignore = "a built-in scene to its end on the GPU (lavapipe: minutes)"]
+        fn to_its_end_on_the_gpu() {
+            super::run_scene($name, sph::Backend::Gpu, super::Length::Full);
+        }
+    };
+}
+
+/// Per scene, a module of tests: its first steps (or all) on rayon and on
+/// the GPU in CI, unless `conformance::seed_containers` runs it, and its
+/// whole duration on each in ignored tests.
+macro_rules! builtin_scene_tests {
+    (
+        in_conformance: $($c_module:ident => $c_name:literal),* ;
+        here: $($module:ident => $name:literal),* $(,)?
+    ) => {
+        /// Every scene the tests below cover.
+        const COVERED: &[&str] = &[$($c_name,)* $($name,)*];
+        /// The scenes `conformance::seed_containers` runs to their end.
+        const IN_CONFORMANCE: &[&str] = &[$($c_name,)*];
+        $(
+            mod $c_module {
+                to_its_end!($c_name);
+            }
+        )*
+        $(
+            mod $module {
+                #[test]
+                fn on_rayon() {
+                    super::run_scene($name, sph::Backend::Rayon, super::Length::Ci);
+                }
+                #[test]
+                fn on_the_gpu() {
+                    super::run_scene($name, sph::Backend::Gpu, super::Length::Ci);
+                }
+                to_its_end!($name);
+            }
+        )*
+    };
+}
+
+builtin_scene_tests! {
+    in_conformance:
+        seed_1 => "seed-1",
+        seed_2 => "seed-2",
+        seed_3 => "seed-3",
+        seed_1_gravity_down => "seed-1-gravity-down",
+        seed_1_gravity_strong => "seed-1-gravity-strong",
+        seed_1_gravity_sideways => "seed-1-gravity-sideways",
+        seed_1_gravity_diagonal => "seed-1-gravity-diagonal";
+    here:
+        dam_break_2d => "dam-break-2d",
+        hydrostatic_2d => "hydrostatic-2d",
+        hydrostatic_3d => "hydrostatic-3d",
+        bowl_3d => "bowl-3d",
+        dam_break_3d => "dam-break-3d",
+        seed_40k => "seed-40k",
+}
 
 #[test]
-fn the_builtin_list_is_complete() {
-    let names: Vec<_> = sph::scenes::names().collect();
+fn every_builtin_scene_is_covered() {
+    let mut names: Vec<_> = sph::scenes::names().collect();
+    let mut covered = COVERED.to_vec();
+    names.sort_unstable();
+    covered.sort_unstable();
+    assert_eq!(names, covered, "the registry and the tests here differ");
+    // DESIGN section 9's list is in the registry.
     for want in [
         "seed-1",
         "seed-2",
@@ -41,39 +119,20 @@ fn the_builtin_list_is_complete() {
         "dam-break-3d",
         "seed-40k",
     ] {
-        assert!(names.contains(&want), "missing built-in scene {want}");
+        assert!(covered.contains(&want), "missing built-in scene {want}");
+    }
+    // What conformance::seed_containers runs is small enough to run whole.
+    for name in IN_CONFORMANCE {
+        assert!(scene(name).particle_count() <= FULL_IN_CI, "{name}");
     }
 }
 
 #[test]
 fn seed_40k_has_the_write_ups_gpu_size() {
-    let scene = Scene::from_toml_str(sph::scenes::builtin("seed-40k").unwrap()).unwrap();
-    assert_eq!(scene.particle_count(), 40_000);
+    assert_eq!(scene("seed-40k").particle_count(), 40_000);
 }
 
-#[test]
-fn every_builtin_scene_runs_on_rayon() {
-    run_all(Backend::Rayon, Length::Ci);
-}
-
-#[test]
-fn every_builtin_scene_runs_on_the_gpu() {
-    run_all(Backend::Gpu, Length::Ci);
-}
-
-#[test]
-#[ignore = "every built-in scene to its end on rayon: minutes (the closing note reports it)"]
-fn every_builtin_scene_completes_its_duration_on_rayon() {
-    run_all(Backend::Rayon, Length::Full);
-}
-
-#[test]
-#[ignore = "every built-in scene to its end on the GPU: on lavapipe half an hour (the closing note reports it)"]
-fn every_builtin_scene_completes_its_duration_on_the_gpu() {
-    run_all(Backend::Gpu, Length::Full);
-}
-
-/// How far each scene runs.
+/// How far a scene runs.
 #[derive(Clone, Copy)]
 enum Length {
     /// To the end where the scene has at most [`FULL_IN_CI`] particles,
@@ -83,59 +142,69 @@ enum Length {
     Full,
 }
 
-fn run_all(backend: Backend, length: Length) {
-    for (name, text) in sph::scenes::BUILTIN {
-        let scene = Scene::from_toml_str(text).unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert_eq!(&scene.name, name, "file and registry names differ");
-        assert!(!scene.description.is_empty(), "{name} has no description");
-        let steps = match length {
-            Length::Ci if scene.particle_count() > FULL_IN_CI => CI_STEPS,
-            _ => u64::MAX,
-        };
-        let built = SolverBuilder::new(backend, Precision::F32).build_any(&scene);
-        let what = format!("{name} on {backend:?}");
-        let solver = if backend == Backend::Gpu {
-            match sph_test_support::gpu::or_skip(built, "the built-in scenes on the GPU") {
-                Some(s) => s,
-                None => return,
-            }
-        } else {
-            built.unwrap_or_else(|e| panic!("{what}: {e}"))
-        };
-        let start = std::time::Instant::now();
-        let (stats, n) = match solver {
-            AnySolver::D2(mut s) => run(&mut *s, scene.time.duration, steps, &what),
-            AnySolver::D3(mut s) => run(&mut *s, scene.time.duration, steps, &what),
-        };
-        eprintln!(
-            "{what}: {} steps to t = {:.4} of {} in {:.1} s; max density error {:.3}; guard {}",
-            stats.step,
-            stats.time,
-            scene.time.duration,
-            start.elapsed().as_secs_f64(),
-            stats.max_density_error,
-            stats.guard_activations,
-        );
-        if steps == u64::MAX {
-            assert!(
-                stats.time >= scene.time.duration * (1.0 - 1e-9),
-                "{what}: stopped at t = {}",
-                stats.time
-            );
-        } else {
-            assert_eq!(stats.step, steps, "{what}: took {} steps", stats.step);
+/// The built-in scene `name`, checked against its registry entry.
+fn scene(name: &str) -> Scene {
+    let text = sph::scenes::builtin(name).unwrap_or_else(|| panic!("no built-in {name}"));
+    let scene = Scene::from_toml_str(text).unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert_eq!(scene.name, name, "file and registry names differ");
+    assert!(!scene.description.is_empty(), "{name} has no description");
+    scene
+}
+
+fn run_scene(name: &str, backend: Backend, length: Length) {
+    let scene = scene(name);
+    let steps = match length {
+        Length::Ci if scene.particle_count() > FULL_IN_CI => CI_STEPS,
+        _ => u64::MAX,
+    };
+    let built = SolverBuilder::new(backend, Precision::F32).build_any(&scene);
+    let what = format!("{name} on {backend:?}");
+    let solver = if backend == Backend::Gpu {
+        match sph_test_support::gpu::or_skip(built, "the built-in scenes on the GPU") {
+            Some(s) => s,
+            None => return,
         }
-        assert_eq!(
-            stats.particles_outside, 0,
-            "{what}: particles left the geometry"
-        );
-        let share = stats.guard_activations as f64 / (stats.step.max(1) as f64 * n as f64);
+    } else {
+        built.unwrap_or_else(|e| panic!("{what}: {e}"))
+    };
+    let start = std::time::Instant::now();
+    let (stats, n) = match solver {
+        AnySolver::D2(mut s) => run(&mut *s, scene.time.duration, steps, &what),
+        AnySolver::D3(mut s) => run(&mut *s, scene.time.duration, steps, &what),
+    };
+    eprintln!(
+        "{what}: {} steps to t = {:.4} of {} in {:.1} s; max density error {:.3}; guard {}",
+        stats.step,
+        stats.time,
+        scene.time.duration,
+        start.elapsed().as_secs_f64(),
+        stats.max_density_error,
+        stats.guard_activations,
+    );
+    if steps == u64::MAX {
         assert!(
-            share < GUARD_SHARE,
-            "{what}: the guard acted on {:.1} % of particle-steps",
-            100.0 * share
+            stats.time >= scene.time.duration * (1.0 - 1e-9),
+            "{what}: stopped at t = {}",
+            stats.time
         );
+    } else {
+        assert_eq!(stats.step, steps, "{what}: took {} steps", stats.step);
     }
+    assert_eq!(
+        stats.particles_outside, 0,
+        "{what}: particles left the geometry"
+    );
+    let share = guard_share(&stats, n);
+    assert!(
+        share < GUARD_SHARE,
+        "{what}: the guard acted on {:.1} % of particle-steps",
+        100.0 * share
+    );
+}
+
+/// The guard's share of the particle-steps of a run of `n` particles.
+pub fn guard_share(stats: &StepStats, n: usize) -> f64 {
+    stats.guard_activations as f64 / (stats.step.max(1) as f64 * n as f64)
 }
 
 /// Runs `solver` to `duration` or for `steps` steps, whichever comes

@@ -152,7 +152,7 @@ fn surge_front_converges_away_from_the_experiments() {
 /// The same at 40, 80 and 160 columns (51 200 particles, about two
 /// minutes here): 10.0 / 12.1 / 13.3 % and 11.5 / 14.0 / 15.2 %,
 /// extrapolated 14.9 and 16.3 %. Run with `cargo test --release --test
-/// dam_break_front -- --ignored --nocapture`.
+/// integration dam_break_front -- --ignored --nocapture`.
 #[test]
 #[ignore = "two minutes: the resolution study behind docs/validation.md"]
 fn converges_at_160_columns() {

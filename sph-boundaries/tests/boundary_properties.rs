@@ -11,8 +11,7 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-#[path = "../../sph-core/tests/support/mod.rs"]
-mod support;
+use crate::support;
 
 use nalgebra::{SVector, Vector2, Vector3};
 use proptest::prelude::*;

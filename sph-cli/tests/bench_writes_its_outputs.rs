@@ -5,6 +5,7 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
+use crate::common::gpu_here;
 use std::process::Command;
 
 fn sph() -> Command {
@@ -31,12 +32,6 @@ fn small_bench(tag: &str, scenes: &str, backends: &str) -> std::path::PathBuf {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     out
-}
-
-/// Whether a GPU is here; otherwise the test returns (one notice), or
-/// fails where `SPH_REQUIRE_GPU` is set (see `sph_test_support::gpu`).
-fn gpu_here() -> bool {
-    sph_test_support::gpu::or_skip(sph::gpu::GpuContext::new(), "the sph-cli GPU tests").is_some()
 }
 
 #[test]

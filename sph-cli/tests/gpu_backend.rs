@@ -6,13 +6,8 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
+use crate::common::gpu_here;
 use std::process::Command;
-
-/// Whether a GPU is here; otherwise the test returns (one notice), or
-/// fails where `SPH_REQUIRE_GPU` is set (see `sph_test_support::gpu`).
-fn gpu_here() -> bool {
-    sph_test_support::gpu::or_skip(sph::gpu::GpuContext::new(), "the sph-cli GPU tests").is_some()
-}
 
 #[test]
 fn gpu_backend_runs_end_to_end() {

@@ -9,21 +9,12 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
+use crate::common::{stderr, temp_dir};
 use sph::core::scene::Scene;
 use sph::{Backend, Precision};
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sph-cli-mem-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn builtin(name: &str) -> Scene {
     Scene::from_toml_str(sph::scenes::builtin(name).unwrap()).unwrap()
@@ -40,7 +31,7 @@ fn a_billion_particles_are_refused_at_once_with_both_figures() {
             "fluid[0].counts=[31623,31623]",
             "--out",
         ])
-        .arg(temp_dir("billion"))
+        .arg(temp_dir("mem-billion"))
         .output()
         .unwrap();
     let e = stderr(&o);
@@ -58,7 +49,7 @@ fn a_billion_particles_are_refused_at_once_with_both_figures() {
         start.elapsed()
     );
     assert!(
-        !temp_dir("billion").exists(),
+        !temp_dir("mem-billion").exists(),
         "the run directory was created"
     );
 }
@@ -67,7 +58,7 @@ fn a_billion_particles_are_refused_at_once_with_both_figures() {
 fn an_address_space_limit_is_named() {
     // 4e6 particles of dam-break-2d need about 2.6 GB; `ulimit -v` leaves
     // 1.5 GB.
-    let dir = temp_dir("ulimit");
+    let dir = temp_dir("mem-ulimit");
     std::fs::create_dir_all(&dir).unwrap();
     let scene = sph::scenes::resized(&builtin("dam-break-2d"), 4_000_000);
     let file = dir.join("big.toml");
@@ -125,7 +116,7 @@ fn the_estimate_holds_measured_runs_within_twice() {
     if !Path::new("/proc/self/status").exists() {
         return; // the measurement reads Linux's /proc
     }
-    let dir = temp_dir("calibrate");
+    let dir = temp_dir("mem-calibrate");
     std::fs::create_dir_all(&dir).unwrap();
     for (name, n, backend, precision) in [
         ("dam-break-2d", 300_000, "serial", "f64"),
@@ -192,7 +183,7 @@ fn threads_beyond_the_bound_are_refused_at_once() {
             "18446744073709551615",
             "--out",
         ])
-        .arg(temp_dir("threads"))
+        .arg(temp_dir("mem-threads"))
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));

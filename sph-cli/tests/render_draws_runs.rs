@@ -6,15 +6,8 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
+use crate::common::sph;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn sph(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sph"))
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 fn run_dir(name: &str, scene: &str, steps: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("sph-render-{}-{name}", std::process::id()));

@@ -13,7 +13,7 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-mod common;
+use crate::common;
 
 use common::{contents, gpu_here, sph, stderr, summary, temp_dir};
 use std::path::{Path, PathBuf};

@@ -16,7 +16,7 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-mod common;
+use crate::common;
 
 use common::{contents, stderr, summary, temp_dir};
 use std::path::Path;

@@ -9,7 +9,7 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-mod support;
+use crate::support;
 
 use nalgebra::SVector;
 use proptest::prelude::*;

@@ -10,7 +10,7 @@
 use sph_core::SolverError;
 use sph_gpu::{GpuContext, GpuSolver};
 
-mod common;
+use crate::common;
 use common::builtin;
 use std::sync::Arc;
 

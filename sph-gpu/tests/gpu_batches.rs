@@ -12,7 +12,7 @@ use sph_core::{Solver, SolverError};
 use sph_cpu::{CpuSolver, Serial};
 use sph_gpu::{GpuSolver, NeighbourMode};
 
-mod common;
+use crate::common;
 use common::{builtin, ctx, differences};
 
 #[test]

@@ -25,7 +25,7 @@ use sph_core::scene::{DensitySpec, Scene, TimeStep, WallFriction};
 use sph_cpu::{CpuSolver, Serial};
 use sph_gpu::{GpuSolver, NeighbourMode};
 
-mod common;
+use crate::common;
 use common::{builtin, ctx, differences};
 
 /// Both ways the GPU finds neighbours; every conformance test runs both.

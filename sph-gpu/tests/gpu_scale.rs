@@ -10,7 +10,7 @@ use sph_core::scene::TimeStep;
 use sph_cpu::{CpuSolver, Serial};
 use sph_gpu::GpuSolver;
 
-mod common;
+use crate::common;
 use common::{builtin, ctx, differences};
 
 #[test]

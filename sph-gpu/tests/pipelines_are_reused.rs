@@ -15,7 +15,7 @@ use sph_core::scene::{Scene, TimeStep, ViscositySpec};
 use sph_cpu::{CpuSolver, Serial};
 use sph_gpu::GpuSolver;
 
-mod common;
+use crate::common;
 use common::{builtin, differences};
 
 fn resized(scene: &Scene, factor: f64) -> Scene {
@@ -37,7 +37,7 @@ fn resized_and_reparameterised_scenes_reuse_their_pipelines() {
     if common::gpu().is_none() {
         return;
     }
-    let ctx = common::ctx();
+    let ctx = common::private_ctx();
     let mut base = builtin("dam-break-2d");
     base.time.step = TimeStep::Fixed { dt: 1e-4 };
     let first = GpuSolver::<2>::new(&base, ctx.clone()).unwrap();

@@ -9,7 +9,7 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-mod common;
+use crate::common;
 
 use common::{builtin, gpu};
 use sph_core::geometry::SdfSpec;
@@ -44,7 +44,7 @@ fn a_tree_past_the_cap_is_refused_at_once() {
         return;
     }
     let scene = union_of(1000);
-    let ctx = common::ctx();
+    let ctx = common::private_ctx();
     let compiled = ctx.pipelines_compiled();
     let err = GpuSolver::<2>::new(&scene, ctx.clone()).unwrap_err();
     let msg = err.to_string();

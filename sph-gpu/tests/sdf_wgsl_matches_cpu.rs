@@ -10,8 +10,7 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-#[path = "../../sph-core/tests/support/mod.rs"]
-mod support;
+use crate::support;
 
 use nalgebra::SVector;
 use proptest::prelude::*;

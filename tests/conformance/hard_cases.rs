@@ -7,7 +7,7 @@
 //! a NaN in a snapshot): stiff Tait (gamma 7, c0 = 20 sqrt(g H)) with CFL steps;
 //! coincident particles at the start (refused, naming the blocks); all
 //! particles in one cell; the dam
-//! break's impact on the far wall with the density-map and the penalty
+//! break's impact on the far wall (at half the shipped resolution) with the density-map and the penalty
 //! walls, and with wall friction (water, and 10^4 times as viscous); a
 //! particle far from the others' bounding box; bowl-3d; the
 //! continuity-density tanks and the dam break's impact with continuity
@@ -46,6 +46,22 @@ fn sound<const D: usize>(scene: &Scene, s: &Snapshot<D>, subject: &Subject, what
             s.positions[i].as_slice()
         );
     }
+}
+
+/// dam-break-2d at half its resolution (20 x 40 particles; spacing, h and
+/// the penalty's particle radius doubled): the same collapse and impact on
+/// the far wall with a quarter of the particles and half the steps, so that
+/// the impacts below run on every backend in CI time. The shipped
+/// resolution runs its whole duration in `builtin_scenes_run` and its surge
+/// front against the experiment in `dam_break_front`.
+fn coarse_dam_break() -> Scene {
+    let mut s = builtin("dam-break-2d");
+    let block = &mut s.fluid[0];
+    block.spacing *= 2.0;
+    block.counts = block.counts.iter().map(|&c| c / 2).collect();
+    block.origin = vec![0.5 * block.spacing; 2];
+    s.physics.smoothing_length *= 2.0;
+    s
 }
 
 /// Runs `scene` to `until` in `samples` stages on every backend, checking
@@ -112,12 +128,12 @@ fn all_particles_in_one_cell() {
 #[test]
 fn dam_break_impact_on_the_far_wall_with_both_wall_models() {
     // The surge reaches the far wall (x = 8 a) at T ~ 5.5, t ~ 0.39 s.
-    let density_map = builtin("dam-break-2d");
+    let density_map = coarse_dam_break();
     runs_soundly::<2>(&density_map, 0.5, 5, "impact, density map");
     let mut penalty = density_map.clone();
     penalty.boundary.model = BoundaryModel::Penalty {
         stiffness: 1.0e5,
-        particle_radius: 0.00125,
+        particle_radius: 0.5 * density_map.fluid[0].spacing,
     };
     runs_soundly::<2>(&penalty, 0.5, 5, "impact, penalty");
 }
@@ -128,7 +144,7 @@ fn dam_break_with_wall_friction_from_water_to_syrup() {
     // wall, and at 10^4 times water's viscosity (the law's viscous
     // sublayer, a drag as fast as the viscous CFL limit allows) through
     // the collapse.
-    let mut water = builtin("dam-break-2d");
+    let mut water = coarse_dam_break();
     water.boundary.friction = Some(WallFriction::Spalding {
         kinematic_viscosity: 1e-6,
     });
@@ -169,7 +185,7 @@ fn continuity_density_tanks_with_cfl_steps() {
     // their settling and the impact of the dam break's surge with it.
     runs_soundly::<2>(&builtin("hydrostatic-2d"), 0.3, 3, "hydrostatic-2d");
     runs_soundly::<3>(&builtin("hydrostatic-3d"), 0.1, 2, "hydrostatic-3d");
-    let mut dam = builtin("dam-break-2d");
+    let mut dam = coarse_dam_break();
     dam.physics.density = DensitySpec::Continuity {
         delta: 0.1,
         dissipative: false,

@@ -5,7 +5,12 @@
 //! (`phi >= 0`, in f32 to within the rounding of its coordinates; the
 //! solver's own count of particles outside is 0, in f32 at most those that
 //! close to the wall),
-//! and densities within a stated band.
+//! and densities within a stated band. 2000 steps are each scene's whole
+//! duration, and the non-penetration guard acts on fewer than
+//! `builtin_scenes_run::GUARD_SHARE` of the particle-steps: this module is
+//! also those scenes' run to their end that `builtin_scenes_run` asks of
+//! every built-in scene (it leaves them out of CI rather than run them
+//! twice).
 //!
 //! The bands are the physics of the original constants, measured and then
 //! bounded with margin: seed-1 and its variants settle at 10.0 to 10.4
@@ -14,8 +19,10 @@
 //! rho0), packs against the wall under its soft penalty to 18.6.
 
 use super::backends::{self, builtin};
+use crate::builtin_scenes_run::{GUARD_SHARE, guard_share};
 use sph::core::StepStats;
 use sph::core::geometry::Sdf;
+use sph::core::scene::TimeStep;
 use sph::{Backend, Precision, SolverBuilder};
 
 fn run(name: &str, band: (f64, f64)) -> StepStats {
@@ -70,6 +77,22 @@ fn run_on(builder: &SolverBuilder, name: &str, label: &str, band: (f64, f64)) ->
         assert!(s.pressures[k].is_finite());
     }
     let stats = solver.stats();
+    // 2000 steps of the scene's dt are its duration (the solver's own sum
+    // of the steps carries its precision's rounding: 39.9999991 in f32).
+    let TimeStep::Fixed { dt } = scene.time.step else {
+        panic!("{name}: the write-up's scenes take the original fixed dt")
+    };
+    assert!(
+        (2000.0 * dt - scene.time.duration).abs() <= 1e-9 * scene.time.duration,
+        "{name}: 2000 steps of {dt} s are not the scene's duration {}",
+        scene.time.duration
+    );
+    let share = guard_share(&stats, s.len());
+    assert!(
+        share < GUARD_SHARE,
+        "{name}: the guard acted on {:.1} % of particle-steps",
+        100.0 * share
+    );
     if builder.precision == Precision::F64 {
         assert_eq!(stats.particles_outside, 0, "{name}");
     } else {

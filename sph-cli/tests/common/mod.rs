@@ -1,7 +1,7 @@
-//! Helpers the sph-cli test binaries share: the binary, temporary run
+//! Helpers the sph-cli test modules share: the binary, temporary run
 //! directories, and what a run leaves.
 
-#![allow(dead_code)] // each test binary uses its own share
+#![allow(dead_code)] // each test module uses its own share
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use std::path::{Path, PathBuf};

@@ -1,4 +1,5 @@
-//! Shared helpers of the GPU tests: one device for the whole test binary,
+//! Shared helpers of the GPU tests: one device for the whole test binary
+//! (and a private one for tests that count what it compiles),
 //! built-in scenes, and the differences between two snapshots.
 #![allow(dead_code, clippy::unwrap_used)]
 
@@ -22,6 +23,13 @@ pub fn ctx() -> Arc<GpuContext> {
     gpu().unwrap_or_else(|| panic!("a GPU test must return when gpu() is None"))
 }
 
+/// A device of the test's own, in a test that asked [`gpu`] first: a test
+/// that counts the pipelines a context compiles must not share its context
+/// with the tests running beside it in the same binary.
+pub fn private_ctx() -> Arc<GpuContext> {
+    Arc::new(GpuContext::new().unwrap())
+}
+
 /// A built-in scene from `scenes/`.
 pub fn builtin(name: &str) -> Scene {
     let text = std::fs::read_to_string(format!(
@@ -32,5 +40,5 @@ pub fn builtin(name: &str) -> Scene {
     Scene::from_toml_str(&text).unwrap()
 }
 
-#[allow(unused_imports)] // not every test binary compares snapshots
+#[allow(unused_imports)] // not every test module compares snapshots
 pub use sph_test_support::compare::differences;
