@@ -39,5 +39,5 @@ pub use landing::{LANDING_TOLERANCE, has_landed};
 pub use real::Real;
 pub use snapshot::Snapshot;
 pub use solver::Solver;
-pub use state::SolverState;
+pub use state::{SolverState, StateValues};
 pub use stats::{NeighbourStats, StepStats};

@@ -38,6 +38,15 @@ pub trait Real:
     fn as_f64(self) -> f64;
     /// Whether the value is neither infinite nor NaN.
     fn finite(self) -> bool;
+    /// `x` in this precision where it is one of its numbers exactly (bit
+    /// for bit, so the sign of zero too); `None` for an `f64` that `f32`
+    /// cannot hold. A resumed state must be the saved one, not a rounding
+    /// of it.
+    #[must_use]
+    fn exactly(x: f64) -> Option<Self> {
+        let t = Self::of(x);
+        (t.as_f64().to_bits() == x.to_bits()).then_some(t)
+    }
 }
 
 impl Real for f32 {
@@ -86,5 +95,15 @@ mod tests {
             !f32::of(1e300).finite(),
             "overflow to f32 must be detectable"
         );
+    }
+
+    #[test]
+    fn exactly_takes_only_the_precisions_own_numbers() {
+        assert_eq!(f32::exactly(0.25), Some(0.25));
+        assert_eq!(f32::exactly(f64::from(0.1f32)), Some(0.1f32));
+        assert_eq!(f32::exactly(0.1), None, "0.1 in f64 is no f32");
+        assert_eq!(f32::exactly(1e300), None);
+        assert!(f32::exactly(-0.0).is_some_and(|z| z.is_sign_negative()));
+        assert_eq!(f64::exactly(0.1), Some(0.1));
     }
 }

@@ -1,7 +1,7 @@
 //! The state a solver resumes from: everything a step reads that an
 //! earlier step wrote.
 
-use crate::{ParameterError, StepStats};
+use crate::{ParameterError, Real, StepStats};
 use nalgebra::SVector;
 
 /// A solver's state between two steps, in the solver's **internal particle
@@ -37,7 +37,67 @@ pub struct SolverState<const D: usize> {
     pub carried: Vec<f64>,
 }
 
+/// A [`SolverState`]'s particle values in a solver's own precision `T`
+/// ([`SolverState::values_in`]), in the state's slot order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateValues<T: Real, const D: usize> {
+    /// Positions.
+    pub positions: Vec<SVector<T, D>>,
+    /// Velocities.
+    pub velocities: Vec<SVector<T, D>>,
+    /// Masses.
+    pub masses: Vec<T>,
+    /// Densities.
+    pub densities: Vec<T>,
+    /// Pressures.
+    pub pressures: Vec<T>,
+    /// The scheme's carried field (empty where it has none).
+    pub carried: Vec<T>,
+}
+
 impl<const D: usize> SolverState<D> {
+    /// Every particle value in `T`, where each one is a `T` number exactly
+    /// ([`Real::exactly`]); otherwise the error that the state was saved by
+    /// a solver of another precision: a state saved in `f64` does not
+    /// resume an `f32` solver, whose steps would not be the ones saved.
+    pub fn values_in<T: Real>(&self) -> Result<StateValues<T, D>, ParameterError> {
+        let not_exact = || {
+            ParameterError::plain(
+                "state",
+                &format!(
+                    "holds values that are not {} numbers: it was saved by a solver of another precision",
+                    T::NAME
+                ),
+            )
+        };
+        let scalars = |v: &[f64]| {
+            v.iter()
+                .map(|&x| T::exactly(x))
+                .collect::<Option<Vec<T>>>()
+                .ok_or_else(not_exact)
+        };
+        let vectors = |v: &[SVector<f64, D>]| {
+            v.iter()
+                .map(|x| {
+                    let mut t = SVector::<T, D>::zeros();
+                    for k in 0..D {
+                        t[k] = T::exactly(x[k])?;
+                    }
+                    Some(t)
+                })
+                .collect::<Option<Vec<_>>>()
+                .ok_or_else(not_exact)
+        };
+        Ok(StateValues {
+            positions: vectors(&self.positions)?,
+            velocities: vectors(&self.velocities)?,
+            masses: scalars(&self.masses)?,
+            densities: scalars(&self.densities)?,
+            pressures: scalars(&self.pressures)?,
+            carried: scalars(&self.carried)?,
+        })
+    }
+
     /// Number of particles.
     #[must_use]
     pub fn len(&self) -> usize {

@@ -5,7 +5,7 @@
 use crate::cpu_solver::CpuSolver;
 use crate::executor::Executor;
 use nalgebra::SVector;
-use sph_core::{ParameterError, Real, SolverError, SolverState};
+use sph_core::{Real, SolverError, SolverState};
 
 impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
     /// The state in internal order, every value widened to `f64` (exact).
@@ -30,40 +30,13 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
     /// resume an `f32` solver: its steps would not be the ones saved).
     pub(crate) fn restore(&mut self, state: &SolverState<D>) -> Result<(), SolverError> {
         state.check(self.x.len(), !self.carried.is_empty())?;
-        let narrow = |v: &[f64]| -> Option<Vec<T>> {
-            v.iter()
-                .map(|&x| {
-                    let t = T::of(x);
-                    (t.as_f64().to_bits() == x.to_bits()).then_some(t)
-                })
-                .collect()
-        };
-        let narrow_vec = |v: &[SVector<f64, D>]| -> Option<Vec<SVector<T, D>>> {
-            v.iter()
-                .map(|x| {
-                    let t = x.map(T::of);
-                    (t.map(Real::as_f64) == *x).then_some(t)
-                })
-                .collect()
-        };
-        let not_exact = || {
-            SolverError::Parameter(ParameterError::plain(
-                "state",
-                &format!(
-                    "holds values that are not {} numbers: it was saved by a solver of another precision",
-                    T::NAME
-                ),
-            ))
-        };
-        let (x, v) = (
-            narrow_vec(&state.positions).ok_or_else(not_exact)?,
-            narrow_vec(&state.velocities).ok_or_else(not_exact)?,
-        );
-        let m = narrow(&state.masses).ok_or_else(not_exact)?;
-        let rho = narrow(&state.densities).ok_or_else(not_exact)?;
-        let p = narrow(&state.pressures).ok_or_else(not_exact)?;
-        let carried = narrow(&state.carried).ok_or_else(not_exact)?;
-        (self.x, self.v, self.m, self.rho, self.p, self.carried) = (x, v, m, rho, p, carried);
+        let values = state.values_in::<T>()?;
+        self.x = values.positions;
+        self.v = values.velocities;
+        self.m = values.masses;
+        self.rho = values.densities;
+        self.p = values.pressures;
+        self.carried = values.carried;
         self.id.clone_from(&state.ids);
         self.time = state.time;
         self.stats = state.stats;

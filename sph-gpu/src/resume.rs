@@ -6,13 +6,7 @@ use crate::gpu_solver::GpuSolver;
 use crate::readback;
 use nalgebra::SVector;
 use sph_core::model::SchemeKind;
-use sph_core::{ParameterError, SolverError, SolverState};
-
-/// `x` as an `f32`, where it is one.
-fn exact(x: f64) -> Option<f32> {
-    let t = x as f32;
-    (f64::from(t).to_bits() == x.to_bits()).then_some(t)
-}
+use sph_core::{ParameterError, Real, SolverError, SolverState};
 
 impl<const D: usize> GpuSolver<D> {
     /// The state in slot order (a readback of the particle buffers).
@@ -57,36 +51,36 @@ impl<const D: usize> GpuSolver<D> {
     pub(crate) fn restore(&mut self, state: &SolverState<D>) -> Result<(), SolverError> {
         let carries = matches!(self.model.scheme, SchemeKind::Relaxation { .. });
         state.check(self.n as usize, carries)?;
-        let not_exact = || {
-            SolverError::Parameter(ParameterError::plain(
-                "state",
-                "holds values that are not f32 numbers: it was saved by an f64 solver",
-            ))
-        };
-        let scalars = |v: &[f64]| v.iter().map(|&x| exact(x)).collect::<Option<Vec<f32>>>();
-        let vec4 = |v: &[SVector<f64, D>], w: &[f64]| -> Option<Vec<[f32; 4]>> {
+        let values = state.values_in::<f32>()?;
+        let speed = f32::exactly(state.stats.max_speed).ok_or_else(|| {
+            ParameterError::plain("state", "its largest speed is not an f32 number: it was saved by a solver of another precision")
+        })?;
+        let vec4 = |v: &[SVector<f32, D>], w: &[f32]| -> Vec<[f32; 4]> {
             v.iter()
                 .zip(w)
                 .map(|(x, &w)| {
                     let mut out = [0.0; 4];
-                    for k in 0..D {
-                        out[k] = exact(x[k])?;
-                    }
-                    out[3] = exact(w)?;
-                    Some(out)
+                    out[..D].copy_from_slice(x.as_slice());
+                    out[3] = w;
+                    out
                 })
                 .collect()
         };
         let zeros = vec![0.0; state.len()];
         let continuity = self.model.density.continuity.is_some();
-        let pos = vec4(&state.positions, &zeros).ok_or_else(not_exact)?;
-        let w = if continuity { &state.densities } else { &zeros };
-        let vel = vec4(&state.velocities, w).ok_or_else(not_exact)?;
-        let mass = scalars(&state.masses).ok_or_else(not_exact)?;
-        let rho = scalars(&state.densities).ok_or_else(not_exact)?;
-        let prs = scalars(&state.pressures).ok_or_else(not_exact)?;
-        let carried = scalars(&state.carried).ok_or_else(not_exact)?;
-        let speed = exact(state.stats.max_speed).ok_or_else(not_exact)?;
+        let pos = vec4(&values.positions, &zeros);
+        let w = if continuity {
+            &values.densities
+        } else {
+            &zeros
+        };
+        let vel = vec4(&values.velocities, w);
+        let (mass, rho, prs, carried) = (
+            values.masses,
+            values.densities,
+            values.pressures,
+            values.carried,
+        );
         let q = &self.ctx.queue;
         let c = self.parity;
         q.write_buffer(&self.bufs.pos[c], 0, bytemuck::cast_slice(&pos));
