@@ -75,22 +75,16 @@ impl<const D: usize> GpuSolver<D> {
             &zeros
         };
         let vel = vec4(&values.velocities, w);
-        let (mass, rho, prs, carried) = (
-            values.masses,
-            values.densities,
-            values.pressures,
-            values.carried,
-        );
         let q = &self.ctx.queue;
         let c = self.parity;
         q.write_buffer(&self.bufs.pos[c], 0, bytemuck::cast_slice(&pos));
         q.write_buffer(&self.bufs.vel[c], 0, bytemuck::cast_slice(&vel));
-        q.write_buffer(&self.bufs.mass, 0, bytemuck::cast_slice(&mass));
+        q.write_buffer(&self.bufs.mass, 0, bytemuck::cast_slice(&values.masses));
         q.write_buffer(&self.bufs.ids, 0, bytemuck::cast_slice(&state.ids));
-        q.write_buffer(&self.bufs.rho, 0, bytemuck::cast_slice(&rho));
-        q.write_buffer(&self.bufs.prs, 0, bytemuck::cast_slice(&prs));
+        q.write_buffer(&self.bufs.rho, 0, bytemuck::cast_slice(&values.densities));
+        q.write_buffer(&self.bufs.prs, 0, bytemuck::cast_slice(&values.pressures));
         if carries {
-            q.write_buffer(&self.bufs.carried, 0, bytemuck::cast_slice(&carried));
+            q.write_buffer(&self.bufs.carried, 0, bytemuck::cast_slice(&values.carried));
         }
         q.submit([]);
         self.time = state.time;
