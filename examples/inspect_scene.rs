@@ -82,7 +82,7 @@ fn report<const D: usize>(scene: &Scene) {
             );
         }
     }
-    if let Ok(eos) = Eos::<f64>::new(&ph.eos, ph.rest_density) {
+    if let Some(Ok(eos)) = ph.eos.as_ref().map(|e| Eos::<f64>::new(e, ph.rest_density)) {
         println!(
             "  EOS {:?}: p(rho0) = {}, p(1.01 rho0) = {:.6}, sound speed {:.4}",
             ph.eos,

@@ -184,18 +184,19 @@ fn energy<const D: usize>(scene: &Scene, masses: &[f64], s: &Snapshot<D>) -> f64
     let ph = &scene.physics;
     let rho0 = ph.rest_density;
     let internal = |rho: f64| match ph.eos {
-        EosSpec::Tait {
+        Some(EosSpec::Tait {
             sound_speed, gamma, ..
-        } if rho > rho0 => {
+        }) if rho > rho0 => {
             let b = rho0 * sound_speed * sound_speed / gamma;
             b / (rho0.powf(gamma) * (gamma - 1.0))
                 * (rho.powf(gamma - 1.0) - rho0.powf(gamma - 1.0))
                 + b * (1.0 / rho - 1.0 / rho0)
         }
-        EosSpec::Linear { stiffness, .. } if rho > rho0 => {
+        Some(EosSpec::Linear { stiffness, .. }) if rho > rho0 => {
             // p = k (rho - rho0): u = k (ln(rho/rho0) + rho0/rho - 1).
             stiffness * ((rho / rho0).ln() + rho0 / rho - 1.0)
         }
+        // Incompressible (DFSPH) or expanded: no stored energy.
         _ => 0.0,
     };
     (0..s.len())
@@ -221,10 +222,12 @@ pub fn hydrostatic_pressure(scene: &Scene, weight: f64, y: f64) -> f64 {
     let ph = &scene.physics;
     let (rho0, g) = (ph.rest_density, ph.gravity[1].abs());
     match ph.eos {
+        // Incompressible (DFSPH): p = weight - rho0 |g| y.
+        None => (weight - rho0 * g * y).max(0.0),
         // rho = rho0 (1 + p / B)^(1/gamma).
-        EosSpec::Tait {
+        Some(EosSpec::Tait {
             sound_speed, gamma, ..
-        } => {
+        }) => {
             let b = rho0 * sound_speed * sound_speed / gamma;
             if gamma == 1.0 {
                 // G = B / rho0 ln(1 + p / B).
@@ -246,7 +249,7 @@ pub fn hydrostatic_pressure(scene: &Scene, weight: f64, y: f64) -> f64 {
             }
         }
         // rho = rho0 + p / k: G = k ln(1 + p / (k rho0)).
-        EosSpec::Linear { stiffness, .. } => {
+        Some(EosSpec::Linear { stiffness, .. }) => {
             let e = stiffness * (weight / (stiffness * rho0)).ln_1p() - g * y;
             if e <= 0.0 {
                 0.0
@@ -262,10 +265,11 @@ pub fn hydrostatic_pressure(scene: &Scene, weight: f64, y: f64) -> f64 {
 fn density_at(scene: &Scene, p: f64) -> f64 {
     let rho0 = scene.physics.rest_density;
     match scene.physics.eos {
-        EosSpec::Tait {
+        Some(EosSpec::Tait {
             sound_speed, gamma, ..
-        } => rho0 * (1.0 + p * gamma / (rho0 * sound_speed * sound_speed)).powf(1.0 / gamma),
-        EosSpec::Linear { stiffness, .. } => rho0 + p / stiffness,
+        }) => rho0 * (1.0 + p * gamma / (rho0 * sound_speed * sound_speed)).powf(1.0 / gamma),
+        Some(EosSpec::Linear { stiffness, .. }) => rho0 + p / stiffness,
+        None => rho0,
     }
 }
 
@@ -381,7 +385,7 @@ mod tests {
     fn tank(eos: &str) -> Scene {
         let mut s =
             Scene::from_toml_str(crate::scenes::builtin("hydrostatic-2d").unwrap()).unwrap();
-        s.physics.eos = match eos {
+        s.physics.eos = Some(match eos {
             "tait" => EosSpec::Tait {
                 sound_speed: 22.0,
                 gamma: 7.0,
@@ -396,7 +400,7 @@ mod tests {
                 stiffness: 22.0 * 22.0,
                 clamp_negative: true,
             },
-        };
+        });
         s
     }
 

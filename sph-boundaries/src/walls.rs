@@ -167,6 +167,18 @@ impl<T: Real, const D: usize> Walls<T, D> {
         }
     }
 
+    /// `rho0 grad(Gamma)`: the gradient of the wall's share of density
+    /// (density map only; zero otherwise), whose dot product with a
+    /// velocity is [`density_rate`](Self::density_rate). DFSPH's wall
+    /// pressure force is `-kappa_i` times it (Bender & Koschier 2017).
+    #[inline]
+    pub fn density_gradient(&self, s: &WallSample<T, D>) -> SVector<T, D> {
+        match &self.model {
+            WallModel::DensityMap(m) => s.terms.share_grad * m.rest_density(),
+            _ => SVector::zeros(),
+        }
+    }
+
     /// The wall's acceleration on a particle with pressure `p` and density
     /// `rho`.
     #[inline]
@@ -175,17 +187,31 @@ impl<T: Real, const D: usize> Walls<T, D> {
             WallModel::None => SVector::zeros(),
             WallModel::Penalty(w) => w.acceleration(s.phi, &s.grad),
             WallModel::DensityMap(m) => {
+                m.share_pressure_acceleration(&s.terms.share_grad, p, rho, self.form)
+                    + self.hydrostatic_acceleration(s, p, rho)
+            }
+        }
+    }
+
+    /// The density map's hydrostatic wall pressure term (Adami, Hu & Adams
+    /// 2012: the wall's fluid at the particle's pressure plus `rho0 g . (y
+    /// - x)`): the part of [`acceleration`](Self::acceleration) beyond the
+    /// wall at the particle's own pressure; zero for other models.
+    #[inline]
+    pub fn hydrostatic_acceleration(&self, s: &WallSample<T, D>, p: T, rho: T) -> SVector<T, D> {
+        match &self.model {
+            WallModel::DensityMap(m) => {
                 // Near a free surface (p below rho0 |g| h) the wall's
                 // pressure above the particle would be negative: the
                 // buoyancy along the wall is scaled by p / (rho0 |g| h).
                 let scale = (p.max(T::zero()) / self.surface_pressure).min(T::one());
                 let j = s.terms.hydrostatic_normal + s.terms.hydrostatic_tangential * scale;
-                let hydro = match self.form {
+                match self.form {
                     PressureForm::Symmetric => j,
                     PressureForm::Seed => j * (m.rest_density() / (T::of(2.0) * rho)),
-                };
-                m.share_pressure_acceleration(&s.terms.share_grad, p, rho, self.form) + hydro
+                }
             }
+            _ => SVector::zeros(),
         }
     }
 

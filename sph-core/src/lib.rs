@@ -40,4 +40,4 @@ pub use real::Real;
 pub use snapshot::Snapshot;
 pub use solver::Solver;
 pub use state::{SolverState, StateValues};
-pub use stats::{NeighbourStats, StepStats};
+pub use stats::{NeighbourStats, SolveStats, StepStats};

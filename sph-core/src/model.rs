@@ -18,7 +18,7 @@ pub use walls::{FrictionModel, WallKind, WallsModel};
 
 use crate::Real;
 use crate::domain::Domain;
-use crate::scene::{Damping, Particles, Scene};
+use crate::scene::{Damping, LinearSolver, Particles, Scene};
 use nalgebra::SVector;
 
 /// The time-stepping scheme a model runs: the ordered stages (CPU) or
@@ -42,6 +42,24 @@ pub enum SchemeKind {
         /// The most iterations per step.
         max_iterations: u32,
     },
+    /// Divergence-free SPH (Bender & Koschier 2015, 2017): each step
+    /// solves for the pressures that keep the velocity field free of
+    /// divergence and the density at rest density; no equation of state.
+    Dfsph(Dfsph),
+}
+
+/// DFSPH's tolerances and linear solver (scene `[physics.pressure]`,
+/// [`PressureSolver::Dfsph`](crate::scene::PressureSolver::Dfsph)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dfsph {
+    /// The density solve's tolerance: mean `max(rho* - rho0, 0) / rho0`.
+    pub max_density_error: f64,
+    /// The divergence solve's tolerance: mean `max(dt drho/dt, 0) / rho0`.
+    pub max_divergence_error: f64,
+    /// The most iterations of each solve per step.
+    pub max_iterations: u32,
+    /// The linear solver of both solves.
+    pub linear_solver: LinearSolver,
 }
 
 impl SchemeKind {
@@ -51,6 +69,20 @@ impl SchemeKind {
         match self {
             SchemeKind::Wcsph => "wcsph",
             SchemeKind::Relaxation { .. } => "relaxation",
+            SchemeKind::Dfsph(_) => "dfsph",
+        }
+    }
+
+    /// How many per-particle fields the scheme carries from step to step
+    /// (warm starts): the relaxation's weights; DFSPH's pressure
+    /// stiffnesses of its density and divergence solves, and the vector
+    /// of its Jacobi relaxation's eigenvalue estimate; none for wcsph.
+    #[must_use]
+    pub const fn carried_fields(self) -> usize {
+        match self {
+            SchemeKind::Wcsph => 0,
+            SchemeKind::Relaxation { .. } => 1,
+            SchemeKind::Dfsph(_) => 3,
         }
     }
 }
@@ -95,7 +127,8 @@ pub struct Model<T: Real, const D: usize> {
     pub damping: Option<Damping>,
     /// Speed beyond which the state counts as exploded.
     pub speed_limit: T,
-    /// Speed of sound at rest density (the CFL limit, Monaghan's viscosity).
+    /// Speed of sound at rest density (the CFL limit, Monaghan's
+    /// viscosity); 0 for DFSPH, which has no acoustic limit.
     pub sound_speed: T,
     /// Kinematic viscosity of the CFL viscous limit (0 without viscosity).
     pub kinematic_viscosity: T,

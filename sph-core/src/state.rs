@@ -32,8 +32,9 @@ pub struct SolverState<const D: usize> {
     pub densities: Vec<f64>,
     /// Pressures.
     pub pressures: Vec<f64>,
-    /// The field a scheme carries from step to step (the relaxation's
-    /// weights); empty for schemes without one.
+    /// The fields a scheme carries from step to step, field-major (the
+    /// relaxation's weights; DFSPH's density-solve then divergence-solve
+    /// pressure stiffnesses); empty for schemes without any.
     pub carried: Vec<f64>,
 }
 
@@ -111,10 +112,10 @@ impl<const D: usize> SolverState<D> {
     }
 
     /// Checks that the state fits a solver of `n` particles whose scheme
-    /// carries a field (`carries`): every array of length `n`, the ids a
-    /// permutation, every value finite and the masses and densities
-    /// positive.
-    pub fn check(&self, n: usize, carries: bool) -> Result<(), ParameterError> {
+    /// carries `fields` per-particle fields (field-major, `fields * n`
+    /// values): every array of its length, the ids a permutation, every
+    /// value finite and the masses and densities positive.
+    pub fn check(&self, n: usize, fields: usize) -> Result<(), ParameterError> {
         let name = "state";
         if self.len() != n {
             return Err(ParameterError::plain(
@@ -131,7 +132,6 @@ impl<const D: usize> SolverState<D> {
             ("masses", self.masses.len()),
             ("densities", self.densities.len()),
             ("pressures", self.pressures.len()),
-            ("carried", if carries { self.carried.len() } else { n }),
         ];
         for (what, len) in lengths {
             if len != n {
@@ -141,10 +141,18 @@ impl<const D: usize> SolverState<D> {
                 ));
             }
         }
-        if !carries && !self.carried.is_empty() {
+        if self.carried.len() != fields * n {
             return Err(ParameterError::plain(
                 name,
-                "carries a field that this scene's scheme does not have",
+                &if fields == 0 {
+                    "carries a field that this scene's scheme does not have".to_owned()
+                } else {
+                    format!(
+                        "carried: {} values, the scheme carries {fields} per particle ({} for {n} particles)",
+                        self.carried.len(),
+                        fields * n
+                    )
+                },
             ));
         }
         let mut seen = vec![false; n];

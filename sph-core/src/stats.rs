@@ -39,4 +39,22 @@ pub struct StepStats {
     /// Iterations the scheme's iterated groups took in the latest step (0
     /// for explicit schemes).
     pub iterations: u32,
+    /// DFSPH's divergence solve in the latest step (all zero for other
+    /// schemes).
+    pub divergence_solve: SolveStats,
+    /// DFSPH's density (constant-density) solve in the latest step.
+    pub density_solve: SolveStats,
+}
+
+/// How one pressure solve of a step ended.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SolveStats {
+    /// The linear solver's iterations (Jacobi sweeps, or Krylov
+    /// iterations summed over the active-set passes).
+    pub iterations: u32,
+    /// The error reached: the mean relative compression the step leaves
+    /// (density solve) or causes per step (divergence solve).
+    pub error: f64,
+    /// Whether the error reached the solve's tolerance.
+    pub converged: bool,
 }

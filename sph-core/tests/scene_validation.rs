@@ -442,12 +442,12 @@ fn scene_with<const D: usize>() -> impl Strategy<Value = Scene> {
                 pressure: ph.3.1,
                 viscosity: ph.3.2,
             };
-            scene.physics.eos = ph.4;
-            scene.physics.pressure_form = if ph.5 {
+            scene.physics.eos = Some(ph.4);
+            scene.physics.pressure_form = Some(if ph.5 {
                 PressureForm::Symmetric
             } else {
                 PressureForm::Seed
-            };
+            });
             scene.physics.viscosity = ph.6;
             scene.physics.density = match t.5 {
                 None => DensitySpec::Summation,

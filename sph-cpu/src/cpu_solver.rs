@@ -2,6 +2,7 @@
 
 use crate::executor::Executor;
 use crate::neighbour_search::{Grid, NeighbourList};
+use crate::scheme::dfsph::{DfsphWork, SolveReport};
 use crate::scheme::{self, IterationReport, Scheme};
 use nalgebra::SVector;
 use sph_boundaries::{WallSample, Walls};
@@ -58,6 +59,8 @@ pub struct CpuSolver<T: Real, const D: usize, X: Executor> {
     pub(crate) wall: Vec<Option<WallSample<T, D>>>,
     pub(crate) grid: Grid<D>,
     pub(crate) neighbours: NeighbourList,
+    /// DFSPH's work arrays and solve reports (empty for other schemes).
+    pub(crate) dfsph: DfsphWork<T, D>,
     /// The step being taken.
     pub(crate) current: StepInProgress<T>,
     // Bookkeeping.
@@ -117,7 +120,10 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         let walls = Walls::new(&model.walls)?;
         let scheme = Arc::new(scheme::for_model(&model));
         let rest_density = model.rest_density;
-        let rest_pressure = model.pressure.eos.pressure(rest_density);
+        let rest_pressure = model
+            .pressure
+            .eos
+            .map_or(T::zero(), |eos| eos.pressure(rest_density));
         let n = particles.positions.len();
         let id = (0..n as u32).collect();
         let mut solver = Self {
@@ -145,13 +151,16 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             wall: Vec::new(),
             grid: Grid::default(),
             neighbours: NeighbourList::default(),
+            dfsph: DfsphWork::default(),
             current: StepInProgress::default(),
             time: 0.0,
             stats: StepStats::default(),
         };
-        if let SchemeKind::Relaxation { .. } = solver.model.scheme {
-            solver.carried = vec![T::one(); n];
-        }
+        solver.carried = match solver.model.scheme {
+            SchemeKind::Relaxation { .. } => vec![T::one(); n],
+            // DFSPH's pressure stiffnesses start at zero (no warm start).
+            scheme => vec![T::zero(); scheme.carried_fields() * n],
+        };
         solver.reorder();
         solver.neighbour_stage();
         solver.density_stage();
@@ -223,6 +232,13 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         out
     }
 
+    /// How DFSPH's two solves went in the latest step (divergence, then
+    /// density); defaults for other schemes.
+    #[must_use]
+    pub fn solve_reports(&self) -> [SolveReport; 2] {
+        self.dfsph.reports
+    }
+
     /// Replaces every particle's velocity by `f(id, position)`, for set-ups
     /// the scene format cannot express (a velocity field).
     pub fn set_velocities(&mut self, f: impl Fn(u32, &SVector<T, D>) -> SVector<T, D>) {
@@ -240,8 +256,16 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             ..StepInProgress::default()
         };
         let scheme = Arc::clone(&self.scheme);
+        self.dfsph.reports = [SolveReport::default(); 2];
         let reports = scheme.run(self)?;
-        self.stats.iterations = reports.iter().map(|r: &IterationReport| r.iterations).sum();
+        if let SchemeKind::Dfsph(_) = self.model.scheme {
+            let [divergence, density] = self.dfsph.reports;
+            self.stats.divergence_solve = divergence.stats();
+            self.stats.density_solve = density.stats();
+            self.stats.iterations = divergence.iterations + density.iterations;
+        } else {
+            self.stats.iterations = reports.iter().map(|r: &IterationReport| r.iterations).sum();
+        }
         Ok(self.stats)
     }
 }

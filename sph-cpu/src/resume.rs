@@ -29,7 +29,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
     /// and that every value is one of `T` (a state saved in `f64` does not
     /// resume an `f32` solver: its steps would not be the ones saved).
     pub(crate) fn restore(&mut self, state: &SolverState<D>) -> Result<(), SolverError> {
-        state.check(self.x.len(), !self.carried.is_empty())?;
+        state.check(self.x.len(), self.model.scheme.carried_fields())?;
         let values = state.values_in::<T>()?;
         self.x = values.positions;
         self.v = values.velocities;

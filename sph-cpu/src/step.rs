@@ -8,8 +8,9 @@ use crate::neighbour_search;
 use crate::physics::{self, cfl_time_step};
 use crate::reorder::{permute, z_order};
 use nalgebra::SVector;
+use sph_core::eos::Eos;
 use sph_core::model::TimeStepping;
-use sph_core::{Displace, OpenAxes, Real, SolverError, StepStats};
+use sph_core::{Displace, OpenAxes, Real, SolveStats, SolverError, StepStats};
 
 /// A particle that failed the stability check: id, quantity, value.
 pub(crate) type Bad = Option<(u32, &'static str, f64)>;
@@ -24,8 +25,15 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         permute(&mut self.rho, &perm);
         permute(&mut self.p, &perm);
         permute(&mut self.id, &perm);
-        if !self.carried.is_empty() {
-            permute(&mut self.carried, &perm);
+        let n = self.x.len();
+        if n > 0 && !self.carried.is_empty() {
+            // Field-major: each field permuted on its own.
+            let fields: Vec<Vec<T>> = self.carried.chunks(n).map(<[T]>::to_vec).collect();
+            self.carried.clear();
+            for mut f in fields {
+                permute(&mut f, &perm);
+                self.carried.extend_from_slice(&f);
+            }
         }
     }
 
@@ -81,19 +89,35 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         }
     }
 
-    /// The summed densities and their pressures, displacements by `disp`.
+    /// The summed densities and their pressures (by the equation of
+    /// state; without one, DFSPH's, the pressures are left to its solve),
+    /// displacements by `disp`.
     fn summed_density<P: Displace<T, D>>(&mut self, disp: P) {
         let (model, walls) = (&self.model, &self.walls);
         let (x, m, nb, wall) = (&self.x, &self.m, &self.neighbours, &self.wall);
+        let eos = model.pressure.eos;
         self.exec
             .for_chunks2(&mut self.rho_new, &mut self.p_new, |start, rho, p| {
                 for k in 0..rho.len() {
                     let i = start + k;
                     let w = wall.get(i).and_then(Option::as_ref);
                     rho[k] = physics::density(model, disp, walls, i, nb.of(i), x, m, w);
-                    p[k] = model.pressure.eos.pressure(rho[k]);
+                    if let Some(eos) = &eos {
+                        p[k] = eos.pressure(rho[k]);
+                    }
                 }
             });
+    }
+
+    /// The equation of state of a scheme that takes pressure from one
+    /// (scene validation gives every such scene one).
+    pub(crate) fn state_equation(&self) -> Result<Eos<T>, SolverError> {
+        self.model.pressure.eos.ok_or_else(|| {
+            SolverError::Unsupported(format!(
+                "the {} scheme takes pressure from an equation of state, and this model has none",
+                self.model.scheme.name()
+            ))
+        })
     }
 
     /// The largest `|v|`.
@@ -263,6 +287,8 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             guard_activations: self.stats.guard_activations + self.current.guarded,
             particles_outside: self.current.outside,
             iterations: 0,
+            divergence_solve: SolveStats::default(),
+            density_solve: SolveStats::default(),
         };
     }
 }

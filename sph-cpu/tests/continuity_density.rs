@@ -173,11 +173,11 @@ fn diffusion_leaves_the_hydrostatic_density_alone() {
         s.fluid[0].counts = vec![8, 20];
         s.fluid[0].spacing = 0.025;
         s.physics.smoothing_length = 0.1;
-        s.physics.eos = sph_core::eos::EosSpec::Tait {
+        s.physics.eos = Some(sph_core::eos::EosSpec::Tait {
             sound_speed: 22.0,
             gamma: 7.0,
             clamp_negative: false,
-        };
+        });
         s
     };
     let model = Model::<f64, 2>::new(&s).unwrap();
@@ -188,11 +188,11 @@ fn diffusion_leaves_the_hydrostatic_density_alone() {
     let top = x.iter().map(|x| x[1]).fold(f64::MIN, f64::max);
     // The Tait law's hydrostatic density below the top row, c0 = 10
     // sqrt(g H) as in the shipped tanks (1 % denser at the bottom).
-    let sph_core::eos::EosSpec::Tait {
+    let Some(sph_core::eos::EosSpec::Tait {
         sound_speed: c0,
         gamma,
         ..
-    } = s.physics.eos
+    }) = s.physics.eos
     else {
         panic!("minimal_2d has a Tait law");
     };
@@ -205,7 +205,7 @@ fn diffusion_leaves_the_hydrostatic_density_alone() {
     assert!(rho.iter().copied().fold(0.0, f64::max) > 1.009 * rho0);
     let q: Vec<f64> = rho
         .iter()
-        .map(|&r| r * model.pressure.eos.drho_dp(r))
+        .map(|&r| r * model.pressure.eos.unwrap().drho_dp(r))
         .collect();
     let v = vec![SVector::zeros(); x.len()];
     let nb = neighbours(&x, model.h);
@@ -256,7 +256,7 @@ fn diffusion_rates(
     let walls = Walls::new(&model.walls).unwrap();
     let q: Vec<f64> = rho
         .iter()
-        .map(|&r| r * model.pressure.eos.drho_dp(r))
+        .map(|&r| r * model.pressure.eos.unwrap().drho_dp(r))
         .collect();
     let v = vec![SVector::zeros(); x.len()];
     let nb = neighbours(x, model.h);
@@ -275,7 +275,7 @@ fn diffusion_rates(
             &q,
             None,
         );
-        let p = model.pressure.eos.pressure(rho[i]);
+        let p = model.pressure.eos.unwrap().pressure(rho[i]);
         (
             e + m[i] * p / (rho[i] * rho[i]) * d,
             mass + m[i] / rho[i] * d,

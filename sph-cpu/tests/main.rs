@@ -6,5 +6,6 @@
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 mod continuity_density;
+mod dfsph;
 mod neighbour_search_equals_brute_force;
 mod relaxation_scheme_converges;

@@ -140,7 +140,7 @@ impl Buffers {
         // The relaxation's weights start at 1: the summed density.
         let carried: Vec<f32> = match model.scheme {
             SchemeKind::Relaxation { .. } => vec![1.0; n],
-            SchemeKind::Wcsph => Vec::new(),
+            SchemeKind::Wcsph | SchemeKind::Dfsph(_) => Vec::new(),
         };
         let nb = n as u64;
         Ok(Self {

@@ -14,7 +14,9 @@ use nalgebra::SVector;
 use sph_core::geometry::Sdf;
 use sph_core::model::{Model, SchemeKind, Setup};
 use sph_core::scene::Scene;
-use sph_core::{NeighbourStats, Snapshot, Solver, SolverError, SolverState, StepStats, has_landed};
+use sph_core::{
+    NeighbourStats, Snapshot, SolveStats, Solver, SolverError, SolverState, StepStats, has_landed,
+};
 use std::sync::Arc;
 
 /// A pass's pipeline and its bind groups, one per parity of the
@@ -132,6 +134,9 @@ impl<const D: usize> GpuSolver<D> {
                 "periodic domains: the GPU neighbour search does not wrap yet".into(),
             ));
         }
+        if let SchemeKind::Dfsph(_) = model.scheme {
+            return Err(scheme::unsupported_dfsph());
+        }
         let shapes = model.walls.geometry.shapes();
         if shapes > MAX_SDF_SHAPES {
             return Err(SolverError::Capacity {
@@ -163,7 +168,7 @@ impl<const D: usize> GpuSolver<D> {
         let n = bufs.n;
         let scan = Scan::new(&ctx, &mut library, &bufs.counts, bufs.buckets + 1)?;
         let params = Params::new(&model, n, bufs.buckets - 1, u32::MAX, bufs.table_intervals)?;
-        let scheme = scheme::for_model(&model, mode);
+        let scheme = scheme::for_model(&model, mode)?;
         let mut solver = Self {
             ctx: ctx.clone(),
             model,
@@ -317,7 +322,7 @@ impl<const D: usize> GpuSolver<D> {
         } else {
             self.mode = NeighbourMode::OnTheFly;
             self.cap = 0;
-            self.scheme = scheme::for_model(&self.model, self.mode);
+            self.scheme = scheme::for_model(&self.model, self.mode)?;
             self.prepare_passes()?;
         }
         self.write_params();
@@ -560,6 +565,8 @@ impl<const D: usize> GpuSolver<D> {
             guard_activations: self.stats.guard_activations + u64::from(w[st::GUARD]),
             particles_outside: last(st::OUTSIDE, self.stats.particles_outside),
             iterations: last(st::ITERATIONS, u64::from(self.stats.iterations)) as u32,
+            divergence_solve: SolveStats::default(),
+            density_solve: SolveStats::default(),
         };
     }
 

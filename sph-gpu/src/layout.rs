@@ -136,8 +136,9 @@ impl Params {
         p.kd = coefficients(model.density.kernel.kind())?;
         p.kp = coefficients(model.pressure.kernel.kind())?;
         p.eos = match model.pressure.eos {
-            Eos::Linear(l) => [l.stiffness, 1.0 / l.stiffness, 0.0, 0.0],
-            Eos::Tait(t) => [
+            None => [0.0; 4],
+            Some(Eos::Linear(l)) => [l.stiffness, 1.0 / l.stiffness, 0.0, 0.0],
+            Some(Eos::Tait(t)) => [
                 t.b(),
                 t.gamma,
                 1.0 / (t.sound_speed * t.sound_speed),

@@ -28,7 +28,7 @@ impl<const D: usize> GpuSolver<D> {
         };
         let carried = match self.model.scheme {
             SchemeKind::Relaxation { .. } => scalars(&self.bufs.carried)?,
-            SchemeKind::Wcsph => Vec::new(),
+            SchemeKind::Wcsph | SchemeKind::Dfsph(_) => Vec::new(),
         };
         Ok(SolverState {
             time: self.time,
@@ -49,8 +49,7 @@ impl<const D: usize> GpuSolver<D> {
     /// Writes `state` into the current parity's buffers, after checking
     /// that it fits and that every value is an `f32`.
     pub(crate) fn restore(&mut self, state: &SolverState<D>) -> Result<(), SolverError> {
-        let carries = matches!(self.model.scheme, SchemeKind::Relaxation { .. });
-        state.check(self.n as usize, carries)?;
+        state.check(self.n as usize, self.model.scheme.carried_fields())?;
         let values = state.values_in::<f32>()?;
         let speed = f32::exactly(state.stats.max_speed).ok_or_else(|| {
             ParameterError::plain("state", "its largest speed is not an f32 number: it was saved by a solver of another precision")
@@ -83,7 +82,7 @@ impl<const D: usize> GpuSolver<D> {
         q.write_buffer(&self.bufs.ids, 0, bytemuck::cast_slice(&state.ids));
         q.write_buffer(&self.bufs.rho, 0, bytemuck::cast_slice(&values.densities));
         q.write_buffer(&self.bufs.prs, 0, bytemuck::cast_slice(&values.pressures));
-        if carries {
+        if self.model.scheme.carried_fields() > 0 {
             q.write_buffer(&self.bufs.carried, 0, bytemuck::cast_slice(&values.carried));
         }
         q.submit([]);

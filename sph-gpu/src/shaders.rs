@@ -140,12 +140,13 @@ impl ShaderDefs {
             "PRESSURE_{}",
             kernel_def(model.pressure.kernel.kind())
         ));
-        if matches!(model.pressure.eos, sph_core::eos::Eos::Tait(_)) {
+        if matches!(model.pressure.eos, Some(sph_core::eos::Eos::Tait(_))) {
             d.flag("EOS_TAIT");
         }
         let clamp = match model.pressure.eos {
-            sph_core::eos::Eos::Linear(l) => l.clamp_negative,
-            sph_core::eos::Eos::Tait(t) => t.clamp_negative,
+            Some(sph_core::eos::Eos::Linear(l)) => l.clamp_negative,
+            Some(sph_core::eos::Eos::Tait(t)) => t.clamp_negative,
+            None => false,
         };
         if clamp {
             d.flag("CLAMP_NEGATIVE");

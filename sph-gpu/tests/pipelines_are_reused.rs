@@ -46,11 +46,11 @@ fn resized_and_reparameterised_scenes_reuse_their_pipelines() {
     let mut other = resized(&base, 1.25);
     other.time.step = TimeStep::Fixed { dt: 1.2e-4 };
     other.physics.rest_density = 998.0;
-    other.physics.eos = EosSpec::Tait {
+    other.physics.eos = Some(EosSpec::Tait {
         sound_speed: 18.0,
         gamma: 7.0,
         clamp_negative: true,
-    };
+    });
     other.physics.gravity = vec![0.5, -9.0];
     if let ViscositySpec::Monaghan { alpha, .. } = &mut other.physics.viscosity {
         *alpha *= 2.0;

@@ -75,7 +75,7 @@ fn compile_time_against_tree_size() {
         let setup = Setup::<f32, 2>::new(&scene).unwrap();
         let t0 = Instant::now();
         let mut library = ShaderLibrary::new::<2>(&setup.model.walls.geometry).unwrap();
-        let scheme = sph_gpu::scheme::for_model(&setup.model, NeighbourMode::Lists);
+        let scheme = sph_gpu::scheme::for_model(&setup.model, NeighbourMode::Lists).unwrap();
         let defs = ShaderDefs::for_model(&setup.model, NeighbourMode::Lists);
         for pass in scheme.passes() {
             library.compose(pass, &defs).unwrap();

@@ -31,7 +31,13 @@ fn validate<const D: usize>(mut model: Model<f32, D>) -> Result<usize, String> {
     ] {
         model.scheme = scheme_kind;
         for mode in MODES {
-            let scheme: GpuScheme = sph_gpu::scheme::for_model(&model, mode);
+            let scheme: GpuScheme = match sph_gpu::scheme::for_model(&model, mode) {
+                Ok(scheme) => scheme,
+                // The device has no DFSPH scheme yet (issue 16): a DFSPH
+                // scene's shaders are checked through the relaxation's.
+                Err(_) if matches!(scheme_kind, SchemeKind::Dfsph(_)) => continue,
+                Err(e) => return Err(e.to_string()),
+            };
             let defs = ShaderDefs::for_model(&model, mode);
             for pass in scheme.passes() {
                 let mut d = defs.clone();

@@ -259,12 +259,12 @@ pub fn scenes<const D: usize>(space: SceneSpace) -> impl Strategy<Value = Scene>
         s.physics.kernels.density = ph.0;
         s.physics.kernels.pressure = ph.1;
         s.physics.kernels.viscosity = ph.2;
-        s.physics.eos = ph.3;
-        s.physics.pressure_form = if ph.4 {
+        s.physics.eos = Some(ph.3);
+        s.physics.pressure_form = Some(if ph.4 {
             PressureForm::Symmetric
         } else {
             PressureForm::Seed
-        };
+        });
         s.physics.viscosity = ph.5;
         s.physics.gravity = ph.6;
         s.physics.density = ph.7.map_or(DensitySpec::Summation, |(delta, dissipative)| {

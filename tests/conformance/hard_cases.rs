@@ -83,11 +83,11 @@ fn runs_soundly<const D: usize>(scene: &Scene, until: f64, samples: u32, what: &
 fn stiff_tait_with_cfl_steps() {
     // dam-break-2d with c0 = 20 sqrt(g H), H = 2a = 0.2 m: 28 m/s.
     let mut scene = builtin("dam-break-2d");
-    scene.physics.eos = EosSpec::Tait {
+    scene.physics.eos = Some(EosSpec::Tait {
         sound_speed: 20.0 * (9.81f64 * 0.2).sqrt(),
         gamma: 7.0,
         clamp_negative: true,
-    };
+    });
     runs_soundly::<2>(&scene, 0.05, 5, "stiff Tait");
 }
 

@@ -45,7 +45,7 @@ fn free_block(form: PressureForm, density: DensitySpec) -> Scene {
         .collect();
     s.physics.smoothing_length = 0.05;
     s.physics.gravity = vec![0.0, 0.0];
-    s.physics.pressure_form = form;
+    s.physics.pressure_form = Some(form);
     s.physics.density = density;
     s.physics.viscosity = ViscositySpec::Mueller { mu: 0.5 };
     // The geometry only bounds statistics; with model none there are no

@@ -20,7 +20,7 @@
 
 mod codec;
 
-use crate::{NeighbourStats, SolverState, StepStats};
+use crate::{NeighbourStats, SolveStats, SolverState, StepStats};
 use codec::{Reader, Writer};
 use nalgebra::SVector;
 use thiserror::Error;
@@ -28,8 +28,13 @@ use thiserror::Error;
 /// The first bytes of every checkpoint.
 pub const MAGIC: [u8; 8] = *b"SPHCKPT\0";
 
-/// The format version this build writes and reads.
-pub const VERSION: u32 = 1;
+/// The format version this build writes; it also reads [`OLDEST_VERSION`]
+/// and every version between.
+pub const VERSION: u32 = 2;
+
+/// The oldest format version this build reads (version 1 lacks the
+/// pressure solves' statistics, which it reads as none).
+pub const OLDEST_VERSION: u32 = 1;
 
 /// Bytes before the body: magic, version, body length.
 const HEADER: usize = 8 + 4 + 8;
@@ -41,7 +46,7 @@ pub enum CheckpointError {
     #[error("not an sph checkpoint (it does not start with the checkpoint signature)")]
     Foreign,
     /// Written in a format version this build does not read.
-    #[error("checkpoint format version {found}; this sph reads version {VERSION}")]
+    #[error("checkpoint format version {found}; this sph reads versions {OLDEST_VERSION} to {VERSION}")]
     Version {
         /// The file's version.
         found: u32,
@@ -173,7 +178,7 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, CheckpointError> {
     }
     let mut head = Reader::new(&bytes[MAGIC.len()..]);
     let version = head.u32("the format version")?;
-    if version != VERSION {
+    if !(OLDEST_VERSION..=VERSION).contains(&version) {
         return Err(CheckpointError::Version { found: version });
     }
     let len = head.u64("the body length")?;
@@ -207,8 +212,8 @@ pub fn decode(bytes: &[u8]) -> Result<Checkpoint, CheckpointError> {
     let backend = r.string("the backend")?;
     let precision = r.string("the precision")?;
     let state = match r.u32("the dimension")? {
-        2 => AnyState::D2(get_state(&mut r)?),
-        3 => AnyState::D3(get_state(&mut r)?),
+        2 => AnyState::D2(get_state(&mut r, version)?),
+        3 => AnyState::D3(get_state(&mut r, version)?),
         d => return Err(CheckpointError::Malformed(format!("dimension {d}"))),
     };
     let run = r.bytes("the run record")?.to_vec();
@@ -237,11 +242,24 @@ fn put_stats(w: &mut Writer, s: &StepStats) {
     w.u64(s.guard_activations);
     w.u64(s.particles_outside);
     w.u32(s.iterations);
+    for solve in [&s.divergence_solve, &s.density_solve] {
+        w.u32(solve.iterations);
+        w.f64(solve.error);
+        w.u32(u32::from(solve.converged));
+    }
 }
 
-fn get_stats(r: &mut Reader<'_>) -> Result<StepStats, CheckpointError> {
+fn get_solve(r: &mut Reader<'_>, w: &str) -> Result<SolveStats, CheckpointError> {
+    Ok(SolveStats {
+        iterations: r.u32(w)?,
+        error: r.f64(w)?,
+        converged: r.u32(w)? != 0,
+    })
+}
+
+fn get_stats(r: &mut Reader<'_>, version: u32) -> Result<StepStats, CheckpointError> {
     let w = "the step statistics";
-    Ok(StepStats {
+    let mut stats = StepStats {
         step: r.u64(w)?,
         time: r.f64(w)?,
         dt: r.f64(w)?,
@@ -258,7 +276,13 @@ fn get_stats(r: &mut Reader<'_>) -> Result<StepStats, CheckpointError> {
         guard_activations: r.u64(w)?,
         particles_outside: r.u64(w)?,
         iterations: r.u32(w)?,
-    })
+        ..StepStats::default()
+    };
+    if version >= 2 {
+        stats.divergence_solve = get_solve(r, w)?;
+        stats.density_solve = get_solve(r, w)?;
+    }
+    Ok(stats)
 }
 
 fn put_state<const D: usize>(w: &mut Writer, s: &SolverState<D>) {
@@ -278,9 +302,12 @@ fn put_state<const D: usize>(w: &mut Writer, s: &SolverState<D>) {
     w.f64s(s.carried.iter().copied());
 }
 
-fn get_state<const D: usize>(r: &mut Reader<'_>) -> Result<SolverState<D>, CheckpointError> {
+fn get_state<const D: usize>(
+    r: &mut Reader<'_>,
+    version: u32,
+) -> Result<SolverState<D>, CheckpointError> {
     let time = r.f64("the time")?;
-    let stats = get_stats(r)?;
+    let stats = get_stats(r, version)?;
     // Each particle holds an id and 2 D + 3 reals.
     let n = r.count(4 + 8 * (2 * D + 3), "the particles")?;
     let ids = r.u32s(n, "the ids")?;
@@ -310,7 +337,7 @@ fn get_state<const D: usize>(r: &mut Reader<'_>) -> Result<SolverState<D>, Check
         carried,
     };
     state
-        .check(n, carried_len != 0)
+        .check(n, if n == 0 { 0 } else { carried_len / n })
         .map_err(|e| CheckpointError::Malformed(e.to_string()))?;
     Ok(state)
 }

@@ -2,13 +2,13 @@
 //! interpreted.
 
 use super::{
-    Continuity, DensityModel, FrictionModel, Model, PressureModel, SchemeKind, TimeStepping,
+    Continuity, Dfsph, DensityModel, FrictionModel, Model, PressureModel, SchemeKind, TimeStepping,
     Viscosity, WallKind, WallsModel,
 };
 use crate::domain::Domain;
 use crate::eos::Eos;
 use crate::kernels::{AnyKernel, AnyLaplacianKernel};
-use crate::scene::{BoundaryModel, Scene, TimeStep, ViscositySpec};
+use crate::scene::{BoundaryModel, PressureSolver, Scene, TimeStep, ViscositySpec};
 use crate::{ParameterError, Real, SolverError};
 use nalgebra::SVector;
 
@@ -30,7 +30,24 @@ impl<T: Real, const D: usize> Model<T, D> {
         }
         let ph = &scene.physics;
         let h = T::of(ph.smoothing_length);
-        let eos = Eos::<T>::new(&ph.eos, ph.rest_density)?;
+        let eos = match &ph.eos {
+            Some(spec) => Some(Eos::<T>::new(spec, ph.rest_density)?),
+            None => None,
+        };
+        let scheme = match ph.pressure {
+            PressureSolver::StateEquation => SchemeKind::Wcsph,
+            PressureSolver::Dfsph {
+                max_density_error,
+                max_divergence_error,
+                max_iterations,
+                linear_solver,
+            } => SchemeKind::Dfsph(Dfsph {
+                max_density_error,
+                max_divergence_error,
+                max_iterations,
+                linear_solver,
+            }),
+        };
         let viscosity = match ph.viscosity {
             ViscositySpec::None => None,
             ViscositySpec::Mueller { mu: 0.0 } => None,
@@ -69,7 +86,7 @@ impl<T: Real, const D: usize> Model<T, D> {
             },
         };
         Ok(Self {
-            scheme: SchemeKind::Wcsph,
+            scheme,
             h,
             rest_density: T::of(ph.rest_density),
             domain: Domain::open(),
@@ -80,7 +97,7 @@ impl<T: Real, const D: usize> Model<T, D> {
             pressure: PressureModel {
                 kernel: AnyKernel::new(ph.kernels.pressure, h)?,
                 eos,
-                form: ph.pressure_form,
+                form: ph.pressure_form(),
             },
             viscosity,
             gravity: (g.norm_squared() > T::zero()).then_some(g),
@@ -88,7 +105,7 @@ impl<T: Real, const D: usize> Model<T, D> {
             time_step,
             damping: ph.damping,
             speed_limit: T::of(scene.speed_limit()),
-            sound_speed: eos.sound_speed(),
+            sound_speed: eos.map_or(T::zero(), |e| e.sound_speed()),
             kinematic_viscosity: T::of(scene.kinematic_viscosity()),
             reorder_every: scene.numerics.reorder_every,
         })
@@ -137,7 +154,7 @@ impl<const D: usize> WallsModel<D> {
             kind,
             guard_margin: scene.boundary.guard.map(|g| g.margin),
             friction,
-            form: ph.pressure_form,
+            form: ph.pressure_form(),
             gravity: SVector::from_fn(|k, _| ph.gravity.get(k).copied().unwrap_or(0.0)),
             surface_pressure: scene.surface_pressure(),
         })

@@ -42,8 +42,8 @@ pub struct Continuity<T> {
 pub struct PressureModel<T, const D: usize> {
     /// The pressure-gradient kernel (also Monaghan viscosity's).
     pub kernel: AnyKernel<T, D>,
-    /// The equation of state.
-    pub eos: Eos<T>,
+    /// The equation of state; `None` for DFSPH, which solves for pressure.
+    pub eos: Option<Eos<T>>,
     /// The form of the pressure sum.
     pub form: PressureForm,
 }

@@ -1,16 +1,34 @@
 //! Quantities every backend derives from a scene the same way.
 
-use super::{BoundaryModel, DensitySpec, Scene, ViscositySpec, WallFriction, WallLayers};
+use super::{
+    BoundaryModel, DensitySpec, Physics, PressureForm, PressureSolver, Scene, TimeStep,
+    ViscositySpec, WallFriction, WallLayers,
+};
 use crate::eos::EosSpec;
+
+impl Physics {
+    /// The form of the pressure force: the scene's, or by default the
+    /// seed's for the state equation and the symmetric form for DFSPH (its
+    /// only one).
+    #[must_use]
+    pub fn pressure_form(&self) -> PressureForm {
+        self.pressure_form.unwrap_or(match self.pressure {
+            PressureSolver::StateEquation => PressureForm::Seed,
+            PressureSolver::Dfsph { .. } => PressureForm::Symmetric,
+        })
+    }
+}
 
 impl Scene {
     /// Speed of sound at rest density: `sqrt(k)` for the linear EOS, `c0`
-    /// for Tait.
+    /// for Tait; 0 for an incompressible pressure solver (DFSPH), which has
+    /// no acoustic limit on its step.
     #[must_use]
     pub fn sound_speed(&self) -> f64 {
         match self.physics.eos {
-            EosSpec::Linear { stiffness, .. } => stiffness.sqrt(),
-            EosSpec::Tait { sound_speed, .. } => sound_speed,
+            Some(EosSpec::Linear { stiffness, .. }) => stiffness.sqrt(),
+            Some(EosSpec::Tait { sound_speed, .. }) => sound_speed,
+            None => 0.0,
         }
     }
 
@@ -42,12 +60,23 @@ impl Scene {
     }
 
     /// Speed beyond which a run counts as unstable: `numerics.speed_limit`,
-    /// or 100 times the speed of sound.
+    /// or 100 times the speed of sound; without one (DFSPH), the speed at
+    /// which a particle crosses the kernel support in the shortest step the
+    /// scene allows (`h / dt_min`, or `h / dt` for a fixed step).
     #[must_use]
     pub fn speed_limit(&self) -> f64 {
-        self.numerics
-            .speed_limit
-            .unwrap_or(100.0 * self.sound_speed())
+        self.numerics.speed_limit.unwrap_or_else(|| {
+            let c = self.sound_speed();
+            if c > 0.0 {
+                100.0 * c
+            } else {
+                let shortest = match self.time.step {
+                    TimeStep::Fixed { dt } => dt,
+                    TimeStep::Cfl { dt_min, .. } => dt_min,
+                };
+                self.physics.smoothing_length / shortest
+            }
+        })
     }
 
     /// The spacing of the density map's solid layers

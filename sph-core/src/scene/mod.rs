@@ -8,6 +8,7 @@ mod derived;
 mod lattice;
 mod load;
 mod model;
+mod pressure_solver;
 mod problems;
 mod validate;
 
@@ -20,4 +21,5 @@ pub use model::{
     ParticleVolume, Physics, PressureForm, Scene, Time, TimeStep, ViscositySpec, WallFriction,
     WallLayers,
 };
+pub use pressure_solver::{LinearSolver, PressureSolver};
 pub use problems::{Problem, Problems, short};

@@ -1,5 +1,6 @@
 //! The scene's data types.
 
+use super::PressureSolver;
 use crate::eos::EosSpec;
 use crate::geometry::SdfSpec;
 use crate::kernels::KernelKind;
@@ -125,11 +126,19 @@ pub struct Physics {
     pub gravity: Vec<f64>,
     /// Kernel for each role.
     pub kernels: Kernels,
-    /// Equation of state.
-    pub eos: EosSpec,
-    /// Form of the pressure force.
-    #[serde(default)]
-    pub pressure_form: PressureForm,
+    /// How pressure is found: from the equation of state (the default) or
+    /// by DFSPH's implicit solve.
+    #[serde(default, skip_serializing_if = "PressureSolver::is_state_equation")]
+    pub pressure: PressureSolver,
+    /// Equation of state: required by the state-equation pressure, refused
+    /// by DFSPH (which has none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub eos: Option<EosSpec>,
+    /// Form of the pressure force ([`Physics::pressure_form`] when absent:
+    /// the seed's for the state equation, symmetric for DFSPH, which has no
+    /// other).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_form: Option<PressureForm>,
     /// Viscosity model.
     pub viscosity: ViscositySpec,
     /// Dynamic relaxation for a settling phase (none by default).

@@ -1,7 +1,8 @@
 //! Scene validation: every problem at once, each with its field path.
 
 use super::{
-    BoundaryModel, DensitySpec, Problems, Scene, TimeStep, ViscositySpec, WallFriction, short,
+    BoundaryModel, DensitySpec, PressureForm, PressureSolver, Problems, Scene,
+    TimeStep, ViscositySpec, WallFriction, short,
 };
 use crate::eos::EosSpec;
 use crate::geometry::Sdf;
@@ -215,11 +216,13 @@ impl Scene {
                 format!("`{}` has no Laplacian at r = 0; use viscosity, poly6, cubic-spline or wendland-c2", ph.kernels.viscosity),
             );
         }
+        self.validate_pressure_solver(p);
         match ph.eos {
-            EosSpec::Linear { stiffness, .. } => p.positive("physics.eos.stiffness", stiffness),
-            EosSpec::Tait {
+            None => {}
+            Some(EosSpec::Linear { stiffness, .. }) => p.positive("physics.eos.stiffness", stiffness),
+            Some(EosSpec::Tait {
                 sound_speed, gamma, ..
-            } => {
+            }) => {
                 p.positive("physics.eos.sound_speed", sound_speed);
                 if !(gamma.is_finite() && (1.0..=20.0).contains(&gamma)) {
                     p.push(
@@ -248,6 +251,71 @@ impl Scene {
                 "physics.density.delta",
                 format!("must be in [0, 1] (0.1 is usual), got {}", short(delta)),
             );
+        }
+    }
+
+    /// `[physics.pressure]` and the fields each pressure solver needs or
+    /// refuses: the state equation needs `physics.eos`; DFSPH has no
+    /// equation of state, sums density, takes the symmetric pressure form
+    /// and no artificial viscosity (which needs a speed of sound).
+    fn validate_pressure_solver(&self, p: &mut Problems) {
+        let ph = &self.physics;
+        match ph.pressure {
+            PressureSolver::StateEquation => {
+                if ph.eos.is_none() {
+                    p.push(
+                        "physics.eos",
+                        "missing: the state-equation pressure needs an equation of state, e.g. eos = { type = \"tait\", sound_speed = 20.0, gamma = 7.0 } (or choose [physics.pressure] type = \"dfsph\")",
+                    );
+                }
+            }
+            PressureSolver::Dfsph {
+                max_density_error,
+                max_divergence_error,
+                max_iterations,
+                ..
+            } => {
+                let solver = "physics.pressure";
+                for (name, v) in [
+                    ("max_density_error", max_density_error),
+                    ("max_divergence_error", max_divergence_error),
+                ] {
+                    if !(v.is_finite() && v > 0.0 && v <= 0.1) {
+                        p.push(
+                            format!("{solver}.{name}"),
+                            format!("must be in (0, 0.1] (a mean relative density error; 1e-3 is usual), got {}", short(v)),
+                        );
+                    }
+                }
+                if max_iterations == 0 {
+                    p.push(format!("{solver}.max_iterations"), "must be >= 1, got 0");
+                }
+                let unused = "is not used by [physics.pressure] type = \"dfsph\"";
+                if ph.eos.is_some() {
+                    p.push(
+                        "physics.eos",
+                        format!("{unused}, which solves for pressure instead of taking it from an equation of state: remove it"),
+                    );
+                }
+                if ph.pressure_form == Some(PressureForm::Seed) {
+                    p.push(
+                        "physics.pressure_form",
+                        format!("`seed` {unused}, whose pressure force is the symmetric form: remove it or write \"symmetric\""),
+                    );
+                }
+                if !ph.density.is_summation() {
+                    p.push(
+                        "physics.density",
+                        format!("the continuity equation {unused}, which sums density: remove physics.density"),
+                    );
+                }
+                if matches!(ph.viscosity, ViscositySpec::Monaghan { .. }) {
+                    p.push(
+                        "physics.viscosity",
+                        format!("`monaghan` {unused}: its artificial viscosity needs a speed of sound, which DFSPH has none of; use {{ type = \"mueller\", mu = ... }} or \"none\""),
+                    );
+                }
+            }
         }
     }
 

@@ -1,10 +1,12 @@
 //! Time-stepping schemes: a step as an ordered list of named stages, with
 //! an iteration construct for implicit solvers.
 //!
-//! [`wcsph`] is today's explicit weakly compressible step;
+//! [`wcsph`] is the explicit weakly compressible step; [`dfsph`] the
+//! implicit divergence-free one (Bender & Koschier 2015, 2017);
 //! [`relaxation`] is a test scheme for the iteration construct (it moves
 //! no particle).
 
+pub mod dfsph;
 mod layer;
 pub mod relaxation;
 pub mod wcsph;
@@ -23,5 +25,6 @@ pub(crate) fn for_model<T: Real, const D: usize, X: Executor>(
     match model.scheme {
         SchemeKind::Wcsph => wcsph::scheme(model),
         SchemeKind::Relaxation { .. } => relaxation::scheme(model),
+        SchemeKind::Dfsph(_) => dfsph::scheme(model),
     }
 }

@@ -23,7 +23,7 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
             tolerance,
             max_iterations,
         } => (tolerance, max_iterations),
-        SchemeKind::Wcsph => (0.0, 1),
+        SchemeKind::Wcsph | SchemeKind::Dfsph(_) => (0.0, 1),
     };
     Scheme {
         name: "relaxation",
@@ -109,7 +109,8 @@ fn commit<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
     std::mem::swap(&mut s.rho, &mut s.rho_new);
-    let (rho, eos) = (&s.rho, &s.model.pressure.eos);
+    let eos = s.state_equation()?;
+    let rho = &s.rho;
     s.exec.for_chunks(&mut s.p, |start, p| {
         for (k, p) in p.iter_mut().enumerate() {
             *p = eos.pressure(rho[start + k]);

@@ -150,12 +150,13 @@ fn continuity_with<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
     let dt = s.current.dt;
     let n = s.x.len();
     let (model, walls) = (&s.model, &s.walls);
+    let eos = s.state_equation()?;
     s.drho_q.resize(n, T::zero());
     let rho = &s.rho;
     s.exec.for_chunks(&mut s.drho_q, |start, out| {
         for (k, q) in out.iter_mut().enumerate() {
             let r = rho[start + k];
-            *q = r * model.pressure.eos.drho_dp(r);
+            *q = r * eos.drho_dp(r);
         }
     });
     let (x, m, nb, wall, vn, q) = (&s.x, &s.m, &s.neighbours, &s.wall, &s.v_new, &s.drho_q);
@@ -180,7 +181,7 @@ fn continuity_with<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
 /// Positions `x + v dt` with the kicked velocities, then the guard, the
 /// stability check (finite position, speed below the limit) and the count
 /// of particles inside the solid.
-fn drift<T: Real, const D: usize, X: Executor>(
+pub(crate) fn drift<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
     let dt = s.current.dt;
@@ -231,14 +232,15 @@ fn drift<T: Real, const D: usize, X: Executor>(
 
 /// Every check passed: the new state replaces the old, and the step is
 /// booked.
-fn commit<T: Real, const D: usize, X: Executor>(
+pub(crate) fn commit<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
     std::mem::swap(&mut s.x, &mut s.x_new);
     std::mem::swap(&mut s.v, &mut s.v_new);
     if s.model.density.continuity.is_some() {
         std::mem::swap(&mut s.rho, &mut s.rho_next);
-        let (rho, eos) = (&s.rho, &s.model.pressure.eos);
+        let eos = s.state_equation()?;
+        let rho = &s.rho;
         s.exec.for_chunks(&mut s.p, |start, p| {
             for (k, p) in p.iter_mut().enumerate() {
                 *p = eos.pressure(rho[start + k]);

@@ -13,13 +13,28 @@ pub mod wcsph;
 pub use layer::{GpuScheme, PassNode};
 
 use crate::passes::NeighbourMode;
+use sph_core::SolverError;
 use sph_core::model::{Model, SchemeKind};
 
-/// The passes of `model`'s scheme, finding neighbours by `mode`.
-#[must_use]
-pub fn for_model<const D: usize>(model: &Model<f32, D>, mode: NeighbourMode) -> GpuScheme {
+/// The passes of `model`'s scheme, finding neighbours by `mode`;
+/// `Unsupported` for a scheme the device does not run yet (DFSPH).
+pub fn for_model<const D: usize>(
+    model: &Model<f32, D>,
+    mode: NeighbourMode,
+) -> Result<GpuScheme, SolverError> {
     match model.scheme {
-        SchemeKind::Wcsph => wcsph::scheme(model, mode),
-        SchemeKind::Relaxation { .. } => relaxation::scheme(model, mode),
+        SchemeKind::Wcsph => Ok(wcsph::scheme(model, mode)),
+        SchemeKind::Relaxation { .. } => Ok(relaxation::scheme(model, mode)),
+        SchemeKind::Dfsph(_) => Err(unsupported_dfsph()),
     }
+}
+
+/// The error of a DFSPH scene on the GPU backend.
+#[must_use]
+pub fn unsupported_dfsph() -> SolverError {
+    SolverError::Unsupported(
+        "DFSPH ([physics.pressure] type = \"dfsph\") does not run on the GPU backend yet: \
+         choose the serial or rayon backend (--backend rayon)"
+            .into(),
+    )
 }

@@ -11,7 +11,7 @@ use sph_core::model::{Model, SchemeKind};
 pub fn scheme<const D: usize>(model: &Model<f32, D>, mode: NeighbourMode) -> GpuScheme {
     let max = match model.scheme {
         SchemeKind::Relaxation { max_iterations, .. } => max_iterations.max(1),
-        SchemeKind::Wcsph => 1,
+        SchemeKind::Wcsph | SchemeKind::Dfsph(_) => 1,
     };
     let grid = || {
         vec![

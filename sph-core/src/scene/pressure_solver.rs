@@ -1,0 +1,94 @@
+//! `[physics.pressure]`: how pressure is found, from an equation of state
+//! (weakly compressible) or by an implicit solve for incompressibility.
+
+use serde::{Deserialize, Serialize};
+
+/// How each particle's pressure is found.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum PressureSolver {
+    /// Weakly compressible: pressure from density by `physics.eos`, the time
+    /// step bound by its speed of sound.
+    #[default]
+    StateEquation,
+    /// Divergence-free SPH (Bender & Koschier 2015, 2017): pressures solved
+    /// each step so that the density stays at rest density and the velocity
+    /// field free of divergence; no equation of state, and a time step bound
+    /// by the flow's speed (and viscosity), not by a speed of sound.
+    Dfsph {
+        /// The density solve stops when the mean of `max(rho* - rho0, 0) /
+        /// rho0` over the particles (the compression the step would leave)
+        /// is at most this; in (0, 0.1], default 1e-3 (0.1 %).
+        #[serde(default = "default_density_error")]
+        max_density_error: f64,
+        /// The divergence solve stops when the mean of `max(dt drho/dt, 0)
+        /// / rho0` (the compression per step the velocities would cause) is
+        /// at most this; in (0, 0.1], default 1e-3.
+        #[serde(default = "default_divergence_error")]
+        max_divergence_error: f64,
+        /// The most iterations of each solve per step, >= 1 (default 100).
+        /// A solve that stops here is reported with the error it reached.
+        #[serde(default = "default_max_iterations")]
+        max_iterations: u32,
+        /// The linear solver of each pressure solve (default `jacobi`).
+        #[serde(default)]
+        linear_solver: LinearSolver,
+    },
+}
+
+/// The linear solver of DFSPH's pressure systems.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LinearSolver {
+    /// The paper's relaxed Jacobi iteration, projected onto non-negative
+    /// pressures; every backend.
+    #[default]
+    Jacobi,
+    /// faer's preconditioned BiCGSTAB (Jacobi preconditioner) on the
+    /// compressed particles; CPU backends only.
+    Bicgstab,
+    /// faer's preconditioned conjugate gradient on the symmetrised system;
+    /// CPU backends only.
+    ConjugateGradient,
+}
+
+fn default_density_error() -> f64 {
+    1e-3
+}
+
+fn default_divergence_error() -> f64 {
+    1e-3
+}
+
+fn default_max_iterations() -> u32 {
+    100
+}
+
+impl PressureSolver {
+    /// Whether this is [`PressureSolver::StateEquation`], the default.
+    #[must_use]
+    pub fn is_state_equation(&self) -> bool {
+        matches!(self, Self::StateEquation)
+    }
+
+    /// The solver's name as a scene writes it.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::StateEquation => "state-equation",
+            Self::Dfsph { .. } => "dfsph",
+        }
+    }
+}
+
+impl LinearSolver {
+    /// The solver's name as a scene writes it.
+    #[must_use]
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Jacobi => "jacobi",
+            Self::Bicgstab => "bicgstab",
+            Self::ConjugateGradient => "conjugate-gradient",
+        }
+    }
+}

@@ -1,0 +1,836 @@
+//! Divergence-free SPH (Bender & Koschier 2015; 2017): an implicit
+//! pressure solver, no equation of state.
+//!
+//! A step: neighbours, summed density, DFSPH's factors (the diagonal of the
+//! pressure system, [`operator`]), the non-pressure forces, the time step
+//! (CFL on velocity, forces and viscosity: no speed of sound), the
+//! **divergence solve** (pressures that make the velocity field free of
+//! divergence, `D v = 0`), the predicted velocities `v* = v + dt a`, the
+//! **density solve** (pressures that bring the predicted density `rho* =
+//! rho + dt D v*` back to `rho0`), then symplectic Euler's drift with the
+//! corrected velocities, the guard and the stability checks, and the
+//! commit (the state changes only then).
+//!
+//! Each solve is a linear complementarity problem in the stiffness `kappa
+//! = p / rho^2 >= 0` (walls and neighbours push, never pull): `A kappa = b`
+//! where `kappa > 0`, `A kappa >= b` (no compression left) where `kappa =
+//! 0`. `linear_solver = "jacobi"` is the paper's relaxed Jacobi iteration,
+//! projected onto `kappa >= 0`; the Krylov solvers ([`krylov`]) solve the
+//! system on an active set. Both stop on the solve's mean relative
+//! compression, `mean(max(r_i, 0)) / rho0` with `r = b - A kappa`, and
+//! start from the previous step's stiffnesses (warm start) unless those
+//! start worse than zero.
+
+mod krylov;
+mod operator;
+
+use super::{Iteration, Node, Scheme};
+use crate::cpu_solver::CpuSolver;
+use crate::executor::Executor;
+use crate::physics::{Own, State, for_each_pair, viscosity_acceleration, viscosity_pair};
+use nalgebra::SVector;
+use operator::Operator;
+use sph_boundaries::WallModel;
+use sph_core::model::{Dfsph, Model, SchemeKind};
+use sph_core::scene::LinearSolver;
+use sph_core::{Displace, OpenAxes, Real, SolveStats, SolverError};
+
+/// The Jacobi iteration's relaxation is `omega = RELAXATION / lambda`,
+/// `lambda` the largest eigenvalue of `diag(A)^-1 A` (the iteration
+/// converges for `omega < 2 / lambda`; `lambda` grows with the neighbour
+/// count: 5.5 for Wendland C2 at h = 4 dx in 2D, where the paper's
+/// `omega = 1` diverges), estimated by power iteration on a vector carried
+/// from step to step, and never above [`MAX_OMEGA`].
+pub const RELAXATION: f64 = 1.0;
+
+/// The largest Jacobi relaxation taken.
+pub const MAX_OMEGA: f64 = 1.0;
+
+/// Power iterations of the first step's eigenvalue estimate; later steps
+/// refine the carried vector by one each.
+const FIRST_POWER_ITERATIONS: u32 = 20;
+
+/// A solve whose error grows beyond this many times its start (and its
+/// tolerance) has diverged: the step is `Unstable`.
+const DIVERGED: f64 = 1e6;
+
+/// Which of the two solves is under way (also its carried field: density
+/// first, then divergence).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Solve {
+    /// The constant-density solve.
+    #[default]
+    Density,
+    /// The divergence-free solve.
+    Divergence,
+}
+
+impl Solve {
+    fn field(self) -> usize {
+        match self {
+            Solve::Density => 0,
+            Solve::Divergence => 1,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Solve::Density => "density solve",
+            Solve::Divergence => "divergence solve",
+        }
+    }
+}
+
+/// How one solve of the latest step went.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SolveReport {
+    /// The error with zero stiffnesses (the source alone).
+    pub cold_error: f64,
+    /// The error the solve started from: the warm start's, or the cold one
+    /// where the warm start was worse (never above `cold_error`).
+    pub start_error: f64,
+    /// Whether the previous step's stiffnesses were the start.
+    pub warm: bool,
+    /// Iterations (Jacobi sweeps; Krylov iterations over every active-set
+    /// pass).
+    pub iterations: u32,
+    /// The error reached.
+    pub error: f64,
+    /// Whether it reached the tolerance.
+    pub converged: bool,
+    /// Of the iterations, the projected Jacobi sweeps a Krylov solve
+    /// finished with (0 for Jacobi itself, whose every iteration is one).
+    pub jacobi_sweeps: u32,
+}
+
+impl SolveReport {
+    /// As the step's statistics carry it.
+    #[must_use]
+    pub fn stats(&self) -> SolveStats {
+        SolveStats {
+            iterations: self.iterations,
+            error: self.error,
+            converged: self.converged,
+        }
+    }
+}
+
+/// DFSPH's per-step work arrays and the latest step's reports.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct DfsphWork<T, const D: usize> {
+    /// `A_ii / dt^2` per particle.
+    pub diag: Vec<T>,
+    /// The solve's source `b` (density units).
+    pub source: Vec<T>,
+    /// The solve's unknown, `kappa`.
+    pub kappa: Vec<T>,
+    /// `-(G kappa)`: the pressure accelerations of `kappa`.
+    pub ap: Vec<SVector<T, D>>,
+    /// The residual `b - A kappa`.
+    pub r: Vec<T>,
+    /// The solve under way.
+    pub solve: Solve,
+    /// The Jacobi relaxation of the step.
+    pub omega: f64,
+    /// The reports of the latest step: divergence, density.
+    pub reports: [SolveReport; 2],
+}
+
+/// The tolerances of `model`'s DFSPH.
+fn settings<T: Real, const D: usize>(model: &Model<T, D>) -> Dfsph {
+    match model.scheme {
+        SchemeKind::Dfsph(d) => d,
+        // Unreachable through `for_model`; a harmless default.
+        _ => Dfsph {
+            max_density_error: 1e-3,
+            max_divergence_error: 1e-3,
+            max_iterations: 100,
+            linear_solver: LinearSolver::Jacobi,
+        },
+    }
+}
+
+/// The DFSPH step for `model`.
+pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
+    model: &Model<T, D>,
+) -> Scheme<CpuSolver<T, D, X>> {
+    let cfg = settings(model);
+    let mut nodes: Vec<Node<CpuSolver<T, D, X>>> = vec![
+        Node::stage("reorder", CpuSolver::reorder_stage),
+        Node::stage("neighbours", |s| {
+            s.neighbour_stage();
+            Ok(())
+        }),
+        Node::stage("density", |s| {
+            s.density_stage();
+            Ok(())
+        }),
+        Node::stage("check density", CpuSolver::check_density_stage),
+        Node::stage("factors", factors),
+        Node::stage("non-pressure forces", non_pressure_forces),
+        Node::stage("time step", CpuSolver::time_step_stage),
+    ];
+    // Every solver needs the relaxation: the Krylov solves finish with
+    // Jacobi sweeps where their active set does not settle.
+    nodes.push(Node::stage("relaxation", relaxation));
+    nodes.push(Node::stage("divergence source", divergence_source));
+    nodes.push(solve_node(Solve::Divergence, cfg.max_divergence_error, cfg));
+    nodes.push(Node::stage("divergence finish", divergence_finish));
+    nodes.push(Node::stage("predict", predict));
+    nodes.push(Node::stage("density source", density_source));
+    nodes.push(solve_node(Solve::Density, cfg.max_density_error, cfg));
+    nodes.push(Node::stage("density finish", density_finish));
+    nodes.push(Node::stage("drift", super::wcsph::drift));
+    nodes.push(Node::stage("commit", super::wcsph::commit));
+    Scheme {
+        name: "dfsph",
+        nodes,
+    }
+}
+
+/// The iteration of one solve: Jacobi sweeps in the scheme layer's
+/// iteration construct, or one stage that runs a Krylov solver.
+fn solve_node<T: Real, const D: usize, X: Executor>(
+    solve: Solve,
+    tolerance: f64,
+    cfg: Dfsph,
+) -> Node<CpuSolver<T, D, X>> {
+    match cfg.linear_solver {
+        LinearSolver::Jacobi => Node::Iterate(Iteration {
+            name: solve.name(),
+            body: vec![
+                Node::stage("update", jacobi_update),
+                Node::stage("apply", apply_stage),
+            ],
+            residual: |s| s.current.residual,
+            tolerance,
+            max_iterations: cfg.max_iterations,
+        }),
+        LinearSolver::Bicgstab | LinearSolver::ConjugateGradient => {
+            Node::stage(solve.name(), krylov::solve_stage)
+        }
+    }
+}
+
+/// Builds the [`Operator`] of solver `s` with displacements by `disp`.
+macro_rules! operator_of {
+    ($s:expr, $disp:expr) => {
+        Operator {
+            exec: &$s.exec,
+            model: &$s.model,
+            walls: &$s.walls,
+            disp: $disp,
+            x: &$s.x,
+            m: &$s.m,
+            neighbours: &$s.neighbours,
+            wall: &$s.wall,
+        }
+    };
+}
+pub(crate) use operator_of;
+
+/// Runs `$f(s, disp)` with the domain's displacement (the minimum image on
+/// periodic axes, plain differences otherwise), chosen once per stage.
+macro_rules! with_displacement {
+    ($s:expr, $f:expr) => {{
+        let domain = $s.model.domain;
+        if domain.is_periodic() {
+            $f($s, &domain)
+        } else {
+            $f($s, OpenAxes)
+        }
+    }};
+}
+
+/// Stage: DFSPH's factors, `A_ii / dt^2`, once per step.
+fn factors<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    fn run<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+        s: &mut CpuSolver<T, D, X>,
+        disp: P,
+    ) -> Result<(), SolverError> {
+        let n = s.x.len();
+        let work = &mut s.dfsph;
+        work.diag.resize(n, T::zero());
+        work.source.resize(n, T::zero());
+        work.kappa.resize(n, T::zero());
+        work.ap.resize(n, SVector::zeros());
+        work.r.resize(n, T::zero());
+        operator_of!(s, disp).diagonal(&mut s.dfsph.diag);
+        Ok(())
+    }
+    with_displacement!(s, run)
+}
+
+/// Stage: every acceleration but pressure's into `a`: Mueller viscosity,
+/// gravity, penalty walls and wall friction. (The density map's
+/// hydrostatic wall term belongs to a wall that counts the particle's
+/// pressure twice, which DFSPH's does not: see [`operator`].)
+fn non_pressure_forces<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    fn run<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+        s: &mut CpuSolver<T, D, X>,
+        disp: P,
+    ) -> Result<(), SolverError> {
+        let (m, rho) = (&s.m, &s.rho_new);
+        s.exec.for_chunks(&mut s.volume, |start, vol| {
+            for (k, v) in vol.iter_mut().enumerate() {
+                *v = m[start + k] / rho[start + k];
+            }
+        });
+        let (model, walls) = (&s.model, &s.walls);
+        let state = State {
+            x: &s.x,
+            v: &s.v,
+            m: &s.m,
+            rho: &s.rho_new,
+            p: &s.p_new,
+            p_over_rho2: &s.p_over_rho2,
+            volume: &s.volume,
+        };
+        let (nb, wall) = (&s.neighbours, &s.wall);
+        let h = model.h;
+        let constants = (h, T::of(0.01) * h * h, model.sound_speed);
+        s.exec.for_chunks(&mut s.a, |start, out| {
+            for (k, a) in out.iter_mut().enumerate() {
+                let i = start + k;
+                let mut acc = SVector::<T, D>::zeros();
+                if let Some(visc) = &model.viscosity {
+                    let own = Own::of(&state, i);
+                    let mut sum = SVector::<T, D>::zeros();
+                    for_each_pair(disp, state.x[i], nb.of(i), state.x, |p| {
+                        if p.j != i {
+                            let d = p.d2.sqrt();
+                            sum += viscosity_pair(
+                                visc,
+                                &own,
+                                &state,
+                                p.j,
+                                &p.r,
+                                (p.d2, d, T::zero()),
+                                constants,
+                            );
+                        }
+                    });
+                    acc += viscosity_acceleration(visc, sum, state.rho[i]);
+                }
+                if let Some(g) = &model.gravity {
+                    acc += g;
+                }
+                if let Some(w) = wall.get(i).and_then(Option::as_ref) {
+                    if let WallModel::Penalty(_) = walls.model {
+                        acc += walls.acceleration(w, T::zero(), state.rho[i]);
+                    }
+                    if let Some(f) = walls.friction(w, &state.x[i], &state.v[i]) {
+                        acc += f;
+                    }
+                }
+                *a = acc;
+            }
+        });
+        Ok(())
+    }
+    with_displacement!(s, run)
+}
+
+/// Stage (Jacobi): the relaxation `omega` from the largest eigenvalue of
+/// `diag(A)^-1 A`, by power iteration on the carried vector (field 2).
+fn relaxation<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    fn run<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+        s: &mut CpuSolver<T, D, X>,
+        disp: P,
+    ) -> Result<(), SolverError> {
+        let n = s.x.len();
+        let field = 2 * n..3 * n;
+        let first = s.stats.step == 0 || s.carried[field.clone()].iter().all(|&v| v == T::zero());
+        if first {
+            // A deterministic start with every mode in it.
+            let id = &s.id;
+            s.exec.for_chunks(&mut s.carried[field.clone()], |start, v| {
+                for (k, v) in v.iter_mut().enumerate() {
+                    let h = id[start + k].wrapping_mul(2_654_435_761);
+                    *v = T::of(f64::from(h >> 8) / f64::from(1u32 << 24) - 0.5);
+                }
+            });
+        }
+        let mut lambda = 0.0;
+        s.dfsph.source.fill(T::zero());
+        for _ in 0..if first { FIRST_POWER_ITERATIONS } else { 1 } {
+            s.dfsph.kappa.copy_from_slice(&s.carried[field.clone()]);
+            // r = -dt^2 D(-G v)... with b = 0: r = -A v.
+            s.current.dt = T::one();
+            apply(s, disp);
+            let diag = &s.dfsph.diag;
+            let r = &mut s.dfsph.r;
+            s.exec.for_chunks(r, |start, r| {
+                for (k, r) in r.iter_mut().enumerate() {
+                    let d = diag[start + k];
+                    *r = if d > T::zero() { -*r / d } else { T::zero() };
+                }
+            });
+            let norm2 = |v: &[T]| {
+                s.exec
+                    .map_chunks(v.len(), |range| {
+                        range.map(|i| v[i].as_f64() * v[i].as_f64()).sum::<f64>()
+                    })
+                    .iter()
+                    .sum::<f64>()
+                    .sqrt()
+            };
+            let (ny, nx) = (norm2(&s.dfsph.r), norm2(&s.dfsph.kappa));
+            if !(ny > 0.0 && nx > 0.0 && ny.is_finite()) {
+                break;
+            }
+            lambda = ny / nx;
+            let scale = T::of(1.0 / ny);
+            let y = &s.dfsph.r;
+            s.exec.for_chunks(&mut s.carried[field.clone()], |start, v| {
+                for (k, v) in v.iter_mut().enumerate() {
+                    *v = y[start + k] * scale;
+                }
+            });
+        }
+        s.dfsph.omega = if lambda > 0.0 {
+            (RELAXATION / lambda).min(MAX_OMEGA)
+        } else {
+            MAX_OMEGA
+        };
+        Ok(())
+    }
+    let dt = s.current.dt;
+    let result = with_displacement!(s, run);
+    s.current.dt = dt;
+    result
+}
+
+/// The solve's error: the complementarity problem's natural residual,
+/// `mean |min(A_ii kappa_i, -r_i)| / rho0` (in chunk order): the
+/// compression left (`r_i > 0`) and, where a particle already expands,
+/// the pressure still pushing it (`kappa_i > 0`, `r_i < 0`). With zero
+/// stiffnesses it is the mean compression, `mean(max(r_i, 0)) / rho0`.
+pub(super) fn solve_error<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X>) -> f64 {
+    let dt2 = (s.current.dt * s.current.dt).as_f64();
+    let (r, kappa, diag) = (&s.dfsph.r, &s.dfsph.kappa, &s.dfsph.diag);
+    let sums = s.exec.map_chunks(r.len(), |range| {
+        range
+            .map(|i| {
+                let push = kappa[i].as_f64() * diag[i].as_f64() * dt2;
+                push.min(-r[i].as_f64()).abs()
+            })
+            .sum::<f64>()
+    });
+    sums.iter().sum::<f64>() / (s.model.rest_density.as_f64() * r.len().max(1) as f64)
+}
+
+/// `mean(max(r_i, 0)) / rho0`, summed in chunk order.
+fn compression<T: Real, X: Executor>(exec: &X, r: &[T], rho0: f64) -> f64 {
+    let sums = exec.map_chunks(r.len(), |range| {
+        range.map(|i| r[i].as_f64().max(0.0)).sum::<f64>()
+    });
+    sums.iter().sum::<f64>() / (rho0 * r.len().max(1) as f64)
+}
+
+/// Stage: the divergence solve's source `b = dt D v`.
+fn divergence_source<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    fn run<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+        s: &mut CpuSolver<T, D, X>,
+        disp: P,
+    ) -> Result<(), SolverError> {
+        let dt = s.current.dt;
+        operator_of!(s, disp).divergence(&s.v, &mut s.dfsph.source);
+        s.exec.for_chunks(&mut s.dfsph.source, |_, b| {
+            for b in b.iter_mut() {
+                *b *= dt;
+            }
+        });
+        // The divergence stiffness scales as 1 / dt: it is carried as
+        // kappa dt.
+        start(s, disp, Solve::Divergence, T::one() / dt)
+    }
+    with_displacement!(s, run)
+}
+
+/// Stage: the density solve's source `b = rho* - rho0`, `rho* = rho + dt D
+/// v*`.
+fn density_source<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    fn run<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+        s: &mut CpuSolver<T, D, X>,
+        disp: P,
+    ) -> Result<(), SolverError> {
+        let dt = s.current.dt;
+        operator_of!(s, disp).divergence(&s.v_new, &mut s.dfsph.source);
+        let (rho, rho0) = (&s.rho_new, s.model.rest_density);
+        s.exec.for_chunks(&mut s.dfsph.source, |start, b| {
+            for (k, b) in b.iter_mut().enumerate() {
+                *b = rho[start + k] + dt * *b - rho0;
+            }
+        });
+        start(s, disp, Solve::Density, T::one())
+    }
+    with_displacement!(s, run)
+}
+
+/// Starts `solve`: the warm start (the carried stiffnesses times `scale`)
+/// or zero, whichever leaves the smaller error; sets the residual.
+fn start<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+    s: &mut CpuSolver<T, D, X>,
+    disp: P,
+    solve: Solve,
+    scale: T,
+) -> Result<(), SolverError> {
+    let n = s.x.len();
+    let rho0 = s.model.rest_density.as_f64();
+    s.dfsph.solve = solve;
+    let cold = compression(&s.exec, &s.dfsph.source, rho0);
+    let carried = &s.carried[solve.field() * n..(solve.field() + 1) * n];
+    s.exec.for_chunks(&mut s.dfsph.kappa, |start, k| {
+        for (q, k) in k.iter_mut().enumerate() {
+            *k = carried[start + q] * scale;
+        }
+    });
+    let warm_error = if carried.iter().any(|&k| k != T::zero()) {
+        apply(s, disp);
+        Some(solve_error(s))
+    } else {
+        None
+    };
+    let (warm, start_error) = match warm_error {
+        Some(e) if e <= cold => (true, e),
+        _ => {
+            s.dfsph.kappa.fill(T::zero());
+            s.dfsph.ap.fill(SVector::zeros());
+            s.dfsph.r.clone_from(&s.dfsph.source);
+            (false, cold)
+        }
+    };
+    s.current.residual = start_error;
+    s.dfsph.reports[report_slot(solve)] = SolveReport {
+        cold_error: cold,
+        start_error,
+        warm,
+        error: start_error,
+        ..SolveReport::default()
+    };
+    Ok(())
+}
+
+fn report_slot(solve: Solve) -> usize {
+    match solve {
+        Solve::Divergence => 0,
+        Solve::Density => 1,
+    }
+}
+
+/// `ap = -G kappa` and `r = b - A kappa = b + dt^2 D ap`.
+fn apply<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+    s: &mut CpuSolver<T, D, X>,
+    disp: P,
+) {
+    let dt2 = s.current.dt * s.current.dt;
+    let op = operator_of!(s, disp);
+    op.accelerations(&s.dfsph.kappa, &mut s.dfsph.ap);
+    op.divergence(&s.dfsph.ap, &mut s.dfsph.r);
+    let b = &s.dfsph.source;
+    s.exec.for_chunks(&mut s.dfsph.r, |start, r| {
+        for (k, r) in r.iter_mut().enumerate() {
+            *r = b[start + k] + dt2 * *r;
+        }
+    });
+}
+
+/// Jacobi stage: `kappa_i <- max(0, kappa_i + omega r_i / A_ii)`.
+pub(super) fn jacobi_update<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    let dt2 = s.current.dt * s.current.dt;
+    let omega = T::of(s.dfsph.omega);
+    let (diag, r) = (&s.dfsph.diag, &s.dfsph.r);
+    s.exec.for_chunks(&mut s.dfsph.kappa, |start, kappa| {
+        for (k, kappa) in kappa.iter_mut().enumerate() {
+            let i = start + k;
+            let a = diag[i] * dt2;
+            *kappa = if a > T::zero() {
+                (*kappa + omega * r[i] / a).max(T::zero())
+            } else {
+                T::zero()
+            };
+        }
+    });
+    Ok(())
+}
+
+/// Jacobi stage: the residual of the updated stiffnesses, and the solve's
+/// error; a diverging solve is `Unstable`.
+fn apply_stage<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    with_displacement!(s, apply);
+    let error = solve_error(s);
+    s.current.residual = error;
+    let slot = report_slot(s.dfsph.solve);
+    let report = &mut s.dfsph.reports[slot];
+    report.iterations += 1;
+    report.error = error;
+    check_diverged(s, error)
+}
+
+/// `Unstable` where the solve's error is not finite or has grown far
+/// beyond its start.
+fn check_diverged<T: Real, const D: usize, X: Executor>(
+    s: &CpuSolver<T, D, X>,
+    error: f64,
+) -> Result<(), SolverError> {
+    let report = &s.dfsph.reports[report_slot(s.dfsph.solve)];
+    let tolerance = tolerance(&settings(&s.model), s.dfsph.solve);
+    if error.is_finite() && error <= DIVERGED * report.start_error.max(tolerance) {
+        return Ok(());
+    }
+    let worst = (0..s.dfsph.r.len())
+        .max_by(|&a, &b| s.dfsph.r[a].as_f64().total_cmp(&s.dfsph.r[b].as_f64()))
+        .unwrap_or(0);
+    Err(SolverError::Unstable {
+        step: s.current.number,
+        particle: s.id.get(worst).copied().unwrap_or(0) as usize,
+        quantity: match s.dfsph.solve {
+            Solve::Density => "density solve (diverged)",
+            Solve::Divergence => "divergence solve (diverged)",
+        },
+        value: error,
+    })
+}
+
+/// A solve's tolerance.
+fn tolerance(cfg: &Dfsph, solve: Solve) -> f64 {
+    match solve {
+        Solve::Density => cfg.max_density_error,
+        Solve::Divergence => cfg.max_divergence_error,
+    }
+}
+
+/// Closes the solve under way: its report, and its stiffnesses carried
+/// (times `scale`) to the next step.
+fn finish<T: Real, const D: usize, X: Executor>(s: &mut CpuSolver<T, D, X>, scale: T) {
+    let n = s.x.len();
+    let solve = s.dfsph.solve;
+    let tol = tolerance(&settings(&s.model), solve);
+    let report = &mut s.dfsph.reports[report_slot(solve)];
+    report.error = s.current.residual;
+    report.converged = report.error <= tol;
+    let kappa = &s.dfsph.kappa;
+    let field = &mut s.carried[solve.field() * n..(solve.field() + 1) * n];
+    s.exec.for_chunks(field, |start, c| {
+        for (k, c) in c.iter_mut().enumerate() {
+            *c = kappa[start + k] * scale;
+        }
+    });
+}
+
+/// Stage: the divergence-free velocities `v + dt ap` into `v_new`.
+fn divergence_finish<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    let dt = s.current.dt;
+    finish(s, dt);
+    let (v, ap) = (&s.v, &s.dfsph.ap);
+    s.exec.for_chunks(&mut s.v_new, |start, out| {
+        for (k, vn) in out.iter_mut().enumerate() {
+            *vn = v[start + k] + ap[start + k] * dt;
+        }
+    });
+    Ok(())
+}
+
+/// Stage: `v* = v + dt a` (the non-pressure forces), relaxed while the
+/// scene's damping lasts.
+fn predict<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    let dt = s.current.dt;
+    let relax = match s.model.damping {
+        Some(d) if s.time < d.until => T::of(1.0 / (1.0 + d.rate * dt.as_f64())),
+        _ => T::one(),
+    };
+    let a = &s.a;
+    s.exec.for_chunks(&mut s.v_new, |start, out| {
+        for (k, vn) in out.iter_mut().enumerate() {
+            *vn = (*vn + a[start + k] * dt) * relax;
+        }
+    });
+    Ok(())
+}
+
+/// Stage: the corrected velocities `v* + dt ap`, and the pressures `p =
+/// kappa rho^2` the step reports.
+fn density_finish<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    let dt = s.current.dt;
+    finish(s, T::one());
+    let ap = &s.dfsph.ap;
+    s.exec.for_chunks(&mut s.v_new, |start, out| {
+        for (k, vn) in out.iter_mut().enumerate() {
+            *vn += ap[start + k] * dt;
+        }
+    });
+    let (kappa, rho) = (&s.dfsph.kappa, &s.rho_new);
+    s.exec.for_chunks(&mut s.p_new, |start, p| {
+        for (k, p) in p.iter_mut().enumerate() {
+            let i = start + k;
+            *p = kappa[i] * rho[i] * rho[i];
+        }
+    });
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Serial;
+    use sph_core::scene::Scene;
+
+    /// A 20 x 10 DFSPH tank after its step's factors and time step.
+    fn prepared() -> CpuSolver<f64, 2, Serial> {
+        let mut scene = Scene::from_toml_str(include_str!(
+            "../../../scenes/hydrostatic-2d-dfsph.toml"
+        ))
+        .unwrap_or_else(|e| panic!("{e}"));
+        let dx = 0.05;
+        scene.fluid[0].counts = vec![20, 10];
+        scene.fluid[0].spacing = dx;
+        scene.fluid[0].origin = vec![0.5 * dx, 0.5 * dx];
+        scene.physics.smoothing_length = 4.0 * dx;
+        let mut s = CpuSolver::<f64, 2, Serial>::new(&scene, Serial)
+            .unwrap_or_else(|e| panic!("{e}"));
+        s.current.number = 1;
+        s.neighbour_stage();
+        s.density_stage();
+        for stage in [factors, non_pressure_forces, CpuSolver::time_step_stage] {
+            stage(&mut s).unwrap_or_else(|e| panic!("{e}"));
+        }
+        s
+    }
+
+    /// Column `j` of `A`: `A e_j`.
+    fn column(s: &mut CpuSolver<f64, 2, Serial>, j: usize) -> Vec<f64> {
+        s.dfsph.source.fill(0.0);
+        s.dfsph.kappa.fill(0.0);
+        s.dfsph.kappa[j] = 1.0;
+        apply(s, OpenAxes);
+        s.dfsph.r.iter().map(|r| -r).collect()
+    }
+
+    #[test]
+    #[ignore = "exploration"]
+    fn prediction_matches() {
+        let mut s = prepared();
+        let scheme = std::sync::Arc::clone(&s.scheme);
+        s.current.number = 1;
+        for node in &scheme.nodes {
+            if let Node::Stage(st) = node {
+                if st.name == "drift" { break; }
+                (st.run)(&mut s).unwrap_or_else(|e| panic!("{e}"));
+            } else if let Node::Iterate(it) = node {
+                for _ in 0..2000 { for b in &it.body { if let Node::Stage(st) = b { (st.run)(&mut s).unwrap(); } } }
+            }
+        }
+        let n = s.x.len();
+        let predicted: Vec<f64> = (0..n).map(|i| 1000.0 + s.dfsph.r[i]).collect();
+        let dt = s.current.dt;
+        let xs: Vec<_> = (0..n).map(|i| s.x[i] + s.v_new[i] * dt).collect();
+        s.x = xs;
+        s.neighbour_stage();
+        s.density_stage();
+        let mut worst = (0.0f64, 0usize);
+        for i in 0..n {
+            let d = (s.rho_new[i] - predicted[i]).abs();
+            if d > worst.0 { worst = (d, i); }
+        }
+        let i = worst.1;
+        eprintln!("dt {dt:e} worst |rho - predicted| {:.4} at {:?} rho {:.3} predicted {:.3} v {:?} kappa {:.3e}", worst.0, s.x[i].as_slice(), s.rho_new[i], predicted[i], s.v_new[i].as_slice(), s.dfsph.kappa[i]);
+        let mean: f64 = (0..n).map(|i| (s.rho_new[i] - predicted[i]).abs()).sum::<f64>() / n as f64;
+        eprintln!("mean {mean:.5}");
+    }
+
+    #[test]
+    #[ignore = "exploration"]
+    fn hydrostatic_balance() {
+        let mut s = prepared();
+        let n = s.x.len();
+        let top = s.x.iter().map(|x| x[1]).fold(f64::MIN, f64::max) + 0.025;
+        for i in 0..n {
+            let p = 1000.0 * 9.81 * (top - s.x[i][1]);
+            s.dfsph.kappa[i] = p / (s.rho_new[i] * s.rho_new[i]);
+        }
+        let op = operator_of!(s, OpenAxes);
+        op.accelerations(&s.dfsph.kappa, &mut s.dfsph.ap);
+        let mut rows: std::collections::BTreeMap<i64, (f64, f64, f64, usize)> = Default::default();
+        for i in 0..n {
+            let e = rows.entry((s.x[i][1] / 0.05) as i64).or_default();
+            e.0 += s.dfsph.ap[i][1] - 9.81;
+            e.1 += s.dfsph.ap[i][0].abs();
+            e.2 += s.rho_new[i];
+            e.3 += 1;
+        }
+        for (r, (ay, ax, rho, c)) in rows {
+            eprintln!("row {r}: mean a_y {:.3} mean |a_x| {:.3} rho {:.2}", ay / c as f64, ax / c as f64, rho / c as f64);
+        }
+    }
+
+    #[test]
+    #[ignore = "exploration"]
+    fn spectral_radius() {
+        let mut s = prepared();
+        let dt2 = s.current.dt * s.current.dt;
+        let n = s.x.len();
+        let mut x: Vec<f64> = (0..n).map(|i| ((i * 7919) % 13) as f64 - 6.0).collect();
+        let mut lambda = 0.0;
+        for _ in 0..300 {
+            s.dfsph.source.fill(0.0);
+            s.dfsph.kappa.clone_from(&x);
+            apply(&mut s, OpenAxes);
+            let y: Vec<f64> = (0..n).map(|i| -s.dfsph.r[i] / (dt2 * s.dfsph.diag[i])).collect();
+            let norm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let xn = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+            lambda = norm / xn;
+            x = y.iter().map(|v| v / norm).collect();
+        }
+        eprintln!("lambda_max(D^-1 A) = {lambda}");
+        let mut idx: Vec<usize> = (0..n).collect();
+        idx.sort_by(|&a, &b| x[b].abs().total_cmp(&x[a].abs()));
+        for &i in idx.iter().take(12) {
+            eprintln!("  x {:?} v {:.3} diag {:.3e} rho {:.1}", s.x[i], x[i], s.dfsph.diag[i], s.rho_new[i]);
+        }
+    }
+
+    #[test]
+    fn the_factor_is_the_diagonal_and_m_a_is_symmetric() {
+        let mut s = prepared();
+        let dt2 = s.current.dt * s.current.dt;
+        let n = s.x.len();
+        // A corner particle and its neighbours (walls on two sides), an
+        // interior particle and its neighbours.
+        let mut picks: Vec<usize> = Vec::new();
+        for centre in [0, n / 2 + 10] {
+            picks.extend(s.neighbours.of(centre).iter().map(|&j| j as usize));
+        }
+        picks.sort_unstable();
+        picks.dedup();
+        let cols: Vec<Vec<f64>> = picks.iter().map(|&j| column(&mut s, j)).collect();
+        for (c, &j) in picks.iter().enumerate() {
+            let d = dt2 * s.dfsph.diag[j];
+            assert!((cols[c][j] - d).abs() <= 1e-9 * d, "A_jj {} against the factor {d}", cols[c][j]);
+            for (e, &k) in picks.iter().enumerate() {
+                let (a, b) = (s.m[k] * cols[c][k], s.m[j] * cols[e][j]);
+                assert!((a - b).abs() <= 1e-9 * d, "M A not symmetric at ({k}, {j}): {a} against {b}");
+            }
+        }
+    }
+}

@@ -1,0 +1,346 @@
+//! DFSPH's solves by faer's matrix-free Krylov solvers: BiCGSTAB and the
+//! conjugate gradient, preconditioned by the system's diagonal (Jacobi).
+//!
+//! The pressure operator ([`Operator`]) is a faer [`LinOp`] over the
+//! neighbour lists; no matrix is assembled. The complementarity `kappa >=
+//! 0` becomes a primal active-set method: the particles that carry
+//! pressure (a positive warm stiffness, or compression left) are solved
+//! for with the others held at zero (their rows the identity, scaled to the
+//! diagonal), then stiffnesses that came out negative leave the set and
+//! particles still compressed join it, until the set holds or the
+//! iterations run out. Every system is `S kappa = M b`, `S = M A` (`M` the
+//! masses: symmetric positive semi-definite, see [`operator`](super::operator)),
+//! restricted to the active set.
+//!
+//! The Krylov vectors are `f64` in both precisions; each application of
+//! the operator computes in the solver's precision `T` through its
+//! executor, in fixed chunk order, so serial and rayon runs agree
+//! bitwise. faer runs its vector operations sequentially (`Par::Seq`):
+//! they are O(n) beside the operator's O(n neighbours), and faer's
+//! parallel reductions would split sums by thread count.
+
+use super::operator::Operator;
+use super::{
+    Solve, apply, check_diverged, jacobi_update, operator_of, report_slot, settings, solve_error,
+    tolerance,
+};
+use crate::cpu_solver::CpuSolver;
+use crate::executor::Executor;
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::matrix_free::bicgstab::{BicgParams, bicgstab, bicgstab_scratch};
+use faer::matrix_free::conjugate_gradient::{CgParams, conjugate_gradient, conjugate_gradient_scratch};
+use faer::matrix_free::{IdentityPrecond, InitialGuessStatus, LinOp, Precond};
+use faer::{Mat, MatMut, MatRef, Par};
+use nalgebra::SVector;
+use sph_core::scene::LinearSolver;
+use sph_core::{Displace, OpenAxes, Real, SolverError};
+use std::fmt;
+
+/// Active-set passes at most per solve.
+const MAX_PASSES: u32 = 16;
+
+/// `S` restricted to the active set: `y_i = m_i (A x)_i` on active rows,
+/// `y_i = m_i A_ii x_i` on the others (which the right-hand side holds at
+/// zero), with `x` zero off the set before `A` is applied.
+struct System<'a, T: Real, const D: usize, X, P> {
+    op: Operator<'a, T, D, X, P>,
+    dt2: T,
+    /// `m_i A_ii`, floored at a tiny positive value.
+    scaled_diag: &'a [f64],
+    active: &'a [bool],
+}
+
+impl<T: Real, const D: usize, X, P> fmt::Debug for System<'_, T, D, X, P> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "DFSPH pressure system ({} unknowns)", self.active.len())
+    }
+}
+
+impl<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync> LinOp<f64>
+    for System<'_, T, D, X, P>
+{
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+
+    fn nrows(&self) -> usize {
+        self.active.len()
+    }
+
+    fn ncols(&self) -> usize {
+        self.active.len()
+    }
+
+    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _: &mut MemStack) {
+        let mut out = out;
+        let n = self.active.len();
+        for c in 0..rhs.ncols() {
+            let kappa: Vec<T> = (0..n)
+                .map(|i| {
+                    if self.active[i] {
+                        T::of(rhs[(i, c)])
+                    } else {
+                        T::zero()
+                    }
+                })
+                .collect();
+            let mut ap = vec![SVector::<T, D>::zeros(); n];
+            let mut div = vec![T::zero(); n];
+            self.op.accelerations(&kappa, &mut ap);
+            self.op.divergence(&ap, &mut div);
+            for i in 0..n {
+                out[(i, c)] = if self.active[i] {
+                    // (A kappa)_i = -dt^2 (D ap)_i.
+                    -(self.dt2 * div[i]).as_f64() * self.op.m[i].as_f64()
+                } else {
+                    self.scaled_diag[i] * rhs[(i, c)]
+                };
+            }
+        }
+    }
+
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, s: &mut MemStack) {
+        self.apply(out, rhs, par, s);
+    }
+}
+
+/// The Jacobi preconditioner: `1 / S_ii`.
+#[derive(Debug)]
+struct Jacobi<'a> {
+    scaled_diag: &'a [f64],
+}
+
+impl LinOp<f64> for Jacobi<'_> {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+
+    fn nrows(&self) -> usize {
+        self.scaled_diag.len()
+    }
+
+    fn ncols(&self) -> usize {
+        self.scaled_diag.len()
+    }
+
+    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _: &mut MemStack) {
+        let mut out = out;
+        for c in 0..rhs.ncols() {
+            for (i, d) in self.scaled_diag.iter().enumerate() {
+                out[(i, c)] = rhs[(i, c)] / d;
+            }
+        }
+    }
+
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, s: &mut MemStack) {
+        self.apply(out, rhs, par, s);
+    }
+}
+
+impl Precond<f64> for Jacobi<'_> {
+    fn apply_in_place_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+
+    fn apply_in_place(&self, rhs: MatMut<'_, f64>, _par: Par, _: &mut MemStack) {
+        let mut rhs = rhs;
+        for c in 0..rhs.ncols() {
+            for (i, d) in self.scaled_diag.iter().enumerate() {
+                rhs[(i, c)] /= d;
+            }
+        }
+    }
+
+    fn conj_apply_in_place(&self, rhs: MatMut<'_, f64>, par: Par, s: &mut MemStack) {
+        self.apply_in_place(rhs, par, s);
+    }
+}
+
+/// Stage: the solve under way by the scene's Krylov solver, from the
+/// start [`start`](super::start) left (stiffnesses and residual).
+pub(super) fn solve_stage<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    let domain = s.model.domain;
+    if domain.is_periodic() {
+        solve(s, &domain)
+    } else {
+        solve(s, OpenAxes)
+    }
+}
+
+fn solve<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync>(
+    s: &mut CpuSolver<T, D, X>,
+    disp: P,
+) -> Result<(), SolverError> {
+    let cfg = settings(&s.model);
+    let which: Solve = s.dfsph.solve;
+    let tol = tolerance(&cfg, which);
+    let n = s.x.len();
+    let rho0 = s.model.rest_density.as_f64();
+    let dt2 = s.current.dt * s.current.dt;
+    let scaled_diag: Vec<f64> = (0..n)
+        .map(|i| {
+            let d = (s.m[i] * s.dfsph.diag[i] * dt2).as_f64();
+            if d > f64::MIN_POSITIVE { d } else { 1.0 }
+        })
+        .collect();
+    // The set: the particles that carry pressure or are compressed.
+    let mut active: Vec<bool> = (0..n)
+        .map(|i| {
+            s.dfsph.diag[i] > T::zero()
+                && (s.dfsph.kappa[i] > T::zero() || s.dfsph.r[i] > T::zero())
+        })
+        .collect();
+    let m_min = s.m.iter().map(|m| m.as_f64()).fold(f64::INFINITY, f64::min);
+    // mean |r_i| <= |r|_2 / sqrt(n) <= |M r|_2 / (m_min sqrt(n)): half the
+    // tolerance, so that the projection's changes fit in the other half.
+    let abs_tolerance = 0.5 * tol * rho0 * (n as f64).sqrt() * m_min;
+    let slot = report_slot(which);
+    let mut iterations = 0u32;
+    let mut error = s.current.residual;
+    for _ in 0..MAX_PASSES {
+        if error <= tol || iterations >= cfg.max_iterations {
+            break;
+        }
+        let before = s.dfsph.kappa.clone();
+        let budget = (cfg.max_iterations - iterations) as usize;
+        let x = krylov_pass(s, disp, &cfg, &active, &scaled_diag, abs_tolerance, budget);
+        iterations += u32::try_from(x.1.max(1)).unwrap_or(u32::MAX);
+        // Project onto kappa >= 0 and take the residual in T.
+        let mut changed = false;
+        for i in 0..n {
+            let k = if active[i] { x.0[i] } else { 0.0 };
+            if active[i] && k <= 0.0 {
+                active[i] = false;
+                changed = true;
+            }
+            // A non-finite iterate stays so: the residual then reports the
+            // solve as diverged.
+            s.dfsph.kappa[i] = if !k.is_finite() || k > 0.0 {
+                T::of(k)
+            } else {
+                T::zero()
+            };
+        }
+        apply(s, disp);
+        let projected = solve_error(s);
+        check_diverged(s, projected)?;
+        if projected >= error {
+            // The set was wrong enough that the pass made things worse:
+            // back to where it started, and Jacobi from there.
+            s.dfsph.kappa = before;
+            apply(s, disp);
+            break;
+        }
+        error = projected;
+        for i in 0..n {
+            if !active[i] && s.dfsph.r[i] > T::zero() && s.dfsph.diag[i] > T::zero() {
+                active[i] = true;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    s.current.residual = error;
+    // Where the active set did not settle: projected Jacobi sweeps.
+    while error > tol && iterations < cfg.max_iterations {
+        jacobi_update(s)?;
+        apply(s, disp);
+        error = solve_error(s);
+        check_diverged(s, error)?;
+        iterations += 1;
+        s.dfsph.reports[slot].jacobi_sweeps += 1;
+    }
+    s.current.residual = error;
+    s.dfsph.reports[slot].iterations = iterations;
+    s.dfsph.reports[slot].error = error;
+    Ok(())
+}
+
+/// One Krylov solve of the system restricted to `active`, from the
+/// current stiffnesses: the iterate and the iterations taken.
+fn krylov_pass<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync>(
+    s: &CpuSolver<T, D, X>,
+    disp: P,
+    cfg: &sph_core::model::Dfsph,
+    active: &[bool],
+    scaled_diag: &[f64],
+    abs_tolerance: f64,
+    budget: usize,
+) -> (Vec<f64>, usize) {
+    let n = s.x.len();
+    let mut x = Mat::<f64>::from_fn(n, 1, |i, _| {
+        if active[i] {
+            s.dfsph.kappa[i].as_f64()
+        } else {
+            0.0
+        }
+    });
+    let b = Mat::<f64>::from_fn(n, 1, |i, _| {
+        if active[i] {
+            s.m[i].as_f64() * s.dfsph.source[i].as_f64()
+        } else {
+            0.0
+        }
+    });
+    let system = System {
+        op: operator_of!(s, disp),
+        dt2: s.current.dt * s.current.dt,
+        scaled_diag,
+        active,
+    };
+    let precond = Jacobi { scaled_diag };
+    let par = Par::Seq;
+    let taken = match cfg.linear_solver {
+        LinearSolver::ConjugateGradient => {
+            let params = CgParams {
+                initial_guess: InitialGuessStatus::MaybeNonZero,
+                abs_tolerance,
+                rel_tolerance: 0.0,
+                max_iters: budget,
+                ..CgParams::default()
+            };
+            let mut mem = MemBuffer::new(conjugate_gradient_scratch(&precond, &system, 1, par));
+            let result = conjugate_gradient(
+                x.as_mut(),
+                &precond,
+                &system,
+                b.as_ref(),
+                params,
+                |_| {},
+                par,
+                MemStack::new(&mut mem),
+            );
+            // A solve stopped by its budget still leaves its iterate.
+            result.map_or(budget, |info| info.iter_count)
+        }
+        _ => {
+            let params = BicgParams {
+                initial_guess: InitialGuessStatus::MaybeNonZero,
+                abs_tolerance,
+                rel_tolerance: 0.0,
+                max_iters: budget,
+                ..BicgParams::default()
+            };
+            let identity = IdentityPrecond { dim: n };
+            let mut mem =
+                MemBuffer::new(bicgstab_scratch(&precond, identity, &system, 1, par));
+            let result = bicgstab(
+                x.as_mut(),
+                &precond,
+                identity,
+                &system,
+                b.as_ref(),
+                params,
+                |_| {},
+                par,
+                MemStack::new(&mut mem),
+            );
+            result.map_or(budget, |info| info.iter_count)
+        }
+    };
+    ((0..n).map(|i| x[(i, 0)]).collect(), taken)
+}
