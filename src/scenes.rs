@@ -23,8 +23,16 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ),
     ("dam-break-2d", include_str!("../scenes/dam-break-2d.toml")),
     (
+        "dam-break-2d-dfsph",
+        include_str!("../scenes/dam-break-2d-dfsph.toml"),
+    ),
+    (
         "hydrostatic-2d",
         include_str!("../scenes/hydrostatic-2d.toml"),
+    ),
+    (
+        "hydrostatic-2d-dfsph",
+        include_str!("../scenes/hydrostatic-2d-dfsph.toml"),
     ),
     (
         "hydrostatic-3d",

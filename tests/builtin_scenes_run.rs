@@ -51,10 +51,28 @@ macro_rules! to_its_end {
 macro_rules! builtin_scene_tests {
     (
         in_conformance: $($c_module:ident => $c_name:literal),* ;
-        here: $($module:ident => $name:literal),* $(,)?
+        here: $($module:ident => $name:literal),* ;
+        cpu_only: $($cpu_module:ident => $cpu_name:literal),* $(,)?
     ) => {
         /// Every scene the tests below cover.
-        const COVERED: &[&str] = &[$($c_name,)* $($name,)*];
+        const COVERED: &[&str] = &[$($c_name,)* $($name,)* $($cpu_name,)*];
+        $(
+            mod $cpu_module {
+                #[test]
+                fn on_rayon() {
+                    super::run_scene($cpu_name, sph::Backend::Rayon, super::Length::Ci);
+                }
+                #[test]
+                fn is_refused_by_the_gpu() {
+                    super::refused_by_the_gpu($cpu_name);
+                }
+                #[test]
+                #[ignore = "a built-in scene to its end on rayon (the closing note reports it)"]
+                fn to_its_end_on_rayon() {
+                    super::run_scene($cpu_name, sph::Backend::Rayon, super::Length::Full);
+                }
+            }
+        )*
         /// The scenes `conformance::seed_containers` runs to their end.
         const IN_CONFORMANCE: &[&str] = &[$($c_name,)*];
         $(
@@ -93,7 +111,27 @@ builtin_scene_tests! {
         hydrostatic_3d => "hydrostatic-3d",
         bowl_3d => "bowl-3d",
         dam_break_3d => "dam-break-3d",
-        seed_40k => "seed-40k",
+        seed_40k => "seed-40k";
+    // DFSPH: the GPU backend does not run it yet (issue 16).
+    cpu_only:
+        dam_break_2d_dfsph => "dam-break-2d-dfsph",
+        hydrostatic_2d_dfsph => "hydrostatic-2d-dfsph",
+}
+
+/// The GPU backend refuses a DFSPH scene with a message that names it and
+/// the backends that run it (where a Vulkan adapter exists at all).
+fn refused_by_the_gpu(name: &str) {
+    let scene = scene(name);
+    match SolverBuilder::new(Backend::Gpu, Precision::F32).build_any(&scene) {
+        Ok(_) => panic!("{name}: the GPU took a DFSPH scene"),
+        Err(e) if e.to_string().contains("DFSPH") => {
+            assert!(e.to_string().contains("rayon"), "{name}: {e}");
+        }
+        // No device to ask (a skip, or a failure where the GPU is required).
+        Err(e) => {
+            let _ = sph_test_support::gpu::or_skip::<(), _>(Err(e), "the GPU's DFSPH refusal");
+        }
+    }
 }
 
 #[test]

@@ -61,8 +61,13 @@ pub struct ReportArgs {
 /// `sph bench` arguments.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// Scenes (built-in names or TOML files), comma separated.
-    #[arg(long, value_delimiter = ',', default_value = "dam-break-2d")]
+    /// Scenes (built-in names or TOML files), comma separated: by default
+    /// the dam break weakly compressible and with DFSPH.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "dam-break-2d,dam-break-2d-dfsph"
+    )]
     pub scene: Vec<String>,
     /// Backends, comma separated.
     #[arg(

@@ -40,9 +40,10 @@ impl Progress {
         }
     }
 
-    /// Reports `fraction` done, at step `step`, time `t`, with throughput.
-    pub fn update(&mut self, fraction: f64, step: u64, t: f64, rate: f64) {
-        let msg = format!("t = {t:.4e}  step {step}  {rate:.3e} particle-steps/s");
+    /// Reports `fraction` done, at step `step`, time `t`, with throughput
+    /// and what else the scheme reports (`extra`, may be empty).
+    pub fn update(&mut self, fraction: f64, step: u64, t: f64, rate: f64, extra: &str) {
+        let msg = format!("t = {t:.4e}  step {step}  {rate:.3e} particle-steps/s{extra}");
         match self {
             Progress::Silent => {}
             Progress::Bar(b) => {

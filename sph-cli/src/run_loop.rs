@@ -3,13 +3,14 @@
 
 use crate::cli::FormatArg;
 use crate::error::{CliError, input};
-use crate::output::{Summary, csv, pvd, vtp, write_atomic};
+use crate::output::{PressureSolves, Summary, csv, pvd, vtp, write_atomic};
 use crate::progress::Progress;
 use crate::resume::{self, RunRecord};
 use crate::run::{chain, is_input_error};
 use crate::signals::{self, Signals};
-use sph::core::Solver;
 use sph::core::scene::Scene;
+use sph::core::scene::{LinearSolver, PressureSolver};
+use sph::core::{Solver, StepStats};
 use sph::{Backend, Precision};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -208,6 +209,7 @@ pub fn drive<const D: usize>(
                     stats.step,
                     solver.time(),
                     n * steps as f64 / stepping.as_secs_f64().max(1e-12),
+                    &solve_line(&ctx.scene, &stats),
                 );
             }
             Err(e) => {
@@ -277,12 +279,18 @@ pub fn drive<const D: usize>(
         max_density_error: stats.max_density_error,
         particles_outside: stats.particles_outside,
         guard_activations: stats.guard_activations,
+        pressure_solves: pressure_solves(&ctx.scene, &stats),
         frames: record.frames,
         status: status.to_owned(),
         interrupted: signal.is_some(),
         signal: signal.map(signals::name),
         error: failure.as_ref().map(ToString::to_string),
-        warnings: record.guard.warning(&ctx.scene).into_iter().collect(),
+        warnings: record
+            .guard
+            .warning(&ctx.scene)
+            .into_iter()
+            .chain(unconverged_warning(&ctx.scene, &stats))
+            .collect(),
         checkpoint_step,
         resumed_at: record.resumed_at.clone(),
         total_wall_s: start.elapsed().as_secs_f64(),
@@ -316,4 +324,69 @@ pub fn drive<const D: usize>(
             None => Ok(()),
         },
     }
+}
+
+/// The scene's DFSPH settings, if it runs DFSPH.
+fn dfsph(scene: &Scene) -> Option<(LinearSolver, u32)> {
+    match scene.physics.pressure {
+        PressureSolver::Dfsph {
+            linear_solver,
+            max_iterations,
+            ..
+        } => Some((linear_solver, max_iterations)),
+        PressureSolver::StateEquation => None,
+    }
+}
+
+/// The progress line's DFSPH part: the latest step's iterations and errors.
+fn solve_line(scene: &Scene, stats: &StepStats) -> String {
+    if dfsph(scene).is_none() {
+        return String::new();
+    }
+    let (v, d) = (&stats.divergence_solve, &stats.density_solve);
+    format!(
+        "  dt {:.2e}  divergence {} it {:.1e}  density {} it {:.1e}{}",
+        stats.dt,
+        v.iterations,
+        v.error,
+        d.iterations,
+        d.error,
+        if stats.unconverged_solves > 0 {
+            format!("  ({} unconverged)", stats.unconverged_solves)
+        } else {
+            String::new()
+        }
+    )
+}
+
+/// summary.json's `pressure_solves`.
+fn pressure_solves(scene: &Scene, stats: &StepStats) -> Option<PressureSolves> {
+    let (solver, _) = dfsph(scene)?;
+    Some(PressureSolves {
+        linear_solver: solver.name().to_owned(),
+        iterations: stats.solve_iterations,
+        iterations_per_step: stats.solve_iterations as f64 / stats.step.max(1) as f64,
+        unconverged: stats.unconverged_solves,
+        last_divergence: (
+            stats.divergence_solve.iterations,
+            stats.divergence_solve.error,
+        ),
+        last_density: (stats.density_solve.iterations, stats.density_solve.error),
+    })
+}
+
+/// A warning where pressure solves stopped at their iteration limit.
+fn unconverged_warning(scene: &Scene, stats: &StepStats) -> Option<String> {
+    let (_, max) = dfsph(scene)?;
+    (stats.unconverged_solves > 0).then(|| {
+        format!(
+            "{} of {} pressure solves stopped at max_iterations = {max} short of their tolerance \
+             (the last step's errors: divergence {:.2e}, density {:.2e}): raise \
+             physics.pressure.max_iterations, or lower time.step.dt_max or lambda_v",
+            stats.unconverged_solves,
+            2 * stats.step,
+            stats.divergence_solve.error,
+            stats.density_solve.error
+        )
+    })
 }

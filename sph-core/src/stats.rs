@@ -44,6 +44,11 @@ pub struct StepStats {
     pub divergence_solve: SolveStats,
     /// DFSPH's density (constant-density) solve in the latest step.
     pub density_solve: SolveStats,
+    /// Pressure solves that stopped at their iteration limit short of
+    /// their tolerance, in total.
+    pub unconverged_solves: u64,
+    /// Pressure-solve iterations, in total.
+    pub solve_iterations: u64,
 }
 
 /// How one pressure solve of a step ended.

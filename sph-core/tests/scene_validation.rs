@@ -282,7 +282,119 @@ fn invalid_scenes() -> Vec<(&'static str, String, &'static str)> {
             ),
             "unknown field `radius`",
         ),
+        (
+            "state equation without an equation of state",
+            replace(
+                "eos = { type = \"tait\", sound_speed = 20.0, gamma = 7.0 }\n",
+                "",
+            ),
+            "physics.eos: missing: the state-equation pressure needs an equation of state",
+        ),
+        (
+            "dfsph with an equation of state",
+            replace(
+                "viscosity = { type = \"mueller\", mu = 0.01 }",
+                "viscosity = { type = \"mueller\", mu = 0.01 }\npressure = { type = \"dfsph\" }",
+            ),
+            "physics.eos: is not used by [physics.pressure] type = \"dfsph\"",
+        ),
+        (
+            "dfsph with artificial viscosity",
+            dfsph(
+                "viscosity = { type = \"mueller\", mu = 0.01 }",
+                "viscosity = { type = \"monaghan\", alpha = 0.1 }",
+            ),
+            "physics.viscosity: `monaghan` is not used by [physics.pressure] type = \"dfsph\"",
+        ),
+        (
+            "dfsph with the seed's pressure form",
+            dfsph(
+                "viscosity = { type = \"mueller\", mu = 0.01 }",
+                "viscosity = { type = \"mueller\", mu = 0.01 }\npressure_form = \"seed\"",
+            ),
+            "physics.pressure_form: `seed` is not used",
+        ),
+        (
+            "dfsph with the continuity density",
+            dfsph(
+                "viscosity = { type = \"mueller\", mu = 0.01 }",
+                "viscosity = { type = \"mueller\", mu = 0.01 }\ndensity = { type = \"continuity\" }",
+            ),
+            "physics.density: the continuity equation is not used",
+        ),
+        (
+            "dfsph with a pressure kernel other than the density's",
+            dfsph("pressure = \"cubic-spline\"", "pressure = \"spiky\""),
+            "physics.kernels.pressure: DFSPH's pressure force takes the density kernel's gradient",
+        ),
+        (
+            "dfsph tolerance out of range",
+            dfsph(
+                "type = \"dfsph\"",
+                "type = \"dfsph\", max_density_error = 0.5",
+            ),
+            "physics.pressure.max_density_error: must be in (0, 0.1]",
+        ),
+        (
+            "dfsph without iterations",
+            dfsph("type = \"dfsph\"", "type = \"dfsph\", max_iterations = 0"),
+            "physics.pressure.max_iterations: must be >= 1, got 0",
+        ),
+        (
+            "unknown linear solver",
+            dfsph(
+                "type = \"dfsph\"",
+                "type = \"dfsph\", linear_solver = \"gmres\"",
+            ),
+            "unknown variant `gmres`",
+        ),
     ]
+}
+
+/// The minimal scene as DFSPH (no equation of state), with `from`
+/// replaced by `to`.
+fn dfsph(from: &str, to: &str) -> String {
+    let text = replace(
+        "eos = { type = \"tait\", sound_speed = 20.0, gamma = 7.0 }",
+        "pressure = { type = \"dfsph\" }",
+    );
+    assert!(
+        text.contains(from),
+        "test set-up: `{from}` not in the DFSPH scene"
+    );
+    text.replacen(from, to, 1)
+}
+
+#[test]
+fn a_dfsph_scene_is_valid_and_resolves_to_its_scheme() {
+    let text = dfsph(
+        "type = \"dfsph\"",
+        "type = \"dfsph\", linear_solver = \"bicgstab\"",
+    );
+    let scene = Scene::from_toml_str(&text).unwrap();
+    let model = sph_core::model::Model::<f64, 2>::new(&scene).unwrap();
+    assert_eq!(model.scheme.name(), "dfsph");
+    assert!(
+        model.pressure.eos.is_none(),
+        "DFSPH computes no equation of state"
+    );
+    assert_eq!(model.sound_speed, 0.0);
+    assert_eq!(model.pressure.form, PressureForm::Symmetric);
+    // The defaults of [physics.pressure].
+    let sph_core::model::SchemeKind::Dfsph(d) = model.scheme else {
+        panic!("not DFSPH");
+    };
+    assert_eq!(
+        (
+            d.max_density_error,
+            d.max_divergence_error,
+            d.max_iterations
+        ),
+        (1e-3, 1e-3, 100)
+    );
+    // A round trip keeps it.
+    let again = Scene::from_toml_str(&scene.to_toml_string().unwrap()).unwrap();
+    assert_eq!(again, scene);
 }
 
 #[test]

@@ -257,12 +257,16 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         };
         let scheme = Arc::clone(&self.scheme);
         self.dfsph.reports = [SolveReport::default(); 2];
+        let before = (self.stats.unconverged_solves, self.stats.solve_iterations);
         let reports = scheme.run(self)?;
         if let SchemeKind::Dfsph(_) = self.model.scheme {
             let [divergence, density] = self.dfsph.reports;
             self.stats.divergence_solve = divergence.stats();
             self.stats.density_solve = density.stats();
             self.stats.iterations = divergence.iterations + density.iterations;
+            self.stats.unconverged_solves =
+                before.0 + u64::from(!divergence.converged) + u64::from(!density.converged);
+            self.stats.solve_iterations = before.1 + u64::from(self.stats.iterations);
         } else {
             self.stats.iterations = reports.iter().map(|r: &IterationReport| r.iterations).sum();
         }

@@ -289,6 +289,8 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             iterations: 0,
             divergence_solve: SolveStats::default(),
             density_solve: SolveStats::default(),
+            unconverged_solves: self.stats.unconverged_solves,
+            solve_iterations: self.stats.solve_iterations,
         };
     }
 }

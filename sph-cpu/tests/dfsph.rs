@@ -1,108 +1,183 @@
 //! DFSPH's contracts on the CPU (Bender & Koschier 2015, 2017): each solve
-//! reaches its tolerance; a settled tank holds rest density and the
-//! hydrostatic pressure; serial and rayon agree bitwise with every linear
-//! solver; Jacobi and the Krylov solvers find the same pressures.
+//! reaches its tolerance and the state it leaves keeps it; the warm start
+//! never starts worse than zero; serial and rayon agree bitwise with every
+//! linear solver; Jacobi and the Krylov solvers find the same pressures;
+//! a saved state resumes bitwise.
 
-use sph_core::Solver;
 use sph_core::scene::{LinearSolver, PressureSolver, Scene};
-use sph_cpu::{CpuSolver, Rayon, Serial};
+use sph_core::{Snapshot, Solver};
+use sph_cpu::{CpuSolver, Executor, Rayon, Serial};
 
-/// hydrostatic-2d-dfsph at `counts` particles across (the tank's
-/// proportions kept).
-fn tank(across: u64, solver: LinearSolver) -> Scene {
-    let mut s = Scene::from_toml_str(include_str!("../../scenes/hydrostatic-2d-dfsph.toml")).unwrap();
+const SOLVERS: [LinearSolver; 3] = [
+    LinearSolver::Jacobi,
+    LinearSolver::Bicgstab,
+    LinearSolver::ConjugateGradient,
+];
+
+/// hydrostatic-2d-dfsph with `across` particles across (its proportions
+/// and h = 4 dx kept), solved by `solver` to `tolerance` (both solves).
+fn tank(across: u64, solver: LinearSolver, tolerance: f64) -> Scene {
+    let mut s =
+        Scene::from_toml_str(include_str!("../../scenes/hydrostatic-2d-dfsph.toml")).unwrap();
     let dx = 1.0 / across as f64;
     s.fluid[0].counts = vec![across, across / 2];
     s.fluid[0].spacing = dx;
     s.fluid[0].origin = vec![0.5 * dx, 0.5 * dx];
     s.physics.smoothing_length = 4.0 * dx;
-    if std::env::var("NOGRAV").is_ok() {
-        s.physics.gravity = vec![0.0, 0.0];
-    }
-    if std::env::var("NODAMP").is_ok() {
-        s.physics.damping = None;
-    }
-    if std::env::var("NOVISC").is_ok() {
-        s.physics.viscosity = sph_core::scene::ViscositySpec::None;
-    }
-    if std::env::var("FLOAT").is_ok() {
-        // The block away from every wall.
-        s.fluid[0].origin = vec![0.3, 0.2];
-    }
-    if let sph_core::scene::TimeStep::Cfl { dt_max, .. } = &mut s.time.step {
-        *dt_max = std::env::var("DTMAX").map_or(*dt_max, |v| v.parse().unwrap());
-    }
-    if let PressureSolver::Dfsph { linear_solver, max_density_error, max_iterations, .. } = &mut s.physics.pressure {
-        *linear_solver = solver;
-        *max_density_error = std::env::var("TOL").map_or(1e-3, |v| v.parse().unwrap());
-        *max_iterations = 1000;
-    }
+    s.physics.pressure = PressureSolver::Dfsph {
+        max_density_error: tolerance,
+        max_divergence_error: tolerance,
+        max_iterations: 2000,
+        linear_solver: solver,
+    };
     s
 }
 
-#[test]
-#[ignore = "exploration"]
-fn explore() {
-    let which = std::env::var("LS").unwrap_or_default();
-    for ls in [LinearSolver::Jacobi, LinearSolver::Bicgstab, LinearSolver::ConjugateGradient] {
-        if !which.is_empty() && !format!("{ls:?}").starts_with(&which) { continue; }
-        let s = tank(40, ls);
-        let mut solver = CpuSolver::<f64, 2, Serial>::new(&s, Serial).unwrap();
-        let t0 = std::time::Instant::now();
-        for k in 0..200 {
-            let st = solver.step().unwrap();
-            if k % 20 == 0 || k < 12 {
-                let snap = solver.snapshot().unwrap();
-                let (mut best, mut ke) = (0usize, 0.0);
-                for i in 0..snap.velocities.len() {
-                    ke += snap.velocities[i].norm_squared();
-                    if snap.velocities[i].norm() > snap.velocities[best].norm() { best = i; }
-                }
-                eprintln!("  ke {ke:.3e} fastest at {:?} v {:?} rho {:.1} p {:.1}", snap.positions[best].as_slice(), snap.velocities[best].as_slice(), snap.densities[best], snap.pressures[best]);
-                let r = solver.solve_reports();
-                eprintln!("{ls:?} step {} t {:.3} dt {:.2e} vmax {:.3e} div {:?} dens {:?} mean err {:.2e}", st.step, st.time, st.dt, st.max_speed, (r[0].iterations, r[0].error, r[0].warm), (r[1].iterations, r[1].error, r[1].warm), st.mean_density_error);
-            }
-        }
-        eprintln!("{:?} {:.2} s", ls, t0.elapsed().as_secs_f64());
-    }
-    let _ = Rayon::global();
+fn solver<X: Executor>(scene: &Scene, exec: X) -> CpuSolver<f64, 2, X> {
+    CpuSolver::<f64, 2, X>::new(scene, exec).unwrap()
+}
+
+/// `mean(max(rho - rho0, 0)) / rho0` of a snapshot's densities.
+fn compression(s: &Snapshot<2>, rho0: f64) -> f64 {
+    s.densities.iter().map(|r| (r - rho0).max(0.0)).sum::<f64>() / (rho0 * s.densities.len() as f64)
 }
 
 #[test]
-#[ignore = "exploration"]
-fn explore_one_step() {
-    for ls in [LinearSolver::Jacobi, LinearSolver::Bicgstab, LinearSolver::ConjugateGradient] {
-        let mut s = tank(40, ls);
-        if let PressureSolver::Dfsph { max_density_error, max_divergence_error, max_iterations, .. } = &mut s.physics.pressure {
-            *max_density_error = 1e-5;
-            *max_divergence_error = 1e-5;
-            *max_iterations = 5000;
+fn every_solve_reaches_its_tolerance_and_the_next_state_keeps_it() {
+    let tol = 1e-4;
+    let scene = tank(40, LinearSolver::Jacobi, tol);
+    let mut s = solver(&scene, Serial);
+    for _ in 0..60 {
+        let stats = s.step().unwrap();
+        for (what, r) in ["divergence", "density"].iter().zip(s.solve_reports()) {
+            assert!(
+                r.converged && r.error <= tol,
+                "step {}: {what} {r:?}",
+                stats.step
+            );
         }
-        let mut solver = CpuSolver::<f64, 2, Serial>::new(&s, Serial).unwrap();
-        for _ in 0..6 {
-            let st = solver.step().unwrap();
-            let snap = solver.snapshot().unwrap();
-            let mut best = 0;
-            for i in 0..snap.velocities.len() {
-                if snap.velocities[i].norm() > snap.velocities[best].norm() { best = i; }
-            }
-            let r = solver.solve_reports();
-            eprintln!("{ls:?} step {} dt {:.1e} vmax {:.3e} at {:?} p {:.0} div {:?} dens {:?}", st.step, st.dt, st.max_speed, snap.positions[best].as_slice(), snap.pressures[best], (r[0].iterations, r[0].jacobi_sweeps, r[0].error), (r[1].iterations, r[1].jacobi_sweeps, r[1].error));
+        assert_eq!(stats.unconverged_solves, 0);
+    }
+    // The density the moved particles sum to, computed afresh by the next
+    // step, holds the solve's prediction (to its linearisation).
+    let mut worst: f64 = 0.0;
+    for _ in 0..20 {
+        s.step().unwrap();
+        worst = worst.max(compression(&s.snapshot().unwrap(), 1000.0));
+    }
+    assert!(
+        worst <= 3.0 * tol,
+        "the moved particles are compressed by {worst:.2e} on average"
+    );
+}
+
+#[test]
+fn the_warm_start_never_starts_worse_than_zero() {
+    let scene = tank(40, LinearSolver::Jacobi, 1e-4);
+    let mut s = solver(&scene, Serial);
+    let mut warm = 0;
+    for _ in 0..40 {
+        s.step().unwrap();
+        for r in s.solve_reports() {
+            assert!(r.start_error <= r.cold_error, "{r:?}");
+            warm += usize::from(r.warm);
         }
+    }
+    // The warm start was taken (the test means something), and where it
+    // was, it started below the cold error.
+    assert!(warm > 20, "the warm start was taken in {warm} of 80 solves");
+}
+
+#[test]
+fn serial_and_rayon_agree_bitwise_with_every_linear_solver() {
+    for ls in SOLVERS {
+        let scene = tank(24, ls, 1e-4);
+        let mut a = solver(&scene, Serial);
+        let mut b = solver(&scene, Rayon::with_threads(3).unwrap());
+        for _ in 0..15 {
+            a.step().unwrap();
+            b.step().unwrap();
+        }
+        let (sa, sb) = (a.snapshot().unwrap(), b.snapshot().unwrap());
+        assert_eq!(sa.positions, sb.positions, "{ls:?}");
+        assert_eq!(sa.velocities, sb.velocities, "{ls:?}");
+        assert_eq!(sa.pressures, sb.pressures, "{ls:?}");
+        assert_eq!(a.stats(), b.stats(), "{ls:?}");
     }
 }
 
 #[test]
-#[ignore = "exploration"]
-fn explore_initial_density() {
-    let s = tank(40, LinearSolver::Jacobi);
-    let solver = CpuSolver::<f64, 2, Serial>::new(&s, Serial).unwrap();
-    let snap = solver.snapshot().unwrap();
-    let mut idx: Vec<usize> = (0..snap.densities.len()).collect();
-    idx.sort_by(|&a, &b| snap.densities[b].total_cmp(&snap.densities[a]));
-    for &i in idx.iter().take(10) {
-        eprintln!("rho {:.3} at {:?}", snap.densities[i], snap.positions[i].as_slice());
+fn krylov_and_jacobi_find_the_same_pressures() {
+    // A tank 30 steps into settling, then one step by each solver from the
+    // same state, each to a tight tolerance.
+    let mut settling = solver(&tank(24, LinearSolver::Jacobi, 1e-4), Serial);
+    for _ in 0..30 {
+        settling.step().unwrap();
     }
-    let interior: Vec<f64> = (0..snap.densities.len()).filter(|&i| snap.positions[i][1] < 0.35).map(|i| snap.densities[i]).collect();
-    eprintln!("below 0.35: mean {:.4} min {:.4}", interior.iter().sum::<f64>() / interior.len() as f64, interior.iter().copied().fold(f64::MAX, f64::min));
+    let state = settling.save_state().unwrap();
+    let pressures: Vec<Vec<f64>> = SOLVERS
+        .iter()
+        .map(|&ls| {
+            let mut scene = tank(24, ls, 1e-7);
+            if let PressureSolver::Dfsph { max_iterations, .. } = &mut scene.physics.pressure {
+                *max_iterations = 20_000;
+            }
+            let mut s = solver(&scene, Serial);
+            s.restore_state(&state).unwrap();
+            s.step().unwrap();
+            let r = s.solve_reports();
+            assert!(r.iter().all(|r| r.converged), "{ls:?}: {r:?}");
+            s.snapshot().unwrap().pressures
+        })
+        .collect();
+    let scale = pressures[0].iter().copied().fold(0.0, f64::max);
+    for (k, p) in pressures.iter().enumerate().skip(1) {
+        let worst = p
+            .iter()
+            .zip(&pressures[0])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            worst <= 1e-3 * scale,
+            "{:?}: pressures differ from Jacobi's by {worst:.3e} Pa (largest {scale:.3e})",
+            SOLVERS[k]
+        );
+    }
+}
+
+#[test]
+fn a_saved_state_resumes_bitwise() {
+    let scene = tank(24, LinearSolver::Jacobi, 1e-4);
+    let mut through = solver(&scene, Serial);
+    for _ in 0..10 {
+        through.step().unwrap();
+    }
+    let state = through.save_state().unwrap();
+    assert_eq!(
+        state.carried.len(),
+        3 * through.len(),
+        "three carried fields"
+    );
+    let mut resumed = solver(&scene, Serial);
+    resumed.restore_state(&state).unwrap();
+    for _ in 0..10 {
+        through.step().unwrap();
+        resumed.step().unwrap();
+    }
+    assert_eq!(
+        through.snapshot().unwrap().positions,
+        resumed.snapshot().unwrap().positions
+    );
+    assert_eq!(through.stats(), resumed.stats());
+}
+
+#[test]
+fn the_step_is_bound_by_the_flow_not_a_speed_of_sound() {
+    // At rest nothing but gravity limits the CFL step: dt_max (5 ms) is
+    // taken, 50 times the weakly compressible tank's acoustic step.
+    let scene = tank(24, LinearSolver::Jacobi, 1e-3);
+    let mut s = solver(&scene, Serial);
+    let stats = s.step().unwrap();
+    assert_eq!(stats.dt, 5e-3);
+    assert_eq!(s.model().sound_speed, 0.0);
 }

@@ -567,6 +567,8 @@ impl<const D: usize> GpuSolver<D> {
             iterations: last(st::ITERATIONS, u64::from(self.stats.iterations)) as u32,
             divergence_solve: SolveStats::default(),
             density_solve: SolveStats::default(),
+            unconverged_solves: 0,
+            solve_iterations: 0,
         };
     }
 

@@ -9,5 +9,5 @@ mod vtk;
 
 pub use atomic::write_atomic;
 pub use csv::csv;
-pub use summary::Summary;
+pub use summary::{PressureSolves, Summary};
 pub use vtk::{pvd, vtp};

@@ -36,6 +36,9 @@ pub struct Summary {
     pub particles_outside: u64,
     /// How often the non-penetration guard acted.
     pub guard_activations: u64,
+    /// DFSPH's pressure solves (absent for other schemes).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pressure_solves: Option<PressureSolves>,
     /// Frames written.
     pub frames: usize,
     /// `completed`, `interrupted` or `failed`.
@@ -59,4 +62,21 @@ pub struct Summary {
     pub resumed_at: Vec<u64>,
     /// Wall time of this invocation, output included.
     pub total_wall_s: f64,
+}
+
+/// How DFSPH's pressure solves went over the run.
+#[derive(Debug, Default, Serialize)]
+pub struct PressureSolves {
+    /// The linear solver (`jacobi`, `bicgstab`, `conjugate-gradient`).
+    pub linear_solver: String,
+    /// Iterations of both solves, in total.
+    pub iterations: u64,
+    /// Their mean per step.
+    pub iterations_per_step: f64,
+    /// Solves that stopped at `max_iterations` short of their tolerance.
+    pub unconverged: u64,
+    /// The last step's divergence solve: iterations and error reached.
+    pub last_divergence: (u32, f64),
+    /// The last step's density solve: iterations and error reached.
+    pub last_density: (u32, f64),
 }

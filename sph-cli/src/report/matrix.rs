@@ -1,14 +1,16 @@
 //! What `sph report` runs: around a baseline per scene (rayon, f64, the
 //! scene's kernel and CFL step), one factor at a time: resolution (three
 //! particle counts), backend, precision, time step (CFL factors, fixed dt),
-//! kernel, density model, wall layering and diffusion limiter, and for the
+//! kernel, density model, wall layering and diffusion limiter, the
+//! implicit pressure solver (DFSPH, with each linear solver), and for the
 //! dam break wall friction and the smoothing length.
 
 use crate::error::CliError;
 use crate::scene_source::load;
 use sph::core::kernels::KernelKind;
 use sph::core::scene::{
-    BoundaryModel, DensitySpec, ParticleVolume, Scene, TimeStep, WallFriction, WallLayers,
+    BoundaryModel, DensitySpec, LinearSolver, ParticleVolume, PressureSolver, Scene, TimeStep,
+    WallFriction, WallLayers,
 };
 use sph::validation::WATER_KINEMATIC_VISCOSITY;
 use sph::{Backend, Precision, SolverBuilder};
@@ -187,6 +189,31 @@ pub fn plans(quick: bool, gpu: bool) -> Result<Vec<Plan>, CliError> {
                 s,
                 "friction",
                 "wall friction (Spalding, water)".into(),
+                rayon64.clone(),
+            ));
+        }
+        // The implicit pressure solver: the scene's DFSPH twin (its
+        // built-in `-dfsph` scene) at the baseline's size, with each
+        // linear solver (Jacobi alone in the quick report).
+        let twin = load(&format!("{name}-dfsph"), &[])?.scene;
+        let solvers: &[LinearSolver] = if quick {
+            &[LinearSolver::Jacobi]
+        } else {
+            &[
+                LinearSolver::Jacobi,
+                LinearSolver::Bicgstab,
+                LinearSolver::ConjugateGradient,
+            ]
+        };
+        for &ls in solvers {
+            let mut s = sph::scenes::resized(&twin, base_n);
+            if let PressureSolver::Dfsph { linear_solver, .. } = &mut s.physics.pressure {
+                *linear_solver = ls;
+            }
+            out.push(plan(
+                s,
+                "pressure solver",
+                format!("DFSPH ({})", ls.name()),
                 rayon64.clone(),
             ));
         }

@@ -46,7 +46,9 @@ pub enum CheckpointError {
     #[error("not an sph checkpoint (it does not start with the checkpoint signature)")]
     Foreign,
     /// Written in a format version this build does not read.
-    #[error("checkpoint format version {found}; this sph reads versions {OLDEST_VERSION} to {VERSION}")]
+    #[error(
+        "checkpoint format version {found}; this sph reads versions {OLDEST_VERSION} to {VERSION}"
+    )]
     Version {
         /// The file's version.
         found: u32,
@@ -247,6 +249,8 @@ fn put_stats(w: &mut Writer, s: &StepStats) {
         w.f64(solve.error);
         w.u32(u32::from(solve.converged));
     }
+    w.u64(s.unconverged_solves);
+    w.u64(s.solve_iterations);
 }
 
 fn get_solve(r: &mut Reader<'_>, w: &str) -> Result<SolveStats, CheckpointError> {
@@ -281,6 +285,8 @@ fn get_stats(r: &mut Reader<'_>, version: u32) -> Result<StepStats, CheckpointEr
     if version >= 2 {
         stats.divergence_solve = get_solve(r, w)?;
         stats.density_solve = get_solve(r, w)?;
+        stats.unconverged_solves = r.u64(w)?;
+        stats.solve_iterations = r.u64(w)?;
     }
     Ok(stats)
 }

@@ -2,7 +2,7 @@
 //! interpreted.
 
 use super::{
-    Continuity, Dfsph, DensityModel, FrictionModel, Model, PressureModel, SchemeKind, TimeStepping,
+    Continuity, DensityModel, Dfsph, FrictionModel, Model, PressureModel, SchemeKind, TimeStepping,
     Viscosity, WallKind, WallsModel,
 };
 use crate::domain::Domain;

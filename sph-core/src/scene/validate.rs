@@ -1,8 +1,8 @@
 //! Scene validation: every problem at once, each with its field path.
 
 use super::{
-    BoundaryModel, DensitySpec, PressureForm, PressureSolver, Problems, Scene,
-    TimeStep, ViscositySpec, WallFriction, short,
+    BoundaryModel, DensitySpec, PressureForm, PressureSolver, Problems, Scene, TimeStep,
+    ViscositySpec, WallFriction, short,
 };
 use crate::eos::EosSpec;
 use crate::geometry::Sdf;
@@ -219,7 +219,9 @@ impl Scene {
         self.validate_pressure_solver(p);
         match ph.eos {
             None => {}
-            Some(EosSpec::Linear { stiffness, .. }) => p.positive("physics.eos.stiffness", stiffness),
+            Some(EosSpec::Linear { stiffness, .. }) => {
+                p.positive("physics.eos.stiffness", stiffness)
+            }
             Some(EosSpec::Tait {
                 sound_speed, gamma, ..
             }) => {
@@ -301,6 +303,15 @@ impl Scene {
                     p.push(
                         "physics.pressure_form",
                         format!("`seed` {unused}, whose pressure force is the symmetric form: remove it or write \"symmetric\""),
+                    );
+                }
+                if ph.kernels.pressure != ph.kernels.density {
+                    p.push(
+                        "physics.kernels.pressure",
+                        format!(
+                            "DFSPH's pressure force takes the density kernel's gradient (its pressure system is the summed density's time derivative): set pressure = \"{}\" like density, not `{}`",
+                            ph.kernels.density, ph.kernels.pressure
+                        ),
                     );
                 }
                 if !ph.density.is_summation() {

@@ -350,12 +350,13 @@ fn relaxation<T: Real, const D: usize, X: Executor>(
         if first {
             // A deterministic start with every mode in it.
             let id = &s.id;
-            s.exec.for_chunks(&mut s.carried[field.clone()], |start, v| {
-                for (k, v) in v.iter_mut().enumerate() {
-                    let h = id[start + k].wrapping_mul(2_654_435_761);
-                    *v = T::of(f64::from(h >> 8) / f64::from(1u32 << 24) - 0.5);
-                }
-            });
+            s.exec
+                .for_chunks(&mut s.carried[field.clone()], |start, v| {
+                    for (k, v) in v.iter_mut().enumerate() {
+                        let h = id[start + k].wrapping_mul(2_654_435_761);
+                        *v = T::of(f64::from(h >> 8) / f64::from(1u32 << 24) - 0.5);
+                    }
+                });
         }
         let mut lambda = 0.0;
         s.dfsph.source.fill(T::zero());
@@ -388,11 +389,12 @@ fn relaxation<T: Real, const D: usize, X: Executor>(
             lambda = ny / nx;
             let scale = T::of(1.0 / ny);
             let y = &s.dfsph.r;
-            s.exec.for_chunks(&mut s.carried[field.clone()], |start, v| {
-                for (k, v) in v.iter_mut().enumerate() {
-                    *v = y[start + k] * scale;
-                }
-            });
+            s.exec
+                .for_chunks(&mut s.carried[field.clone()], |start, v| {
+                    for (k, v) in v.iter_mut().enumerate() {
+                        *v = y[start + k] * scale;
+                    }
+                });
         }
         s.dfsph.omega = if lambda > 0.0 {
             (RELAXATION / lambda).min(MAX_OMEGA)
@@ -698,17 +700,16 @@ mod tests {
 
     /// A 20 x 10 DFSPH tank after its step's factors and time step.
     fn prepared() -> CpuSolver<f64, 2, Serial> {
-        let mut scene = Scene::from_toml_str(include_str!(
-            "../../../scenes/hydrostatic-2d-dfsph.toml"
-        ))
-        .unwrap_or_else(|e| panic!("{e}"));
+        let mut scene =
+            Scene::from_toml_str(include_str!("../../../scenes/hydrostatic-2d-dfsph.toml"))
+                .unwrap_or_else(|e| panic!("{e}"));
         let dx = 0.05;
         scene.fluid[0].counts = vec![20, 10];
         scene.fluid[0].spacing = dx;
         scene.fluid[0].origin = vec![0.5 * dx, 0.5 * dx];
         scene.physics.smoothing_length = 4.0 * dx;
-        let mut s = CpuSolver::<f64, 2, Serial>::new(&scene, Serial)
-            .unwrap_or_else(|e| panic!("{e}"));
+        let mut s =
+            CpuSolver::<f64, 2, Serial>::new(&scene, Serial).unwrap_or_else(|e| panic!("{e}"));
         s.current.number = 1;
         s.neighbour_stage();
         s.density_stage();
@@ -735,10 +736,18 @@ mod tests {
         s.current.number = 1;
         for node in &scheme.nodes {
             if let Node::Stage(st) = node {
-                if st.name == "drift" { break; }
+                if st.name == "drift" {
+                    break;
+                }
                 (st.run)(&mut s).unwrap_or_else(|e| panic!("{e}"));
             } else if let Node::Iterate(it) = node {
-                for _ in 0..2000 { for b in &it.body { if let Node::Stage(st) = b { (st.run)(&mut s).unwrap(); } } }
+                for _ in 0..2000 {
+                    for b in &it.body {
+                        if let Node::Stage(st) = b {
+                            (st.run)(&mut s).unwrap();
+                        }
+                    }
+                }
             }
         }
         let n = s.x.len();
@@ -751,11 +760,24 @@ mod tests {
         let mut worst = (0.0f64, 0usize);
         for i in 0..n {
             let d = (s.rho_new[i] - predicted[i]).abs();
-            if d > worst.0 { worst = (d, i); }
+            if d > worst.0 {
+                worst = (d, i);
+            }
         }
         let i = worst.1;
-        eprintln!("dt {dt:e} worst |rho - predicted| {:.4} at {:?} rho {:.3} predicted {:.3} v {:?} kappa {:.3e}", worst.0, s.x[i].as_slice(), s.rho_new[i], predicted[i], s.v_new[i].as_slice(), s.dfsph.kappa[i]);
-        let mean: f64 = (0..n).map(|i| (s.rho_new[i] - predicted[i]).abs()).sum::<f64>() / n as f64;
+        eprintln!(
+            "dt {dt:e} worst |rho - predicted| {:.4} at {:?} rho {:.3} predicted {:.3} v {:?} kappa {:.3e}",
+            worst.0,
+            s.x[i].as_slice(),
+            s.rho_new[i],
+            predicted[i],
+            s.v_new[i].as_slice(),
+            s.dfsph.kappa[i]
+        );
+        let mean: f64 = (0..n)
+            .map(|i| (s.rho_new[i] - predicted[i]).abs())
+            .sum::<f64>()
+            / n as f64;
         eprintln!("mean {mean:.5}");
     }
 
@@ -780,7 +802,12 @@ mod tests {
             e.3 += 1;
         }
         for (r, (ay, ax, rho, c)) in rows {
-            eprintln!("row {r}: mean a_y {:.3} mean |a_x| {:.3} rho {:.2}", ay / c as f64, ax / c as f64, rho / c as f64);
+            eprintln!(
+                "row {r}: mean a_y {:.3} mean |a_x| {:.3} rho {:.2}",
+                ay / c as f64,
+                ax / c as f64,
+                rho / c as f64
+            );
         }
     }
 
@@ -796,7 +823,9 @@ mod tests {
             s.dfsph.source.fill(0.0);
             s.dfsph.kappa.clone_from(&x);
             apply(&mut s, OpenAxes);
-            let y: Vec<f64> = (0..n).map(|i| -s.dfsph.r[i] / (dt2 * s.dfsph.diag[i])).collect();
+            let y: Vec<f64> = (0..n)
+                .map(|i| -s.dfsph.r[i] / (dt2 * s.dfsph.diag[i]))
+                .collect();
             let norm = y.iter().map(|v| v * v).sum::<f64>().sqrt();
             let xn = x.iter().map(|v| v * v).sum::<f64>().sqrt();
             lambda = norm / xn;
@@ -806,8 +835,110 @@ mod tests {
         let mut idx: Vec<usize> = (0..n).collect();
         idx.sort_by(|&a, &b| x[b].abs().total_cmp(&x[a].abs()));
         for &i in idx.iter().take(12) {
-            eprintln!("  x {:?} v {:.3} diag {:.3e} rho {:.1}", s.x[i], x[i], s.dfsph.diag[i], s.rho_new[i]);
+            eprintln!(
+                "  x {:?} v {:.3} diag {:.3e} rho {:.1}",
+                s.x[i], x[i], s.dfsph.diag[i], s.rho_new[i]
+            );
         }
+    }
+
+    /// Runs the step's stages of `s` up to (and with) `last`, each solve
+    /// to its tolerance.
+    fn run_until(s: &mut CpuSolver<f64, 2, Serial>, last: &str) {
+        let scheme = std::sync::Arc::clone(&s.scheme);
+        s.current.number = s.stats.step + 1;
+        s.dfsph.reports = [SolveReport::default(); 2];
+        for node in &scheme.nodes {
+            match node {
+                Node::Stage(st) => {
+                    (st.run)(s).unwrap_or_else(|e| panic!("{e}"));
+                    if st.name == last {
+                        return;
+                    }
+                }
+                Node::Iterate(it) => {
+                    for _ in 0..it.max_iterations {
+                        for b in &it.body {
+                            if let Node::Stage(st) = b {
+                                (st.run)(s).unwrap_or_else(|e| panic!("{e}"));
+                            }
+                        }
+                        if (it.residual)(s) <= it.tolerance {
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// `(D u)_i` by brute force over every pair within h (no neighbour
+    /// list), with the walls' rate.
+    fn divergence_by_brute_force(s: &CpuSolver<f64, 2, Serial>, u: &[SVector<f64, 2>]) -> Vec<f64> {
+        use sph_core::kernels::Kernel;
+        let kernel = &s.model.density.kernel;
+        (0..s.x.len())
+            .map(|i| {
+                let mut rate = 0.0;
+                for j in 0..s.x.len() {
+                    let r = s.x[i] - s.x[j];
+                    if j != i && r.norm() < s.model.h {
+                        rate += s.m[j] * (u[i] - u[j]).dot(&kernel.grad_w(&r));
+                    }
+                }
+                if let Some(w) = s.walls.sample(&s.x[i]) {
+                    rate += s.walls.density_rate(&w, &u[i]);
+                }
+                rate
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_divergence_solve_leaves_no_compressing_velocity() {
+        let mut s = prepared();
+        // A velocity field that compresses: every particle towards the
+        // tank's centre line.
+        for k in 0..s.x.len() {
+            s.v[k] = SVector::<f64, 2>::new(0.5 - s.x[k][0], 0.0) * 4.0;
+        }
+        run_until(&mut s, "divergence finish");
+        let tol = settings(&s.model).max_divergence_error;
+        let dt = s.current.dt;
+        let rate = divergence_by_brute_force(&s, &s.v_new);
+        let before = divergence_by_brute_force(&s, &s.v);
+        let mean = |r: &[f64]| {
+            r.iter().map(|r| (dt * r).max(0.0)).sum::<f64>() / (1000.0 * r.len() as f64)
+        };
+        assert!(
+            mean(&before) > 5.0 * tol,
+            "the field compresses: {:.2e}",
+            mean(&before)
+        );
+        assert!(
+            mean(&rate) <= tol,
+            "left {:.2e} per step, tolerance {tol:e}",
+            mean(&rate)
+        );
+        assert!(s.dfsph.reports[0].converged);
+    }
+
+    #[test]
+    fn the_density_solve_predicts_rest_density() {
+        let mut s = prepared();
+        run_until(&mut s, "density finish");
+        let tol = settings(&s.model).max_density_error;
+        let dt = s.current.dt;
+        let rate = divergence_by_brute_force(&s, &s.v_new);
+        let compression = (0..s.x.len())
+            .map(|i| (s.rho_new[i] + dt * rate[i] - 1000.0).max(0.0))
+            .sum::<f64>()
+            / (1000.0 * s.x.len() as f64);
+        assert!(
+            compression <= tol,
+            "predicted compression {compression:.2e}, tolerance {tol:e}"
+        );
+        assert!(s.dfsph.reports[1].converged);
     }
 
     #[test]
@@ -826,10 +957,17 @@ mod tests {
         let cols: Vec<Vec<f64>> = picks.iter().map(|&j| column(&mut s, j)).collect();
         for (c, &j) in picks.iter().enumerate() {
             let d = dt2 * s.dfsph.diag[j];
-            assert!((cols[c][j] - d).abs() <= 1e-9 * d, "A_jj {} against the factor {d}", cols[c][j]);
+            assert!(
+                (cols[c][j] - d).abs() <= 1e-9 * d,
+                "A_jj {} against the factor {d}",
+                cols[c][j]
+            );
             for (e, &k) in picks.iter().enumerate() {
                 let (a, b) = (s.m[k] * cols[c][k], s.m[j] * cols[e][j]);
-                assert!((a - b).abs() <= 1e-9 * d, "M A not symmetric at ({k}, {j}): {a} against {b}");
+                assert!(
+                    (a - b).abs() <= 1e-9 * d,
+                    "M A not symmetric at ({k}, {j}): {a} against {b}"
+                );
             }
         }
     }

@@ -28,7 +28,9 @@ use crate::cpu_solver::CpuSolver;
 use crate::executor::Executor;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::matrix_free::bicgstab::{BicgParams, bicgstab, bicgstab_scratch};
-use faer::matrix_free::conjugate_gradient::{CgParams, conjugate_gradient, conjugate_gradient_scratch};
+use faer::matrix_free::conjugate_gradient::{
+    CgParams, conjugate_gradient, conjugate_gradient_scratch,
+};
 use faer::matrix_free::{IdentityPrecond, InitialGuessStatus, LinOp, Precond};
 use faer::{Mat, MatMut, MatRef, Par};
 use nalgebra::SVector;
@@ -326,8 +328,7 @@ fn krylov_pass<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync>(
                 ..BicgParams::default()
             };
             let identity = IdentityPrecond { dim: n };
-            let mut mem =
-                MemBuffer::new(bicgstab_scratch(&precond, identity, &system, 1, par));
+            let mut mem = MemBuffer::new(bicgstab_scratch(&precond, identity, &system, 1, par));
             let result = bicgstab(
                 x.as_mut(),
                 &precond,
