@@ -194,9 +194,10 @@ impl<T: Real, const D: usize> Walls<T, D> {
     }
 
     /// The density map's hydrostatic wall pressure term (Adami, Hu & Adams
-    /// 2012: the wall's fluid at the particle's pressure plus `rho0 g . (y
-    /// - x)`): the part of [`acceleration`](Self::acceleration) beyond the
-    /// wall at the particle's own pressure; zero for other models.
+    /// 2012: the wall's fluid at the particle's pressure plus
+    /// `rho0 g . (y - x)`): the part of [`acceleration`](Self::acceleration)
+    /// beyond the wall at the particle's own pressure; zero for other
+    /// models.
     #[inline]
     pub fn hydrostatic_acceleration(&self, s: &WallSample<T, D>, p: T, rho: T) -> SVector<T, D> {
         match &self.model {

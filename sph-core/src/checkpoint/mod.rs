@@ -343,7 +343,7 @@ fn get_state<const D: usize>(
         carried,
     };
     state
-        .check(n, if n == 0 { 0 } else { carried_len / n })
+        .check(n, carried_len.checked_div(n).unwrap_or(0))
         .map_err(|e| CheckpointError::Malformed(e.to_string()))?;
     Ok(state)
 }

@@ -729,91 +729,32 @@ mod tests {
     }
 
     #[test]
-    #[ignore = "exploration"]
-    fn prediction_matches() {
+    fn the_moved_particles_sum_to_the_predicted_density() {
+        // The solve's linear model: the density the step's move produces,
+        // summed afresh, is the predicted `rho0 + r` (to the model's
+        // linearisation in dt).
         let mut s = prepared();
-        let scheme = std::sync::Arc::clone(&s.scheme);
-        s.current.number = 1;
-        for node in &scheme.nodes {
-            if let Node::Stage(st) = node {
-                if st.name == "drift" {
-                    break;
-                }
-                (st.run)(&mut s).unwrap_or_else(|e| panic!("{e}"));
-            } else if let Node::Iterate(it) = node {
-                for _ in 0..2000 {
-                    for b in &it.body {
-                        if let Node::Stage(st) = b {
-                            (st.run)(&mut s).unwrap();
-                        }
-                    }
-                }
-            }
-        }
-        let n = s.x.len();
-        let predicted: Vec<f64> = (0..n).map(|i| 1000.0 + s.dfsph.r[i]).collect();
+        run_until(&mut s, "density finish");
+        let predicted: Vec<f64> = s.dfsph.r.iter().map(|r| 1000.0 + r).collect();
         let dt = s.current.dt;
-        let xs: Vec<_> = (0..n).map(|i| s.x[i] + s.v_new[i] * dt).collect();
-        s.x = xs;
+        let moved: Vec<_> = s.x.iter().zip(&s.v_new).map(|(x, v)| x + v * dt).collect();
+        s.x = moved;
         s.neighbour_stage();
         s.density_stage();
-        let mut worst = (0.0f64, 0usize);
-        for i in 0..n {
-            let d = (s.rho_new[i] - predicted[i]).abs();
-            if d > worst.0 {
-                worst = (d, i);
-            }
-        }
-        let i = worst.1;
-        eprintln!(
-            "dt {dt:e} worst |rho - predicted| {:.4} at {:?} rho {:.3} predicted {:.3} v {:?} kappa {:.3e}",
-            worst.0,
-            s.x[i].as_slice(),
-            s.rho_new[i],
-            predicted[i],
-            s.v_new[i].as_slice(),
-            s.dfsph.kappa[i]
-        );
-        let mean: f64 = (0..n)
-            .map(|i| (s.rho_new[i] - predicted[i]).abs())
-            .sum::<f64>()
-            / n as f64;
-        eprintln!("mean {mean:.5}");
+        let worst = s
+            .rho_new
+            .iter()
+            .zip(&predicted)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(worst <= 0.1, "worst |rho - predicted| {worst:.3e} kg/m^3");
     }
 
     #[test]
-    #[ignore = "exploration"]
-    fn hydrostatic_balance() {
-        let mut s = prepared();
-        let n = s.x.len();
-        let top = s.x.iter().map(|x| x[1]).fold(f64::MIN, f64::max) + 0.025;
-        for i in 0..n {
-            let p = 1000.0 * 9.81 * (top - s.x[i][1]);
-            s.dfsph.kappa[i] = p / (s.rho_new[i] * s.rho_new[i]);
-        }
-        let op = operator_of!(s, OpenAxes);
-        op.accelerations(&s.dfsph.kappa, &mut s.dfsph.ap);
-        let mut rows: std::collections::BTreeMap<i64, (f64, f64, f64, usize)> = Default::default();
-        for i in 0..n {
-            let e = rows.entry((s.x[i][1] / 0.05) as i64).or_default();
-            e.0 += s.dfsph.ap[i][1] - 9.81;
-            e.1 += s.dfsph.ap[i][0].abs();
-            e.2 += s.rho_new[i];
-            e.3 += 1;
-        }
-        for (r, (ay, ax, rho, c)) in rows {
-            eprintln!(
-                "row {r}: mean a_y {:.3} mean |a_x| {:.3} rho {:.2}",
-                ay / c as f64,
-                ax / c as f64,
-                rho / c as f64
-            );
-        }
-    }
-
-    #[test]
-    #[ignore = "exploration"]
-    fn spectral_radius() {
+    fn the_relaxation_estimate_is_the_largest_eigenvalue() {
+        // 300 power iterations against the relaxation stage's estimate
+        // (omega = 1 / lambda_max of diag(A)^-1 A), well above 2 at h = 4
+        // dx, where the paper's omega = 1 diverges.
         let mut s = prepared();
         let dt2 = s.current.dt * s.current.dt;
         let n = s.x.len();
@@ -831,15 +772,13 @@ mod tests {
             lambda = norm / xn;
             x = y.iter().map(|v| v / norm).collect();
         }
-        eprintln!("lambda_max(D^-1 A) = {lambda}");
-        let mut idx: Vec<usize> = (0..n).collect();
-        idx.sort_by(|&a, &b| x[b].abs().total_cmp(&x[a].abs()));
-        for &i in idx.iter().take(12) {
-            eprintln!(
-                "  x {:?} v {:.3} diag {:.3e} rho {:.1}",
-                s.x[i], x[i], s.dfsph.diag[i], s.rho_new[i]
-            );
-        }
+        assert!(lambda > 2.0 && lambda < 20.0, "lambda_max = {lambda}");
+        relaxation(&mut s).unwrap_or_else(|e| panic!("{e}"));
+        let estimate = 1.0 / s.dfsph.omega;
+        assert!(
+            (estimate - lambda).abs() <= 0.05 * lambda,
+            "estimated {estimate}, power iteration {lambda}"
+        );
     }
 
     /// Runs the step's stages of `s` up to (and with) `last`, each solve

@@ -211,15 +211,15 @@ fn solve<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync>(
         iterations += u32::try_from(x.1.max(1)).unwrap_or(u32::MAX);
         // Project onto kappa >= 0 and take the residual in T.
         let mut changed = false;
-        for i in 0..n {
-            let k = if active[i] { x.0[i] } else { 0.0 };
-            if active[i] && k <= 0.0 {
-                active[i] = false;
+        for ((a, kappa), &x) in active.iter_mut().zip(&mut s.dfsph.kappa).zip(&x.0) {
+            let k = if *a { x } else { 0.0 };
+            if *a && k <= 0.0 {
+                *a = false;
                 changed = true;
             }
             // A non-finite iterate stays so: the residual then reports the
             // solve as diverged.
-            s.dfsph.kappa[i] = if !k.is_finite() || k > 0.0 {
+            *kappa = if !k.is_finite() || k > 0.0 {
                 T::of(k)
             } else {
                 T::zero()
@@ -236,9 +236,9 @@ fn solve<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync>(
             break;
         }
         error = projected;
-        for i in 0..n {
-            if !active[i] && s.dfsph.r[i] > T::zero() && s.dfsph.diag[i] > T::zero() {
-                active[i] = true;
+        for (i, a) in active.iter_mut().enumerate() {
+            if !*a && s.dfsph.r[i] > T::zero() && s.dfsph.diag[i] > T::zero() {
+                *a = true;
                 changed = true;
             }
         }
