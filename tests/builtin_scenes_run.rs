@@ -25,6 +25,11 @@ const FULL_IN_CI: u64 = 1_000;
 /// Steps that larger scenes take in the normal test command.
 const CI_STEPS: u64 = 500;
 
+/// Steps of the DFSPH scenes in the normal test command: each takes
+/// several times a wcsph step's time (hydrostatic-2d-dfsph's 300 steps
+/// took 122 s here in f32), and their whole runs are ignored tests.
+const DFSPH_CI_STEPS: u64 = 60;
+
 /// The guard's share of particle-steps above which a run counts as
 /// unstable (`sph run` warns at 10 % over a frame interval).
 pub const GUARD_SHARE: f64 = 0.10;
@@ -60,7 +65,11 @@ macro_rules! builtin_scene_tests {
             mod $cpu_module {
                 #[test]
                 fn on_rayon() {
-                    super::run_scene($cpu_name, sph::Backend::Rayon, super::Length::Ci);
+                    super::run_scene(
+                        $cpu_name,
+                        sph::Backend::Rayon,
+                        super::Length::Steps(super::DFSPH_CI_STEPS),
+                    );
                 }
                 #[test]
                 fn is_refused_by_the_gpu() {
@@ -178,6 +187,8 @@ enum Length {
     Ci,
     /// To the end.
     Full,
+    /// This many steps, or to the end if that comes first.
+    Steps(u64),
 }
 
 /// The built-in scene `name`, checked against its registry entry.
@@ -193,6 +204,7 @@ fn run_scene(name: &str, backend: Backend, length: Length) {
     let scene = scene(name);
     let steps = match length {
         Length::Ci if scene.particle_count() > FULL_IN_CI => CI_STEPS,
+        Length::Steps(k) => k,
         _ => u64::MAX,
     };
     let built = SolverBuilder::new(backend, Precision::F32).build_any(&scene);
@@ -226,7 +238,13 @@ fn run_scene(name: &str, backend: Backend, length: Length) {
             stats.time
         );
     } else {
-        assert_eq!(stats.step, steps, "{what}: took {} steps", stats.step);
+        // Its steps, or its end if that comes first (DFSPH's long steps).
+        assert!(
+            stats.step == steps || stats.time >= scene.time.duration * (1.0 - 1e-9),
+            "{what}: took {} steps to t = {}",
+            stats.step,
+            stats.time
+        );
     }
     assert_eq!(
         stats.particles_outside, 0,

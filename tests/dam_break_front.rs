@@ -158,3 +158,43 @@ fn surge_front_converges_away_from_the_experiments() {
 fn converges_at_160_columns() {
     converges([40, 80, 160]);
 }
+
+#[test]
+#[ignore = "minutes: DFSPH against WCSPH on the dam break, recorded in docs/validation.md and BENCHMARKS.md"]
+fn dfsph_front_and_wall_time_against_wcsph() {
+    // The shipped scenes (h = 2.6 dx) at 40 and 80 columns (3,200 and
+    // 12,800 particles), rayon f64: steps, wall time and the mean front
+    // error of each scheme. Issue 16's targets: mean dt at least 5 times
+    // WCSPH's, wall time per simulated second at least 3 times lower from
+    // 10,000 particles, front error no larger.
+    for columns in [40u64, 80] {
+        for name in ["dam-break-2d", "dam-break-2d-dfsph"] {
+            let shipped = Scene::from_toml_str(sph::scenes::builtin(name).unwrap()).unwrap();
+            let scene = sph::scenes::resized(&shipped, 2 * columns * columns);
+            let mut solver = SolverBuilder::new(Backend::Rayon, Precision::F64)
+                .build::<2>(&scene)
+                .unwrap();
+            let start = std::time::Instant::now();
+            let front = surge_front_error(solver.as_mut(), &scene, None).unwrap();
+            let wall = start.elapsed().as_secs_f64();
+            let stats = solver.stats();
+            let errors: Vec<String> = front
+                .mean_error
+                .iter()
+                .map(|(s, e)| format!("{s} {:.2} %", 100.0 * e))
+                .collect();
+            eprintln!(
+                "{name} at {} particles: {} steps (mean dt {:.3e} s), {wall:.1} s wall to t = {:.3}, \
+                 {} solve iterations, {} unconverged solves; front error {}",
+                scene.particle_count(),
+                stats.step,
+                stats.time / stats.step.max(1) as f64,
+                stats.time,
+                stats.solve_iterations,
+                stats.unconverged_solves,
+                errors.join(", ")
+            );
+            assert!(front.mean_error.iter().all(|(_, e)| e.is_finite()));
+        }
+    }
+}

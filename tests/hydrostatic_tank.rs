@@ -33,7 +33,7 @@
 
 #![allow(clippy::unwrap_used, clippy::print_stderr)] // a test reports
 
-use sph::core::scene::{BoundaryModel, DensitySpec, Scene};
+use sph::core::scene::{BoundaryModel, DensitySpec, LinearSolver, PressureSolver, Scene};
 use sph::validation::{Hydrostatic, hydrostatic_error};
 use sph::{Backend, Precision, SolverBuilder};
 
@@ -130,4 +130,30 @@ fn penalty_walls_on_the_hydrostatic_tank_are_measured() {
     let m = measure::<2>(&scene);
     eprintln!("hydrostatic-2d (penalty): {m:?}");
     assert!(m.l2_all.is_finite() && m.bottom.is_finite());
+}
+
+#[test]
+#[ignore = "minutes: DFSPH on the 2D tank with each linear solver, recorded in docs/validation.md"]
+fn dfsph_on_the_2d_tank_is_measured() {
+    // Issue 16's targets (L2 <= 1 %, no energy growth, the mean density
+    // error within max_density_error every step) are not met yet: this
+    // records where DFSPH stands, held only to staying in the tank.
+    for solver in [
+        LinearSolver::Jacobi,
+        LinearSolver::Bicgstab,
+        LinearSolver::ConjugateGradient,
+    ] {
+        let mut scene = builtin("hydrostatic-2d-dfsph");
+        if let PressureSolver::Dfsph { linear_solver, .. } = &mut scene.physics.pressure {
+            *linear_solver = solver;
+        }
+        let start = std::time::Instant::now();
+        let m = measure::<2>(&scene);
+        eprintln!(
+            "hydrostatic-2d-dfsph ({}): {m:?} in {:.1} s",
+            solver.name(),
+            start.elapsed().as_secs_f64()
+        );
+        assert_eq!(m.outside, 0, "{}: particles left the tank", solver.name());
+    }
 }

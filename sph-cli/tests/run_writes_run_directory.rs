@@ -303,7 +303,8 @@ fn scenes_lists_every_builtin_scene_with_a_description() {
     let o = sph(&["scenes"]);
     assert!(o.status.success());
     let text = String::from_utf8_lossy(&o.stdout);
-    assert_eq!(text.lines().count(), 13);
+    assert_eq!(text.lines().count(), sph::scenes::names().count());
+    assert_eq!(text.lines().count(), 15, "{text}");
     assert!(
         text.lines().all(|l| l.split_whitespace().count() > 3),
         "{text}"

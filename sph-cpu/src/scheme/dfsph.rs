@@ -132,6 +132,10 @@ pub(crate) struct DfsphWork<T, const D: usize> {
     pub solve: Solve,
     /// The Jacobi relaxation of the step.
     pub omega: f64,
+    /// The solve's error after its previous iteration, and how many
+    /// iterations in a row raised it.
+    pub previous: f64,
+    pub rises: u32,
     /// The reports of the latest step: divergence, density.
     pub reports: [SolveReport; 2],
 }
@@ -446,9 +450,19 @@ fn divergence_source<T: Real, const D: usize, X: Executor>(
     ) -> Result<(), SolverError> {
         let dt = s.current.dt;
         operator_of!(s, disp).divergence(&s.v, &mut s.dfsph.source);
-        s.exec.for_chunks(&mut s.dfsph.source, |_, b| {
-            for b in b.iter_mut() {
-                *b *= dt;
+        // Particles short of neighbours (a free surface, a splash) are
+        // left out of the divergence solve, as Bender & Koschier leave out
+        // those with few neighbours: a pair of droplets closing in has a
+        // tiny diagonal, and its stiffness blew them apart (the
+        // 12,800-particle dam break's splash reached 3 km/s).
+        let (rho, sparse) = (&s.rho_new, s.model.rest_density * T::of(SPARSE));
+        s.exec.for_chunks(&mut s.dfsph.source, |start, b| {
+            for (k, b) in b.iter_mut().enumerate() {
+                *b = if rho[start + k] < sparse {
+                    T::zero()
+                } else {
+                    *b * dt
+                };
             }
         });
         // The divergence stiffness scales as 1 / dt: it is carried as
@@ -514,6 +528,8 @@ fn start<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
         }
     };
     s.current.residual = start_error;
+    s.dfsph.previous = start_error;
+    s.dfsph.rises = 0;
     s.dfsph.reports[report_slot(solve)] = SolveReport {
         cold_error: cold,
         start_error,
@@ -576,6 +592,7 @@ fn apply_stage<T: Real, const D: usize, X: Executor>(
 ) -> Result<(), SolverError> {
     with_displacement!(s, apply);
     let error = solve_error(s);
+    watch_growth(s, error);
     s.current.residual = error;
     let slot = report_slot(s.dfsph.solve);
     let report = &mut s.dfsph.reports[slot];
@@ -583,6 +600,36 @@ fn apply_stage<T: Real, const D: usize, X: Executor>(
     report.error = error;
     check_diverged(s, error)
 }
+
+/// Halves the Jacobi relaxation when the error has risen [`RISES`]
+/// iterations in a row: the eigenvalue estimate behind it is one power
+/// iteration per step behind a flow that changes its neighbourhoods fast
+/// (an impact), and an estimate short of the largest eigenvalue lets its
+/// mode grow (the 12,800-particle dam break diverged at its wall impact).
+pub(super) fn watch_growth<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+    error: f64,
+) {
+    let work = &mut s.dfsph;
+    work.rises = if error > work.previous {
+        work.rises + 1
+    } else {
+        0
+    };
+    work.previous = error;
+    if work.rises >= RISES {
+        work.omega *= 0.5;
+        work.rises = 0;
+    }
+}
+
+/// Below this share of the rest density a particle is short of
+/// neighbours and takes no part in the divergence solve.
+pub const SPARSE: f64 = 0.9;
+
+/// Iterations in a row of a rising error after which the Jacobi
+/// relaxation is halved.
+const RISES: u32 = 3;
 
 /// `Unstable` where the solve's error is not finite or has grown far
 /// beyond its start.
@@ -669,8 +716,9 @@ fn predict<T: Real, const D: usize, X: Executor>(
     Ok(())
 }
 
-/// Stage: the corrected velocities `v* + dt ap`, and the pressures `p =
-/// kappa rho^2` the step reports.
+/// Stage: the corrected velocities `v* + dt ap`, and the pressures the
+/// step reports: `p = (kappa + kappa_div) rho^2`, both solves' (each
+/// pushes over the step's dt at its positions).
 fn density_finish<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
@@ -682,11 +730,16 @@ fn density_finish<T: Real, const D: usize, X: Executor>(
             *vn += ap[start + k] * dt;
         }
     });
+    // Both solves push within the step, at its positions and over its
+    // dt: the pressure that acted is their stiffnesses' sum (the
+    // divergence solve's carried as kappa dt).
+    let n = s.x.len();
     let (kappa, rho) = (&s.dfsph.kappa, &s.rho_new);
+    let divergence = &s.carried[n..2 * n];
     s.exec.for_chunks(&mut s.p_new, |start, p| {
         for (k, p) in p.iter_mut().enumerate() {
             let i = start + k;
-            *p = kappa[i] * rho[i] * rho[i];
+            *p = (kappa[i] + divergence[i] / dt) * rho[i] * rho[i];
         }
     });
     Ok(())
@@ -846,8 +899,17 @@ mod tests {
         let dt = s.current.dt;
         let rate = divergence_by_brute_force(&s, &s.v_new);
         let before = divergence_by_brute_force(&s, &s.v);
+        // Over the particles the solve covers (not those short of
+        // neighbours, SPARSE), the mean is taken over all particles.
+        let covered: Vec<bool> = s.rho_new.iter().map(|&r| r >= SPARSE * 1000.0).collect();
+        assert!(covered.iter().filter(|&&c| c).count() > s.x.len() / 2);
         let mean = |r: &[f64]| {
-            r.iter().map(|r| (dt * r).max(0.0)).sum::<f64>() / (1000.0 * r.len() as f64)
+            r.iter()
+                .zip(&covered)
+                .filter(|(_, c)| **c)
+                .map(|(r, _)| (dt * r).max(0.0))
+                .sum::<f64>()
+                / (1000.0 * r.len() as f64)
         };
         assert!(
             mean(&before) > 5.0 * tol,

@@ -22,7 +22,7 @@
 use super::operator::Operator;
 use super::{
     Solve, apply, check_diverged, jacobi_update, operator_of, report_slot, settings, solve_error,
-    tolerance,
+    tolerance, watch_growth,
 };
 use crate::cpu_solver::CpuSolver;
 use crate::executor::Executor;
@@ -248,10 +248,13 @@ fn solve<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync>(
     }
     s.current.residual = error;
     // Where the active set did not settle: projected Jacobi sweeps.
+    s.dfsph.previous = error;
+    s.dfsph.rises = 0;
     while error > tol && iterations < cfg.max_iterations {
         jacobi_update(s)?;
         apply(s, disp);
         error = solve_error(s);
+        watch_growth(s, error);
         check_diverged(s, error)?;
         iterations += 1;
         s.dfsph.reports[slot].jacobi_sweeps += 1;
