@@ -629,7 +629,7 @@ pub const SPARSE: f64 = 0.9;
 
 /// Iterations in a row of a rising error after which the Jacobi
 /// relaxation is halved.
-const RISES: u32 = 3;
+const RISES: u32 = 10;
 
 /// `Unstable` where the solve's error is not finite or has grown far
 /// beyond its start.
