@@ -2,7 +2,7 @@
 //! pressure solver, no equation of state.
 //!
 //! A step: neighbours, summed density, DFSPH's factors (the diagonal of the
-//! pressure system, [`operator`]), the non-pressure forces, the time step
+//! pressure system, `dfsph/operator.rs`), the non-pressure forces, the time step
 //! (CFL on velocity, forces and viscosity: no speed of sound), the
 //! **divergence solve** (pressures that make the velocity field free of
 //! divergence, `D v = 0`), the predicted velocities `v* = v + dt a`, the
@@ -15,7 +15,7 @@
 //! = p / rho^2 >= 0` (walls and neighbours push, never pull): `A kappa = b`
 //! where `kappa > 0`, `A kappa >= b` (no compression left) where `kappa =
 //! 0`. `linear_solver = "jacobi"` is the paper's relaxed Jacobi iteration,
-//! projected onto `kappa >= 0`; the Krylov solvers ([`krylov`]) solve the
+//! projected onto `kappa >= 0`; the Krylov solvers (`dfsph/krylov.rs`) solve the
 //! system on an active set. Both stop on the solve's mean relative
 //! compression, `mean(max(r_i, 0)) / rho0` with `r = b - A kappa`, and
 //! start from the previous step's stiffnesses (warm start) unless those
