@@ -159,21 +159,12 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
     model: &Model<T, D>,
 ) -> Scheme<CpuSolver<T, D, X>> {
     let cfg = settings(model);
-    let mut nodes: Vec<Node<CpuSolver<T, D, X>>> = vec![
-        Node::stage("reorder", CpuSolver::reorder_stage),
-        Node::stage("neighbours", |s| {
-            s.neighbour_stage();
-            Ok(())
-        }),
-        Node::stage("density", |s| {
-            s.density_stage();
-            Ok(())
-        }),
-        Node::stage("check density", CpuSolver::check_density_stage),
+    let mut nodes: Vec<Node<CpuSolver<T, D, X>>> = super::summed_density_opening();
+    nodes.extend([
         Node::stage("factors", factors),
         Node::stage("non-pressure forces", non_pressure_forces),
         Node::stage("time step", CpuSolver::time_step_stage),
-    ];
+    ]);
     // Every solver needs the relaxation: the Krylov solves finish with
     // Jacobi sweeps where their active set does not settle.
     nodes.push(Node::stage("relaxation", relaxation));

@@ -28,3 +28,22 @@ pub(crate) fn for_model<T: Real, const D: usize, X: Executor>(
         SchemeKind::Dfsph(_) => dfsph::scheme(model),
     }
 }
+
+/// The stages wcsph and DFSPH open every step with: reorder, neighbours
+/// (and wall samples), density (summed, or the continuity equation's
+/// carried), and its check before anything moves.
+pub(crate) fn summed_density_opening<T: Real, const D: usize, X: Executor>()
+-> Vec<Node<CpuSolver<T, D, X>>> {
+    vec![
+        Node::stage("reorder", CpuSolver::reorder_stage),
+        Node::stage("neighbours", |s| {
+            s.neighbour_stage();
+            Ok(())
+        }),
+        Node::stage("density", |s| {
+            s.density_stage();
+            Ok(())
+        }),
+        Node::stage("check density", CpuSolver::check_density_stage),
+    ]
+}

@@ -18,24 +18,15 @@ use sph_core::{Displace, OpenAxes, Real, SolverError};
 pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
     model: &Model<T, D>,
 ) -> Scheme<CpuSolver<T, D, X>> {
-    let mut nodes: Vec<Node<CpuSolver<T, D, X>>> = vec![
-        Node::stage("reorder", CpuSolver::reorder_stage),
-        Node::stage("neighbours", |s| {
-            s.neighbour_stage();
-            Ok(())
-        }),
-        Node::stage("density", |s| {
-            s.density_stage();
-            Ok(())
-        }),
-        Node::stage("check density", CpuSolver::check_density_stage),
-        Node::stage("forces", |s| {
+    let mut nodes: Vec<Node<CpuSolver<T, D, X>>> = super::summed_density_opening();
+    nodes.extend([
+        Node::stage("forces", |s: &mut CpuSolver<T, D, X>| {
             s.force_stage();
             Ok(())
         }),
         Node::stage("time step", CpuSolver::time_step_stage),
         Node::stage("kick", kick),
-    ];
+    ]);
     if model.density.continuity.is_some() {
         nodes.push(Node::stage("continuity", continuity));
     }
