@@ -125,13 +125,10 @@ impl LinOp<f64> for Jacobi<'_> {
         self.scaled_diag.len()
     }
 
-    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _: &mut MemStack) {
+    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, s: &mut MemStack) {
         let mut out = out;
-        for c in 0..rhs.ncols() {
-            for (i, d) in self.scaled_diag.iter().enumerate() {
-                out[(i, c)] = rhs[(i, c)] / d;
-            }
-        }
+        out.copy_from(rhs);
+        self.apply_in_place(out, par, s);
     }
 
     fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, s: &mut MemStack) {
