@@ -390,7 +390,7 @@ fn a_dfsph_scene_is_valid_and_resolves_to_its_scheme() {
             d.max_divergence_error,
             d.max_iterations
         ),
-        (1e-3, 1e-3, 100)
+        (1e-3, 1e-3, 1000)
     );
     // A round trip keeps it.
     let again = Scene::from_toml_str(&scene.to_toml_string().unwrap()).unwrap();

@@ -26,8 +26,13 @@ pub enum PressureSolver {
         /// at most this; in (0, 0.1], default 1e-3.
         #[serde(default = "default_divergence_error")]
         max_divergence_error: f64,
-        /// The most iterations of each solve per step, >= 1 (default 100).
-        /// A solve that stops here is reported with the error it reached.
+        /// The most iterations of each solve per step, >= 1 (default
+        /// 1000). A cap against a solve that cannot converge, not the
+        /// accuracy (the tolerances are): a step that builds pressure from
+        /// zero (a column released) needs hundreds of Jacobi sweeps at
+        /// 10,000 particles, and stopped at 100 the 12,800-particle dam
+        /// break fell into its floor and burst (docs/validation.md). A solve
+        /// that stops here is reported with the error it reached.
         #[serde(default = "default_max_iterations")]
         max_iterations: u32,
         /// The linear solver of each pressure solve (default `jacobi`).
@@ -61,7 +66,7 @@ fn default_divergence_error() -> f64 {
 }
 
 fn default_max_iterations() -> u32 {
-    100
+    1000
 }
 
 impl PressureSolver {

@@ -148,7 +148,7 @@ fn settings<T: Real, const D: usize>(model: &Model<T, D>) -> Dfsph {
         _ => Dfsph {
             max_density_error: 1e-3,
             max_divergence_error: 1e-3,
-            max_iterations: 100,
+            max_iterations: 1000,
             linear_solver: LinearSolver::Jacobi,
         },
     }
