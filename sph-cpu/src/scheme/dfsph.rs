@@ -120,6 +120,8 @@ impl SolveReport {
 pub(crate) struct DfsphWork<T, const D: usize> {
     /// `A_ii / dt^2` per particle.
     pub diag: Vec<T>,
+    /// The step's pair gradients ([`operator::pair_gradients`]).
+    pub grads: Vec<Vec<SVector<T, D>>>,
     /// The solve's source `b` (density units).
     pub source: Vec<T>,
     /// The solve's unknown, `kappa`.
@@ -207,18 +209,17 @@ fn solve_node<T: Real, const D: usize, X: Executor>(
     }
 }
 
-/// Builds the [`Operator`] of solver `s` with displacements by `disp`.
+/// Builds the [`Operator`] of solver `s` (after the factors stage: it
+/// reads the step's pair gradients).
 macro_rules! operator_of {
-    ($s:expr, $disp:expr) => {
+    ($s:expr) => {
         Operator {
             exec: &$s.exec,
-            model: &$s.model,
             walls: &$s.walls,
-            disp: $disp,
-            x: &$s.x,
             m: &$s.m,
             neighbours: &$s.neighbours,
             wall: &$s.wall,
+            grads: &$s.dfsph.grads,
         }
     };
 }
@@ -237,7 +238,8 @@ macro_rules! with_displacement {
     }};
 }
 
-/// Stage: DFSPH's factors, `A_ii / dt^2`, once per step.
+/// Stage: the step's pair gradients and DFSPH's factors, `A_ii / dt^2`,
+/// once per step.
 fn factors<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
@@ -252,7 +254,15 @@ fn factors<T: Real, const D: usize, X: Executor>(
         work.kappa.resize(n, T::zero());
         work.ap.resize(n, SVector::zeros());
         work.r.resize(n, T::zero());
-        operator_of!(s, disp).diagonal(&mut s.dfsph.diag);
+        operator::pair_gradients(
+            &s.exec,
+            &s.model,
+            disp,
+            &s.x,
+            &s.neighbours,
+            &mut s.dfsph.grads,
+        );
+        operator_of!(s).diagonal(&mut s.dfsph.diag);
         Ok(())
     }
     with_displacement!(s, run)
@@ -335,9 +345,8 @@ fn non_pressure_forces<T: Real, const D: usize, X: Executor>(
 fn relaxation<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
-    fn run<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+    fn run<T: Real, const D: usize, X: Executor>(
         s: &mut CpuSolver<T, D, X>,
-        disp: P,
     ) -> Result<(), SolverError> {
         let n = s.x.len();
         let field = 2 * n..3 * n;
@@ -359,7 +368,7 @@ fn relaxation<T: Real, const D: usize, X: Executor>(
             s.dfsph.kappa.copy_from_slice(&s.carried[field.clone()]);
             // r = -dt^2 D(-G v)... with b = 0: r = -A v.
             s.current.dt = T::one();
-            apply(s, disp);
+            apply(s);
             let diag = &s.dfsph.diag;
             let r = &mut s.dfsph.r;
             s.exec.for_chunks(r, |start, r| {
@@ -399,7 +408,7 @@ fn relaxation<T: Real, const D: usize, X: Executor>(
         Ok(())
     }
     let dt = s.current.dt;
-    let result = with_displacement!(s, run);
+    let result = run(s);
     s.current.dt = dt;
     result
 }
@@ -435,32 +444,26 @@ fn compression<T: Real, X: Executor>(exec: &X, r: &[T], rho0: f64) -> f64 {
 fn divergence_source<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
-    fn run<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
-        s: &mut CpuSolver<T, D, X>,
-        disp: P,
-    ) -> Result<(), SolverError> {
-        let dt = s.current.dt;
-        operator_of!(s, disp).divergence(&s.v, &mut s.dfsph.source);
-        // Particles short of neighbours (a free surface, a splash) are
-        // left out of the divergence solve, as Bender & Koschier leave out
-        // those with few neighbours: a pair of droplets closing in has a
-        // tiny diagonal, and its stiffness blew them apart (the
-        // 12,800-particle dam break's splash reached 3 km/s).
-        let (rho, sparse) = (&s.rho_new, s.model.rest_density * T::of(SPARSE));
-        s.exec.for_chunks(&mut s.dfsph.source, |start, b| {
-            for (k, b) in b.iter_mut().enumerate() {
-                *b = if rho[start + k] < sparse {
-                    T::zero()
-                } else {
-                    *b * dt
-                };
-            }
-        });
-        // The divergence stiffness scales as 1 / dt: it is carried as
-        // kappa dt.
-        start(s, disp, Solve::Divergence, T::one() / dt)
-    }
-    with_displacement!(s, run)
+    let dt = s.current.dt;
+    operator_of!(s).divergence(&s.v, &mut s.dfsph.source);
+    // Particles short of neighbours (a free surface, a splash) are
+    // left out of the divergence solve, as Bender & Koschier leave out
+    // those with few neighbours: a pair of droplets closing in has a
+    // tiny diagonal, and its stiffness blew them apart (the
+    // 12,800-particle dam break's splash reached 3 km/s).
+    let (rho, sparse) = (&s.rho_new, s.model.rest_density * T::of(SPARSE));
+    s.exec.for_chunks(&mut s.dfsph.source, |start, b| {
+        for (k, b) in b.iter_mut().enumerate() {
+            *b = if rho[start + k] < sparse {
+                T::zero()
+            } else {
+                *b * dt
+            };
+        }
+    });
+    // The divergence stiffness scales as 1 / dt: it is carried as
+    // kappa dt.
+    start(s, Solve::Divergence, T::one() / dt)
 }
 
 /// Stage: the density solve's source `b = rho* - rho0`, `rho* = rho + dt D
@@ -468,28 +471,21 @@ fn divergence_source<T: Real, const D: usize, X: Executor>(
 fn density_source<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
-    fn run<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
-        s: &mut CpuSolver<T, D, X>,
-        disp: P,
-    ) -> Result<(), SolverError> {
-        let dt = s.current.dt;
-        operator_of!(s, disp).divergence(&s.v_new, &mut s.dfsph.source);
-        let (rho, rho0) = (&s.rho_new, s.model.rest_density);
-        s.exec.for_chunks(&mut s.dfsph.source, |start, b| {
-            for (k, b) in b.iter_mut().enumerate() {
-                *b = rho[start + k] + dt * *b - rho0;
-            }
-        });
-        start(s, disp, Solve::Density, T::one())
-    }
-    with_displacement!(s, run)
+    let dt = s.current.dt;
+    operator_of!(s).divergence(&s.v_new, &mut s.dfsph.source);
+    let (rho, rho0) = (&s.rho_new, s.model.rest_density);
+    s.exec.for_chunks(&mut s.dfsph.source, |start, b| {
+        for (k, b) in b.iter_mut().enumerate() {
+            *b = rho[start + k] + dt * *b - rho0;
+        }
+    });
+    start(s, Solve::Density, T::one())
 }
 
 /// Starts `solve`: the warm start (the carried stiffnesses times `scale`)
 /// or zero, whichever leaves the smaller error; sets the residual.
-fn start<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+fn start<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
-    disp: P,
     solve: Solve,
     scale: T,
 ) -> Result<(), SolverError> {
@@ -504,7 +500,7 @@ fn start<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
         }
     });
     let warm_error = if carried.iter().any(|&k| k != T::zero()) {
-        apply(s, disp);
+        apply(s);
         Some(solve_error(s))
     } else {
         None
@@ -539,12 +535,9 @@ fn report_slot(solve: Solve) -> usize {
 }
 
 /// `ap = -G kappa` and `r = b - A kappa = b + dt^2 D ap`.
-fn apply<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
-    s: &mut CpuSolver<T, D, X>,
-    disp: P,
-) {
+fn apply<T: Real, const D: usize, X: Executor>(s: &mut CpuSolver<T, D, X>) {
     let dt2 = s.current.dt * s.current.dt;
-    let op = operator_of!(s, disp);
+    let op = operator_of!(s);
     op.accelerations(&s.dfsph.kappa, &mut s.dfsph.ap);
     op.divergence(&s.dfsph.ap, &mut s.dfsph.r);
     let b = &s.dfsph.source;
@@ -581,7 +574,7 @@ pub(super) fn jacobi_update<T: Real, const D: usize, X: Executor>(
 fn apply_stage<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
-    with_displacement!(s, apply);
+    apply(s);
     let error = solve_error(s);
     watch_growth(s, error);
     s.current.residual = error;
@@ -768,7 +761,7 @@ mod tests {
         s.dfsph.source.fill(0.0);
         s.dfsph.kappa.fill(0.0);
         s.dfsph.kappa[j] = 1.0;
-        apply(s, OpenAxes);
+        apply(s);
         s.dfsph.r.iter().map(|r| -r).collect()
     }
 
@@ -807,7 +800,7 @@ mod tests {
         for _ in 0..300 {
             s.dfsph.source.fill(0.0);
             s.dfsph.kappa.clone_from(&x);
-            apply(&mut s, OpenAxes);
+            apply(&mut s);
             let y: Vec<f64> = (0..n)
                 .map(|i| -s.dfsph.r[i] / (dt2 * s.dfsph.diag[i]))
                 .collect();

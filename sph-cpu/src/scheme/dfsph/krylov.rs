@@ -35,7 +35,7 @@ use faer::matrix_free::{IdentityPrecond, InitialGuessStatus, LinOp, Precond};
 use faer::{Mat, MatMut, MatRef, Par};
 use nalgebra::SVector;
 use sph_core::scene::LinearSolver;
-use sph_core::{Displace, OpenAxes, Real, SolverError};
+use sph_core::{Real, SolverError};
 use std::fmt;
 
 /// Active-set passes at most per solve.
@@ -44,23 +44,21 @@ const MAX_PASSES: u32 = 16;
 /// `S` restricted to the active set: `y_i = m_i (A x)_i` on active rows,
 /// `y_i = m_i A_ii x_i` on the others (which the right-hand side holds at
 /// zero), with `x` zero off the set before `A` is applied.
-struct System<'a, T: Real, const D: usize, X, P> {
-    op: Operator<'a, T, D, X, P>,
+struct System<'a, T: Real, const D: usize, X> {
+    op: Operator<'a, T, D, X>,
     dt2: T,
     /// `m_i A_ii`, floored at a tiny positive value.
     scaled_diag: &'a [f64],
     active: &'a [bool],
 }
 
-impl<T: Real, const D: usize, X, P> fmt::Debug for System<'_, T, D, X, P> {
+impl<T: Real, const D: usize, X> fmt::Debug for System<'_, T, D, X> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "DFSPH pressure system ({} unknowns)", self.active.len())
     }
 }
 
-impl<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync> LinOp<f64>
-    for System<'_, T, D, X, P>
-{
+impl<T: Real, const D: usize, X: Executor> LinOp<f64> for System<'_, T, D, X> {
     fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
         StackReq::EMPTY
     }
@@ -160,18 +158,6 @@ impl Precond<f64> for Jacobi<'_> {
 pub(super) fn solve_stage<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
-    let domain = s.model.domain;
-    if domain.is_periodic() {
-        solve(s, &domain)
-    } else {
-        solve(s, OpenAxes)
-    }
-}
-
-fn solve<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync>(
-    s: &mut CpuSolver<T, D, X>,
-    disp: P,
-) -> Result<(), SolverError> {
     let cfg = settings(&s.model);
     let which: Solve = s.dfsph.solve;
     let tol = tolerance(&cfg, which);
@@ -204,7 +190,7 @@ fn solve<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync>(
         }
         let before = s.dfsph.kappa.clone();
         let budget = (cfg.max_iterations - iterations) as usize;
-        let x = krylov_pass(s, disp, &cfg, &active, &scaled_diag, abs_tolerance, budget);
+        let x = krylov_pass(s, &cfg, &active, &scaled_diag, abs_tolerance, budget);
         iterations += u32::try_from(x.1.max(1)).unwrap_or(u32::MAX);
         // Project onto kappa >= 0 and take the residual in T.
         let mut changed = false;
@@ -222,14 +208,14 @@ fn solve<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync>(
                 T::zero()
             };
         }
-        apply(s, disp);
+        apply(s);
         let projected = solve_error(s);
         check_diverged(s, projected)?;
         if projected >= error {
             // The set was wrong enough that the pass made things worse:
             // back to where it started, and Jacobi from there.
             s.dfsph.kappa = before;
-            apply(s, disp);
+            apply(s);
             break;
         }
         error = projected;
@@ -249,7 +235,7 @@ fn solve<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync>(
     s.dfsph.rises = 0;
     while error > tol && iterations < cfg.max_iterations {
         jacobi_update(s)?;
-        apply(s, disp);
+        apply(s);
         error = solve_error(s);
         watch_growth(s, error);
         check_diverged(s, error)?;
@@ -264,9 +250,8 @@ fn solve<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync>(
 
 /// One Krylov solve of the system restricted to `active`, from the
 /// current stiffnesses: the iterate and the iterations taken.
-fn krylov_pass<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync>(
+fn krylov_pass<T: Real, const D: usize, X: Executor>(
     s: &CpuSolver<T, D, X>,
-    disp: P,
     cfg: &sph_core::model::Dfsph,
     active: &[bool],
     scaled_diag: &[f64],
@@ -289,7 +274,7 @@ fn krylov_pass<T: Real, const D: usize, X: Executor, P: Displace<T, D> + Sync>(
         }
     });
     let system = System {
-        op: operator_of!(s, disp),
+        op: operator_of!(s),
         dt2: s.current.dt * s.current.dt,
         scaled_diag,
         active,

@@ -32,8 +32,14 @@
 //! symmetric positive semi-definite, which the conjugate gradient solves.
 //! Its diagonal, DFSPH's factor, is `A_ii = dt^2 (|sum_j m_j grad W_ij +
 //! rho0 grad Gamma_i|^2 + m_i sum_j m_j |grad W_ij|^2)`.
+//!
+//! The particles do not move within a step's solves, so each pair's
+//! `grad W_ij` is evaluated once per step ([`pair_gradients`], in the
+//! factors stage) and every product with `A` reads it back in neighbour
+//! order: the same sums in the same order as evaluating the kernel in
+//! place (bitwise), at half the dam break's stepping time.
 
-use crate::executor::Executor;
+use crate::executor::{CHUNK, Executor};
 use crate::neighbour_search::NeighbourList;
 use crate::physics::for_each_pair;
 use nalgebra::SVector;
@@ -43,18 +49,70 @@ use sph_core::model::Model;
 use sph_core::{Displace, Real};
 
 /// What the operator reads of the solver, borrowed for one stage.
-pub(crate) struct Operator<'a, T: Real, const D: usize, X, P> {
+pub(crate) struct Operator<'a, T: Real, const D: usize, X> {
     pub exec: &'a X,
-    pub model: &'a Model<T, D>,
     pub walls: &'a Walls<T, D>,
-    pub disp: P,
-    pub x: &'a [SVector<T, D>],
     pub m: &'a [T],
     pub neighbours: &'a NeighbourList,
     pub wall: &'a [Option<WallSample<T, D>>],
+    /// Each pair's `grad W_ij`, per chunk of [`CHUNK`] particles in
+    /// neighbour-list order ([`pair_gradients`]): the positions do not
+    /// move within a step's solves, so the kernel is evaluated once per
+    /// step instead of twice per iteration.
+    pub grads: &'a [Vec<SVector<T, D>>],
 }
 
-impl<T: Real, const D: usize, X: Executor, P: Displace<T, D>> Operator<'_, T, D, X, P> {
+/// Every pair's `grad W_ij` of the density kernel (zero for the particle
+/// itself), per chunk of [`CHUNK`] particles, in neighbour-list order.
+pub(crate) fn pair_gradients<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+    exec: &X,
+    model: &Model<T, D>,
+    disp: P,
+    x: &[SVector<T, D>],
+    neighbours: &NeighbourList,
+    out: &mut Vec<Vec<SVector<T, D>>>,
+) {
+    let n = x.len();
+    out.resize_with(n.div_ceil(CHUNK), Vec::new);
+    exec.for_each(out, |c, buf| {
+        buf.clear();
+        model.density.kernel.visit(FillGradients {
+            disp,
+            range: c * CHUNK..((c + 1) * CHUNK).min(n),
+            neighbours,
+            x,
+            buf,
+        });
+    });
+}
+
+/// Fills one chunk's pair gradients, monomorphised per kernel.
+struct FillGradients<'a, T: Real, const D: usize, P> {
+    disp: P,
+    range: std::ops::Range<usize>,
+    neighbours: &'a NeighbourList,
+    x: &'a [SVector<T, D>],
+    buf: &'a mut Vec<SVector<T, D>>,
+}
+
+impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D>
+    for FillGradients<'_, T, D, P>
+{
+    type Output = ();
+    fn visit<K: Kernel<T, D>>(self, kernel: &K) {
+        for i in self.range {
+            for_each_pair(self.disp, self.x[i], self.neighbours.of(i), self.x, |p| {
+                self.buf.push(if p.j == i {
+                    SVector::zeros()
+                } else {
+                    p.r * kernel.grad_factor(p.d2.sqrt())
+                });
+            });
+        }
+    }
+}
+
+impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
     fn wall(&self, i: usize) -> Option<&WallSample<T, D>> {
         self.wall.get(i).and_then(Option::as_ref)
     }
@@ -66,75 +124,89 @@ impl<T: Real, const D: usize, X: Executor, P: Displace<T, D>> Operator<'_, T, D,
     }
 
     /// Runs `sum` over particle `i`'s neighbours (not itself) with each
-    /// pair's `grad W_ij` of the density kernel.
-    fn pairs<S: PairSum<T, D>>(&self, i: usize, sum: S) -> S::Output {
-        self.model.density.kernel.visit(Gradients {
-            disp: self.disp,
-            i,
-            neighbours: self.neighbours.of(i),
-            x: self.x,
-            sum,
-        })
+    /// pair's `grad W_ij` from `grads`, `i`'s slice of its chunk's cache.
+    #[inline]
+    fn pairs<S: PairSum<T, D>>(&self, i: usize, grads: &[SVector<T, D>], mut sum: S) -> S::Output {
+        for (&j, g) in self.neighbours.of(i).iter().zip(grads) {
+            let j = j as usize;
+            if j != i {
+                sum.pair(j, *g);
+            }
+        }
+        sum.done()
+    }
+
+    /// Calls `f(i, grads_i, out_i)` for every particle, chunk by chunk,
+    /// with `grads_i` its pairs' cached gradients.
+    fn each<A: Send>(
+        &self,
+        out: &mut [A],
+        f: impl Fn(usize, &[SVector<T, D>], &mut A) + Sync + Send,
+    ) {
+        self.exec.for_chunks(out, |start, out| {
+            let buf = &self.grads[start / CHUNK];
+            let mut at = 0;
+            for (k, o) in out.iter_mut().enumerate() {
+                let i = start + k;
+                let len = self.neighbours.of(i).len();
+                f(i, &buf[at..at + len], o);
+                at += len;
+            }
+        });
     }
 
     /// Every particle's `A_ii / dt^2`.
     pub fn diagonal(&self, out: &mut [T]) {
         let m = self.m;
-        self.exec.for_chunks(out, |start, out| {
-            for (k, d) in out.iter_mut().enumerate() {
-                let i = start + k;
-                let (sum, sum2) = self.pairs(
-                    i,
-                    Diagonal {
-                        m,
-                        sum: SVector::zeros(),
-                        sum2: T::zero(),
-                    },
-                );
-                *d = (sum + self.wall_gradient(i)).norm_squared() + m[i] * sum2;
-            }
+        self.each(out, |i, grads, d| {
+            let (sum, sum2) = self.pairs(
+                i,
+                grads,
+                Diagonal {
+                    m,
+                    sum: SVector::zeros(),
+                    sum2: T::zero(),
+                },
+            );
+            *d = (sum + self.wall_gradient(i)).norm_squared() + m[i] * sum2;
         });
     }
 
     /// Every particle's pressure acceleration `-(G kappa)_i`.
     pub fn accelerations(&self, kappa: &[T], out: &mut [SVector<T, D>]) {
         let m = self.m;
-        self.exec.for_chunks(out, |start, out| {
-            for (k, a) in out.iter_mut().enumerate() {
-                let i = start + k;
-                let ki = kappa[i];
-                let sum = self.pairs(
-                    i,
-                    Accelerate {
-                        m,
-                        kappa,
-                        ki,
-                        sum: SVector::zeros(),
-                    },
-                );
-                *a = -(sum + self.wall_gradient(i) * ki);
-            }
+        self.each(out, |i, grads, a| {
+            let ki = kappa[i];
+            let sum = self.pairs(
+                i,
+                grads,
+                Accelerate {
+                    m,
+                    kappa,
+                    ki,
+                    sum: SVector::zeros(),
+                },
+            );
+            *a = -(sum + self.wall_gradient(i) * ki);
         });
     }
 
     /// Every particle's density rate `(D u)_i` under velocities `u`.
     pub fn divergence(&self, u: &[SVector<T, D>], out: &mut [T]) {
         let m = self.m;
-        self.exec.for_chunks(out, |start, out| {
-            for (k, r) in out.iter_mut().enumerate() {
-                let i = start + k;
-                let ui = u[i];
-                let sum = self.pairs(
-                    i,
-                    Divergence {
-                        m,
-                        u,
-                        ui,
-                        sum: T::zero(),
-                    },
-                );
-                *r = sum + self.wall_gradient(i).dot(&ui);
-            }
+        self.each(out, |i, grads, r| {
+            let ui = u[i];
+            let sum = self.pairs(
+                i,
+                grads,
+                Divergence {
+                    m,
+                    u,
+                    ui,
+                    sum: T::zero(),
+                },
+            );
+            *r = sum + self.wall_gradient(i).dot(&ui);
         });
     }
 }
@@ -144,38 +216,6 @@ trait PairSum<T: Real, const D: usize> {
     type Output;
     fn pair(&mut self, j: usize, grad_w: SVector<T, D>);
     fn done(self) -> Self::Output;
-}
-
-/// A pair sum monomorphised per kernel (the kernel enum is matched once
-/// per particle).
-struct Gradients<'a, T: Real, const D: usize, P, S> {
-    disp: P,
-    i: usize,
-    neighbours: &'a [u32],
-    x: &'a [SVector<T, D>],
-    sum: S,
-}
-
-impl<T: Real, const D: usize, P: Displace<T, D>, S: PairSum<T, D>> KernelVisitor<T, D>
-    for Gradients<'_, T, D, P, S>
-{
-    type Output = S::Output;
-    #[inline]
-    fn visit<K: Kernel<T, D>>(self, kernel: &K) -> S::Output {
-        let Self {
-            disp,
-            i,
-            neighbours,
-            x,
-            mut sum,
-        } = self;
-        for_each_pair(disp, x[i], neighbours, x, |p| {
-            if p.j != i {
-                sum.pair(p.j, p.r * kernel.grad_factor(p.d2.sqrt()));
-            }
-        });
-        sum.done()
-    }
 }
 
 /// `(sum_j m_j grad W_ij, sum_j m_j |grad W_ij|^2)`.
