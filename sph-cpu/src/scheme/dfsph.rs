@@ -18,9 +18,8 @@
 //! projected onto `kappa >= 0`; the Krylov solvers (`dfsph/krylov.rs`) solve the
 //! system on an active set. Both stop on the solve's mean relative
 //! compression, `mean(max(r_i, 0)) / rho0` with `r = b - A kappa`, and
-//! start from the previous step's stiffnesses (warm start), as they are or
-//! scaled by their least-squares factor, unless those start worse than
-//! zero.
+//! start from the previous step's stiffnesses (warm start) unless those
+//! start worse than zero.
 
 mod krylov;
 mod operator;
@@ -483,9 +482,8 @@ fn density_source<T: Real, const D: usize, X: Executor>(
     start(s, Solve::Density, T::one())
 }
 
-/// Starts `solve`: the warm start (the carried stiffnesses times `scale`,
-/// as they are or times [`warm_scale`]) or zero, whichever leaves the
-/// smallest error; sets the residual.
+/// Starts `solve`: the warm start (the carried stiffnesses times `scale`)
+/// or zero, whichever leaves the smaller error; sets the residual.
 fn start<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
     solve: Solve,
@@ -503,18 +501,7 @@ fn start<T: Real, const D: usize, X: Executor>(
     });
     let warm_error = if carried.iter().any(|&k| k != T::zero()) {
         apply(s);
-        let full = solve_error(s);
-        // The warm start may be right in shape and wrong in size (a flow
-        // speeding up or slowing down): scaled by the least-squares
-        // factor it may start better than as it is, and better than zero.
-        let f = warm_scale(s);
-        let scaled = scaled_error(s, f);
-        if scaled < full {
-            rescale(s, f);
-            Some(scaled)
-        } else {
-            Some(full)
-        }
+        Some(solve_error(s))
     } else {
         None
     };
@@ -538,67 +525,6 @@ fn start<T: Real, const D: usize, X: Executor>(
         ..SolveReport::default()
     };
     Ok(())
-}
-
-/// The factor `f >= 0` that minimises `|b - f A kappa_w|^2` for the warm
-/// stiffnesses `kappa_w` just applied (`A kappa_w = b - r`: no further
-/// product with `A`), summed in chunk order.
-fn warm_scale<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X>) -> f64 {
-    let (b, r) = (&s.dfsph.source, &s.dfsph.r);
-    let sums = s.exec.map_chunks(b.len(), |range| {
-        range.fold((0.0f64, 0.0f64), |(num, den), i| {
-            let a = b[i].as_f64() - r[i].as_f64();
-            (num + b[i].as_f64() * a, den + a * a)
-        })
-    });
-    let (num, den) = sums
-        .iter()
-        .fold((0.0f64, 0.0f64), |(x, y), (a, b)| (x + a, y + b));
-    if den > 0.0 && num.is_finite() {
-        (num / den).max(0.0)
-    } else {
-        1.0
-    }
-}
-
-/// [`solve_error`] of the applied stiffnesses scaled by `f` (residual
-/// `(1 - f) b + f r`), without changing them.
-fn scaled_error<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X>, f: f64) -> f64 {
-    let dt2 = (s.current.dt * s.current.dt).as_f64();
-    let (r, b, kappa, diag) = (&s.dfsph.r, &s.dfsph.source, &s.dfsph.kappa, &s.dfsph.diag);
-    let sums = s.exec.map_chunks(r.len(), |range| {
-        range
-            .map(|i| {
-                let push = f * kappa[i].as_f64() * diag[i].as_f64() * dt2;
-                let left = (1.0 - f) * b[i].as_f64() + f * r[i].as_f64();
-                push.min(-left).abs()
-            })
-            .sum::<f64>()
-    });
-    sums.iter().sum::<f64>() / (s.model.rest_density.as_f64() * r.len().max(1) as f64)
-}
-
-/// Scales the applied stiffnesses by `f`: `kappa`, their accelerations,
-/// and the residual `(1 - f) b + f r`.
-fn rescale<T: Real, const D: usize, X: Executor>(s: &mut CpuSolver<T, D, X>, f: f64) {
-    let t = T::of(f);
-    let u = T::of(1.0 - f);
-    s.exec.for_chunks(&mut s.dfsph.kappa, |_, k| {
-        for k in k {
-            *k *= t;
-        }
-    });
-    s.exec.for_chunks(&mut s.dfsph.ap, |_, a| {
-        for a in a {
-            *a *= t;
-        }
-    });
-    let b = &s.dfsph.source;
-    s.exec.for_chunks(&mut s.dfsph.r, |start, r| {
-        for (k, r) in r.iter_mut().enumerate() {
-            *r = u * b[start + k] + t * *r;
-        }
-    });
 }
 
 fn report_slot(solve: Solve) -> usize {
