@@ -53,7 +53,9 @@ pub trait Executor: Send + Sync + Debug + 'static {
         F: Fn(usize, &mut A) + Sync + Send;
 }
 
-fn chunk_range(c: usize, n: usize) -> Range<usize> {
+/// The particles of chunk `c` of `0..n`: the chunks every executor loop
+/// and the neighbour lists share.
+pub(crate) fn chunk_range(c: usize, n: usize) -> Range<usize> {
     c * CHUNK..((c + 1) * CHUNK).min(n)
 }
 

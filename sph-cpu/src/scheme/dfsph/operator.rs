@@ -39,7 +39,7 @@
 //! order: the same sums in the same order as evaluating the kernel in
 //! place (bitwise), at half the dam break's stepping time.
 
-use crate::executor::{CHUNK, Executor};
+use crate::executor::{CHUNK, Executor, chunk_range};
 use crate::neighbour_search::NeighbourList;
 use crate::physics::for_each_pair;
 use nalgebra::SVector;
@@ -78,7 +78,7 @@ pub(crate) fn pair_gradients<T: Real, const D: usize, X: Executor, P: Displace<T
         buf.clear();
         model.density.kernel.visit(FillGradients {
             disp,
-            range: c * CHUNK..((c + 1) * CHUNK).min(n),
+            range: chunk_range(c, n),
             neighbours,
             x,
             buf,
@@ -123,11 +123,17 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
             .map_or_else(SVector::zeros, |w| self.walls.density_gradient(w))
     }
 
-    /// Runs `sum` over particle `i`'s neighbours (not itself) with each
-    /// pair's `grad W_ij` from `grads`, `i`'s slice of its chunk's cache.
+    /// Runs `sum` over particle `i`'s neighbours `nb` (not itself) with
+    /// each pair's `grad W_ij` from `grads`, `i`'s slice of its chunk's
+    /// cache.
     #[inline]
-    fn pairs<S: PairSum<T, D>>(&self, i: usize, grads: &[SVector<T, D>], mut sum: S) -> S::Output {
-        for (&j, g) in self.neighbours.of(i).iter().zip(grads) {
+    fn pairs<S: PairSum<T, D>>(
+        i: usize,
+        nb: &[u32],
+        grads: &[SVector<T, D>],
+        mut sum: S,
+    ) -> S::Output {
+        for (&j, g) in nb.iter().zip(grads) {
             let j = j as usize;
             if j != i {
                 sum.pair(j, *g);
@@ -136,21 +142,22 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
         sum.done()
     }
 
-    /// Calls `f(i, grads_i, out_i)` for every particle, chunk by chunk,
-    /// with `grads_i` its pairs' cached gradients.
+    /// Calls `f(i, nb_i, grads_i, out_i)` for every particle, chunk by
+    /// chunk, with `nb_i` its neighbours and `grads_i` their cached
+    /// gradients.
     fn each<A: Send>(
         &self,
         out: &mut [A],
-        f: impl Fn(usize, &[SVector<T, D>], &mut A) + Sync + Send,
+        f: impl Fn(usize, &[u32], &[SVector<T, D>], &mut A) + Sync + Send,
     ) {
         self.exec.for_chunks(out, |start, out| {
             let buf = &self.grads[start / CHUNK];
             let mut at = 0;
             for (k, o) in out.iter_mut().enumerate() {
                 let i = start + k;
-                let len = self.neighbours.of(i).len();
-                f(i, &buf[at..at + len], o);
-                at += len;
+                let nb = self.neighbours.of(i);
+                f(i, nb, &buf[at..at + nb.len()], o);
+                at += nb.len();
             }
         });
     }
@@ -158,9 +165,10 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
     /// Every particle's `A_ii / dt^2`.
     pub fn diagonal(&self, out: &mut [T]) {
         let m = self.m;
-        self.each(out, |i, grads, d| {
-            let (sum, sum2) = self.pairs(
+        self.each(out, |i, nb, grads, d| {
+            let (sum, sum2) = Self::pairs(
                 i,
+                nb,
                 grads,
                 Diagonal {
                     m,
@@ -175,10 +183,11 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
     /// Every particle's pressure acceleration `-(G kappa)_i`.
     pub fn accelerations(&self, kappa: &[T], out: &mut [SVector<T, D>]) {
         let m = self.m;
-        self.each(out, |i, grads, a| {
+        self.each(out, |i, nb, grads, a| {
             let ki = kappa[i];
-            let sum = self.pairs(
+            let sum = Self::pairs(
                 i,
+                nb,
                 grads,
                 Accelerate {
                     m,
@@ -194,10 +203,11 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
     /// Every particle's density rate `(D u)_i` under velocities `u`.
     pub fn divergence(&self, u: &[SVector<T, D>], out: &mut [T]) {
         let m = self.m;
-        self.each(out, |i, grads, r| {
+        self.each(out, |i, nb, grads, r| {
             let ui = u[i];
-            let sum = self.pairs(
+            let sum = Self::pairs(
                 i,
+                nb,
                 grads,
                 Divergence {
                     m,
