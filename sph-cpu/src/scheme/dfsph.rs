@@ -16,10 +16,12 @@
 //! where `kappa > 0`, `A kappa >= b` (no compression left) where `kappa =
 //! 0`. `linear_solver = "jacobi"` is the paper's relaxed Jacobi iteration,
 //! projected onto `kappa >= 0`; the Krylov solvers (`dfsph/krylov.rs`) solve the
-//! system on an active set. Both stop on the solve's mean relative
-//! compression, `mean(max(r_i, 0)) / rho0` with `r = b - A kappa`, and
-//! start from the previous step's stiffnesses (warm start) unless those
-//! start worse than zero.
+//! system on an active set. Both stop on the complementarity problem's
+//! natural residual (`solve_error`: the compression left, `r = b - A
+//! kappa > 0`, and the pressure still pushing particles that expand),
+//! which with zero stiffnesses is the mean compression `mean(max(r_i, 0))
+//! / rho0`, and start from the previous step's stiffnesses (warm start)
+//! unless those start worse than zero.
 
 mod krylov;
 mod operator;
