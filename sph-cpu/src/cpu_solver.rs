@@ -221,13 +221,17 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         out
     }
 
-    /// The state a scheme carries from step to step (the relaxation
-    /// scheme's weights), in id order; empty for schemes without any.
+    /// The fields a scheme carries from step to step (the relaxation
+    /// scheme's weights; DFSPH's stiffnesses and its power iteration's
+    /// vector), field-major, each in id order; empty for schemes without
+    /// any.
     #[must_use]
     pub fn carried(&self) -> Vec<f64> {
+        let n = self.id.len();
         let mut out = vec![0.0; self.carried.len()];
         for (k, &c) in self.carried.iter().enumerate() {
-            out[self.id[k] as usize] = c.as_f64();
+            let (field, slot) = (k / n.max(1), k % n.max(1));
+            out[field * n + self.id[slot] as usize] = c.as_f64();
         }
         out
     }

@@ -50,8 +50,37 @@ pub struct Buffers {
     /// The scheme's carried field (the relaxation's weights).
     pub carried: wgpu::Buffer,
     carried_tmp: wgpu::Buffer,
+    /// DFSPH's work arrays (16-byte placeholders for other schemes).
+    df: DfsphBuffers,
     /// Intervals of the density-map table (1 without a map).
     pub table_intervals: u32,
+}
+
+/// DFSPH's per-particle work arrays and the partial sums of its norms.
+struct DfsphBuffers {
+    diag: wgpu::Buffer,
+    source: wgpu::Buffer,
+    kappa: wgpu::Buffer,
+    residual: wgpu::Buffer,
+    ap: wgpu::Buffer,
+    wall_grad: wgpu::Buffer,
+    partials: wgpu::Buffer,
+}
+
+impl DfsphBuffers {
+    /// For `n` particles (placeholders where `n` is 0).
+    fn new(device: &wgpu::Device, n: u64) -> Self {
+        let groups = n.div_ceil(u64::from(crate::WORKGROUP_SIZE));
+        Self {
+            diag: zeros(device, "dfsph factors", n * 4),
+            source: zeros(device, "dfsph source", n * 4),
+            kappa: zeros(device, "dfsph stiffnesses", n * 4),
+            residual: zeros(device, "dfsph residual", n * 4),
+            ap: zeros(device, "dfsph pressure accelerations", n * 16),
+            wall_grad: zeros(device, "dfsph wall gradients", n * 16),
+            partials: zeros(device, "partial sums per workgroup", groups * 8),
+        }
+    }
 }
 
 const STORAGE: wgpu::BufferUsages = wgpu::BufferUsages::STORAGE
@@ -137,12 +166,21 @@ impl Buffers {
                 }
                 None => (vec![[0.0; 4]; 2], 1),
             };
-        // The relaxation's weights start at 1: the summed density.
+        // The relaxation's weights start at 1: the summed density. DFSPH's
+        // stiffnesses start at zero (a cold start), its power iteration's
+        // vector from the ids on the first step.
+        let fields = model.scheme.carried_fields();
         let carried: Vec<f32> = match model.scheme {
             SchemeKind::Relaxation { .. } => vec![1.0; n],
-            SchemeKind::Wcsph | SchemeKind::Dfsph(_) => Vec::new(),
+            SchemeKind::Dfsph(_) => vec![0.0; fields * n],
+            SchemeKind::Wcsph => Vec::new(),
         };
         let nb = n as u64;
+        let df_n = if matches!(model.scheme, SchemeKind::Dfsph(_)) {
+            nb
+        } else {
+            0
+        };
         Ok(Self {
             n: n as u32,
             buckets: buckets as u32,
@@ -189,7 +227,12 @@ impl Buffers {
             } else {
                 init(device, "carried field", bytemuck::cast_slice(&carried))
             },
-            carried_tmp: zeros(device, "carried field in bucket order", nb.max(4) * 4),
+            carried_tmp: zeros(
+                device,
+                "carried field in bucket order",
+                (fields.max(1) as u64 * nb).max(4) * 4,
+            ),
+            df: DfsphBuffers::new(device, df_n),
             table_intervals,
         })
     }
@@ -242,6 +285,13 @@ impl Buffers {
             Buf::NbrList => &self.nbr_list,
             Buf::Carried => &self.carried,
             Buf::CarriedTmp => &self.carried_tmp,
+            Buf::DfDiag => &self.df.diag,
+            Buf::DfSource => &self.df.source,
+            Buf::DfKappa => &self.df.kappa,
+            Buf::DfResidual => &self.df.residual,
+            Buf::DfAp => &self.df.ap,
+            Buf::DfWallGrad => &self.df.wall_grad,
+            Buf::Partials => &self.df.partials,
         }
     }
 }

@@ -134,8 +134,10 @@ impl<const D: usize> GpuSolver<D> {
                 "periodic domains: the GPU neighbour search does not wrap yet".into(),
             ));
         }
-        if let SchemeKind::Dfsph(_) = model.scheme {
-            return Err(scheme::unsupported_dfsph());
+        if let SchemeKind::Dfsph(d) = model.scheme
+            && d.linear_solver != sph_core::scene::LinearSolver::Jacobi
+        {
+            return Err(scheme::dfsph::unsupported_krylov(d.linear_solver));
         }
         let shapes = model.walls.geometry.shapes();
         if shapes > MAX_SDF_SHAPES {
@@ -259,10 +261,7 @@ impl<const D: usize> GpuSolver<D> {
         let defs = ShaderDefs::for_model(&self.model, self.mode);
         let mut prepared = Vec::new();
         for pass in self.scheme.passes() {
-            let mut d = defs.clone();
-            if let Pass::IterationCheck(group) = pass {
-                d.set("GROUP", group);
-            }
+            let d = defs.for_pass(pass);
             let module = self.library.compose(pass, &d).map_err(shader_error)?;
             let compiled = self.ctx.pipeline(pass.name(), &module, "main")?;
             prepared.push(Prepared {
@@ -349,13 +348,13 @@ impl<const D: usize> GpuSolver<D> {
     }
 
     /// Records `nodes` from parity `c`; `reorder` records the reorder
-    /// passes.
+    /// passes, `first` the first step's.
     fn record_nodes(
         &self,
         cpass: &mut wgpu::ComputePass<'_>,
         nodes: &[PassNode],
         c: usize,
-        reorder: bool,
+        (reorder, first): (bool, bool),
     ) {
         for node in nodes {
             match node {
@@ -363,6 +362,13 @@ impl<const D: usize> GpuSolver<D> {
                 PassNode::Scan => self.scan.record(cpass),
                 PassNode::OnReorder(ps) => {
                     if reorder {
+                        for &p in ps {
+                            self.record(cpass, p, c);
+                        }
+                    }
+                }
+                PassNode::FirstStep(ps) => {
+                    if first {
                         for &p in ps {
                             self.record(cpass, p, c);
                         }
@@ -383,8 +389,15 @@ impl<const D: usize> GpuSolver<D> {
     }
 
     /// Records one step (or, with `initial`, the initial state's grid and
-    /// densities) from parity `c`.
-    fn record_step(&self, enc: &mut wgpu::CommandEncoder, c: usize, initial: bool, reorder: bool) {
+    /// densities) from parity `c`; `reorder` and `first` as
+    /// [`record_nodes`](Self::record_nodes) takes them.
+    fn record_step(
+        &self,
+        enc: &mut wgpu::CommandEncoder,
+        c: usize,
+        initial: bool,
+        flags: (bool, bool),
+    ) {
         enc.clear_buffer(&self.bufs.counts, 0, None);
         enc.clear_buffer(&self.bufs.cursor, 0, None);
         let mut cpass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -396,7 +409,7 @@ impl<const D: usize> GpuSolver<D> {
         } else {
             &self.scheme.step
         };
-        self.record_nodes(&mut cpass, nodes, c, reorder);
+        self.record_nodes(&mut cpass, nodes, c, flags);
     }
 
     /// Runs the grid and density of the current state (no step).
@@ -407,7 +420,7 @@ impl<const D: usize> GpuSolver<D> {
             bytemuck::cast_slice(&st::initial(f32::INFINITY, 0, 0.0)),
         );
         let mut enc = self.encoder();
-        self.record_step(&mut enc, self.parity, true, false);
+        self.record_step(&mut enc, self.parity, true, (false, false));
         self.finish(enc)
     }
 
@@ -436,7 +449,12 @@ impl<const D: usize> GpuSolver<D> {
         for s in 0..k {
             let global = self.stats.step + s + 1;
             let c = (self.parity + s as usize) % 2;
-            self.record_step(&mut enc, c, false, global.is_multiple_of(every));
+            self.record_step(
+                &mut enc,
+                c,
+                false,
+                (global.is_multiple_of(every), global == 1),
+            );
         }
         self.finish(enc)
     }
@@ -567,9 +585,25 @@ impl<const D: usize> GpuSolver<D> {
             iterations: last(st::ITERATIONS, u64::from(self.stats.iterations)) as u32,
             divergence_solve: SolveStats::default(),
             density_solve: SolveStats::default(),
-            unconverged_solves: 0,
-            solve_iterations: 0,
+            unconverged_solves: self.stats.unconverged_solves,
+            solve_iterations: self.stats.solve_iterations,
         };
+        if let SchemeKind::Dfsph(_) = self.model.scheme {
+            let solve = |k: usize| {
+                let error = f32_at(w, st::DF_ERROR + k);
+                SolveStats {
+                    iterations: w[st::DF_ITERS + k],
+                    error: f64::from(error),
+                    converged: error <= self.params.iter_tolerance[k],
+                }
+            };
+            if !halted_in_step {
+                self.stats.divergence_solve = solve(0);
+                self.stats.density_solve = solve(1);
+            }
+            self.stats.unconverged_solves += u64::from(w[st::BATCH_UNCONVERGED]);
+            self.stats.solve_iterations += u64_at(w, st::BATCH_ITERATIONS);
+        }
     }
 
     /// The error of a batch that stopped on a failing particle.
@@ -584,6 +618,7 @@ impl<const D: usize> GpuSolver<D> {
             step: self.stats.step + 1,
             particle,
             quantity: match code % 4 {
+                0 => "pressure solve (non-finite residual)",
                 1 => "position",
                 2 => "velocity",
                 _ => "density",
@@ -621,19 +656,26 @@ impl<const D: usize> GpuSolver<D> {
         Ok(sets)
     }
 
-    /// The field the scheme carries from step to step (the relaxation's
-    /// weights), in id order; empty for schemes without one.
+    /// The fields the scheme carries from step to step (the relaxation's
+    /// weights; DFSPH's density and divergence stiffnesses and its power
+    /// iteration's vector), field-major, each in id order; empty for
+    /// schemes without one.
     pub fn carried(&self) -> Result<Vec<f64>, SolverError> {
-        if !matches!(self.model.scheme, SchemeKind::Relaxation { .. }) {
+        let fields = self.model.scheme.carried_fields();
+        if fields == 0 {
             return Ok(Vec::new());
         }
-        let n = u64::from(self.n);
-        let ids = readback::read::<u32>(&self.ctx, &self.bufs.ids, n * 4)?;
-        let values: Vec<f64> = readback::read::<f32>(&self.ctx, &self.bufs.carried, n * 4)?
-            .into_iter()
-            .map(f64::from)
-            .collect();
-        Ok(by_id(&ids, &values))
+        let n = self.n as usize;
+        let ids = readback::read::<u32>(&self.ctx, &self.bufs.ids, n as u64 * 4)?;
+        let values: Vec<f64> =
+            readback::read::<f32>(&self.ctx, &self.bufs.carried, (fields * n) as u64 * 4)?
+                .into_iter()
+                .map(f64::from)
+                .collect();
+        Ok(values
+            .chunks(n.max(1))
+            .flat_map(|field| by_id(&ids, field))
+            .collect())
     }
 
     pub(crate) fn read_vec(&self, buf: &wgpu::Buffer) -> Result<Vec<SVector<f64, D>>, SolverError> {

@@ -204,6 +204,13 @@ impl Params {
             p.iter_tolerance[0] = tolerance as f32;
             p.iter_max[0] = max_iterations.max(1);
         }
+        // DFSPH's groups: 0 the divergence solve, 1 the density solve.
+        if let SchemeKind::Dfsph(d) = model.scheme {
+            p.iter_tolerance[0] = d.max_divergence_error as f32;
+            p.iter_tolerance[1] = d.max_density_error as f32;
+            p.iter_max[0] = d.max_iterations.max(1);
+            p.iter_max[1] = d.max_iterations.max(1);
+        }
         Ok(p)
     }
 

@@ -59,6 +59,38 @@ pub enum Pass {
     UpdateWeights,
     /// Relaxation test scheme: pressures and speeds of the relaxed state.
     RelaxationCommit,
+    /// DFSPH: the factors `A_ii / dt^2` and the walls' `rho0 grad Gamma`.
+    DfFactors,
+    /// DFSPH, first step: the power iteration's start vector from the ids.
+    DfPowerInit,
+    /// DFSPH: the power iteration's vector into the stiffnesses.
+    DfPowerLoad,
+    /// DFSPH: `y = -diag^-1 D ap` and its workgroup norms.
+    DfPowerDivergence,
+    /// DFSPH: the norms summed, the eigenvalue and the relaxation (one
+    /// workgroup).
+    DfPowerReduce,
+    /// DFSPH: the power iteration's vector normalised.
+    DfPowerScale,
+    /// DFSPH: the divergence solve's source and warm start.
+    DfDivergenceSource,
+    /// DFSPH: the density solve's source and warm start.
+    DfDensitySource,
+    /// DFSPH: the pressure accelerations `-(G kappa)`.
+    DfAccelerations,
+    /// DFSPH: the residual `b - A kappa` and the solve's error.
+    DfResidual,
+    /// DFSPH: warm or cold start of solve `k` (one thread).
+    DfStart(u32),
+    /// DFSPH: a cold start's zero stiffnesses.
+    DfStartCommit,
+    /// DFSPH: the relaxed, projected Jacobi update.
+    DfJacobi,
+    /// DFSPH: the divergence-free velocities, then the non-pressure
+    /// forces' prediction.
+    DfDivergenceFinish,
+    /// DFSPH: the corrected velocities and the reported pressures.
+    DfDensityFinish,
 }
 
 impl Pass {
@@ -90,6 +122,21 @@ impl Pass {
             Pass::WeightedDensity => file!("relaxation/weighted_density.wgsl"),
             Pass::UpdateWeights => file!("relaxation/update_weights.wgsl"),
             Pass::RelaxationCommit => file!("relaxation/commit.wgsl"),
+            Pass::DfFactors => file!("dfsph/factors.wgsl"),
+            Pass::DfPowerInit => file!("dfsph/power_init.wgsl"),
+            Pass::DfPowerLoad => file!("dfsph/power_load.wgsl"),
+            Pass::DfPowerDivergence => file!("dfsph/power_divergence.wgsl"),
+            Pass::DfPowerReduce => file!("dfsph/power_reduce.wgsl"),
+            Pass::DfPowerScale => file!("dfsph/power_scale.wgsl"),
+            Pass::DfDivergenceSource => file!("dfsph/divergence_source.wgsl"),
+            Pass::DfDensitySource => file!("dfsph/density_source.wgsl"),
+            Pass::DfAccelerations => file!("dfsph/accelerations.wgsl"),
+            Pass::DfResidual => file!("dfsph/residual.wgsl"),
+            Pass::DfStart(_) => file!("dfsph/start.wgsl"),
+            Pass::DfStartCommit => file!("dfsph/start_commit.wgsl"),
+            Pass::DfJacobi => file!("dfsph/jacobi.wgsl"),
+            Pass::DfDivergenceFinish => file!("dfsph/divergence_finish.wgsl"),
+            Pass::DfDensityFinish => file!("dfsph/density_finish.wgsl"),
         }
     }
 
@@ -104,6 +151,8 @@ impl Pass {
                 | Pass::IterationBegin
                 | Pass::IterationCheck(_)
                 | Pass::IterationEnd
+                | Pass::DfPowerReduce
+                | Pass::DfStart(_)
         )
     }
 
@@ -164,15 +213,30 @@ pub enum Buf {
     NbrCount,
     /// Neighbour lists, entry `k` of particle `i` at `k * n + i`.
     NbrList,
-    /// A field the scheme carries from step to step.
+    /// The fields the scheme carries from step to step, field-major
+    /// (field `f` of particle `i` at `f n + i`).
     Carried,
     /// The carried field in bucket order (reorder scratch).
     CarriedTmp,
+    /// DFSPH: `A_ii / dt^2` per particle.
+    DfDiag,
+    /// DFSPH: the solve's source `b`.
+    DfSource,
+    /// DFSPH: the stiffnesses `kappa`.
+    DfKappa,
+    /// DFSPH: the residual `b - A kappa`.
+    DfResidual,
+    /// DFSPH: the pressure accelerations `-(G kappa)` (vec4).
+    DfAp,
+    /// DFSPH: the walls' `rho0 grad Gamma` (vec4; zero away from them).
+    DfWallGrad,
+    /// Per-workgroup partial sums (vec2 per workgroup).
+    Partials,
 }
 
 impl Buf {
     /// Every buffer, in binding order.
-    pub const ALL: [Buf; 23] = [
+    pub const ALL: [Buf; 30] = [
         Buf::Params,
         Buf::Status,
         Buf::Table,
@@ -196,6 +260,13 @@ impl Buf {
         Buf::NbrList,
         Buf::Carried,
         Buf::CarriedTmp,
+        Buf::DfDiag,
+        Buf::DfSource,
+        Buf::DfKappa,
+        Buf::DfResidual,
+        Buf::DfAp,
+        Buf::DfWallGrad,
+        Buf::Partials,
     ];
 
     /// The binding number every pass declares this buffer at.

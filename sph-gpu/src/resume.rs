@@ -5,7 +5,6 @@
 use crate::gpu_solver::GpuSolver;
 use crate::readback;
 use nalgebra::SVector;
-use sph_core::model::SchemeKind;
 use sph_core::{ParameterError, Real, SolverError, SolverState};
 
 impl<const D: usize> GpuSolver<D> {
@@ -26,9 +25,14 @@ impl<const D: usize> GpuSolver<D> {
         } else {
             scalars(&self.bufs.rho)?
         };
-        let carried = match self.model.scheme {
-            SchemeKind::Relaxation { .. } => scalars(&self.bufs.carried)?,
-            SchemeKind::Wcsph | SchemeKind::Dfsph(_) => Vec::new(),
+        let fields = self.model.scheme.carried_fields() as u64;
+        let carried = if fields == 0 {
+            Vec::new()
+        } else {
+            readback::read::<f32>(&self.ctx, &self.bufs.carried, fields * n * 4)?
+                .into_iter()
+                .map(f64::from)
+                .collect()
         };
         Ok(SolverState {
             time: self.time,

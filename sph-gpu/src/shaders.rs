@@ -91,10 +91,16 @@ const MODULES: &[(&str, &str)] = &[
 ];
 
 /// Modules that import the generated geometry, added after it.
-const AFTER_GEOMETRY: &[(&str, &str)] = &[(
-    "wcsph/terms.wgsl",
-    include_str!("../shaders/wcsph/terms.wgsl"),
-)];
+const AFTER_GEOMETRY: &[(&str, &str)] = &[
+    (
+        "wcsph/terms.wgsl",
+        include_str!("../shaders/wcsph/terms.wgsl"),
+    ),
+    (
+        "dfsph/common.wgsl",
+        include_str!("../shaders/dfsph/common.wgsl"),
+    ),
+];
 
 /// A shader that could not be composed or did not validate: which pass,
 /// and naga_oil's report with file, line and column.
@@ -181,7 +187,7 @@ impl ShaderDefs {
             d.flag("GUARD");
         }
         if matches!(model.time_step, TimeStepping::Cfl { .. })
-            && matches!(model.scheme, SchemeKind::Wcsph)
+            && matches!(model.scheme, SchemeKind::Wcsph | SchemeKind::Dfsph(_))
         {
             d.flag("CFL");
         }
@@ -194,8 +200,13 @@ impl ShaderDefs {
                 d.flag("DISSIPATIVE");
             }
         }
-        if matches!(model.scheme, SchemeKind::Relaxation { .. }) {
+        let fields = model.scheme.carried_fields();
+        if fields > 0 {
             d.flag("CARRIED");
+            d.set("CARRIED_FIELDS", fields as u32);
+        }
+        if matches!(model.scheme, SchemeKind::Dfsph(_)) {
+            d.flag("DFSPH");
         }
         d
     }
@@ -207,6 +218,17 @@ impl ShaderDefs {
         let mut d = Self::default();
         d.defs.insert("DIM".into(), D as u32);
         d.defs.insert("WG".into(), WORKGROUP_SIZE);
+        d
+    }
+
+    /// The defs of `pass`: these, with `GROUP` for a pass of one iterated
+    /// group.
+    #[must_use]
+    pub fn for_pass(&self, pass: Pass) -> Self {
+        let mut d = self.clone();
+        if let Pass::IterationCheck(group) | Pass::DfStart(group) = pass {
+            d.set("GROUP", group);
+        }
         d
     }
 

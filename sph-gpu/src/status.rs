@@ -10,7 +10,8 @@
 /// Guard activations, summed over the batch.
 pub const GUARD: usize = 0;
 /// Per step: smallest `particle * 4 + code` of a failing particle
-/// (code 1 position, 2 velocity, 3 density), or [`NO_FAILURE`].
+/// (code 0 a pressure solve's non-finite residual, 1 position, 2
+/// velocity, 3 density), or [`NO_FAILURE`].
 pub const FAIL: usize = 1;
 /// Per step: largest speed after integration (f32 bits).
 pub const MAX_SPEED: usize = 2;
@@ -58,8 +59,40 @@ pub const ITER_RESIDUAL: usize = 22;
 pub const ITERATIONS: usize = 24;
 /// The last iteration's residual (f32 bits).
 pub const ITER_LAST: usize = 25;
+/// DFSPH, per step: the iterations of solve `k` (divergence 0, density 1)
+/// at word `DF_ITERS + k`.
+pub const DF_ITERS: usize = 26;
+/// DFSPH, per step: the error solve `k` reached (f32 bits), at word
+/// `DF_ERROR + k`.
+pub const DF_ERROR: usize = 28;
+/// DFSPH, per step: the Jacobi relaxation omega (f32 bits).
+pub const DF_OMEGA: usize = 30;
+/// DFSPH, per step: the power iteration's latest eigenvalue estimate (f32
+/// bits; 0 before one).
+pub const DF_LAMBDA: usize = 31;
+/// DFSPH, per step: 1 once the power iteration met a zero or non-finite
+/// norm (its remaining iterations do nothing, as the CPU's loop breaks).
+pub const DF_SKIP: usize = 32;
+/// DFSPH: the latest power iteration's `|y|` (f32 bits).
+pub const DF_NORM: usize = 33;
+/// DFSPH: the solve's error with zero stiffnesses (fixed point, units of
+/// 2^-20, low and high words).
+pub const DF_COLD: usize = 34;
+/// DFSPH: 1 when a carried stiffness of the solve under way is non-zero.
+pub const DF_ANY: usize = 36;
+/// DFSPH: 1 when the solve under way started warm.
+pub const DF_WARM: usize = 37;
+/// DFSPH: the solve's error after its previous iteration (f32 bits).
+pub const DF_PREVIOUS: usize = 38;
+/// DFSPH: iterations in a row that raised the solve's error.
+pub const DF_RISES: usize = 39;
+/// Batch: iterations of every iterated group, low and high words.
+pub const BATCH_ITERATIONS: usize = 40;
+/// Batch: DFSPH solves that stopped at their most iterations short of
+/// their tolerance.
+pub const BATCH_UNCONVERGED: usize = 42;
 /// Words before the dt log.
-pub const WORDS: usize = 32;
+pub const WORDS: usize = 48;
 /// Most steps in one batch; the dt of completed step `k` is word
 /// `WORDS + k`.
 pub const MAX_BATCH: usize = 64;
@@ -108,12 +141,26 @@ pub fn named() -> Vec<(&'static str, u64)> {
         ("S_ITER_RESIDUAL", ITER_RESIDUAL as u64),
         ("S_ITERATIONS", ITERATIONS as u64),
         ("S_ITER_LAST", ITER_LAST as u64),
+        ("S_DF_ITERS", DF_ITERS as u64),
+        ("S_DF_ERROR", DF_ERROR as u64),
+        ("S_DF_OMEGA", DF_OMEGA as u64),
+        ("S_DF_LAMBDA", DF_LAMBDA as u64),
+        ("S_DF_SKIP", DF_SKIP as u64),
+        ("S_DF_NORM", DF_NORM as u64),
+        ("S_DF_COLD", DF_COLD as u64),
+        ("S_DF_ANY", DF_ANY as u64),
+        ("S_DF_WARM", DF_WARM as u64),
+        ("S_DF_PREVIOUS", DF_PREVIOUS as u64),
+        ("S_DF_RISES", DF_RISES as u64),
+        ("S_BATCH_ITERATIONS", BATCH_ITERATIONS as u64),
+        ("S_BATCH_UNCONVERGED", BATCH_UNCONVERGED as u64),
         ("S_WORDS", WORDS as u64),
         ("NO_FAILURE", u64::from(NO_FAILURE)),
         ("HALT_FAILED", u64::from(HALT_FAILED)),
         ("HALT_DT", u64::from(HALT_DT)),
         ("HALT_OVERFLOW", u64::from(HALT_OVERFLOW)),
         ("HALT_LANDED", u64::from(HALT_LANDED)),
+        ("FAIL_SOLVE", 0),
         ("FAIL_POSITION", 1),
         ("FAIL_VELOCITY", 2),
         ("FAIL_DENSITY", 3),

@@ -8,6 +8,7 @@
 mod common;
 mod device_errors;
 mod gpu_batches;
+mod gpu_dfsph;
 mod gpu_matches_serial;
 mod gpu_scale;
 mod pipelines_are_reused;

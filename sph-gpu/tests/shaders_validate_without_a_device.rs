@@ -1,16 +1,16 @@
 //! Contract: every shader of every built-in scene, and of random scenes
 //! over every physics choice, composes from `sph-gpu/shaders/` and
 //! validates with naga, in 2D and 3D and both neighbour modes, for both
-//! schemes; every binding a pass declares is a buffer of the solver. No
+//! schemes (the scene's, the relaxation and DFSPH); every binding a pass declares is a buffer of the solver. No
 //! device is opened: shader errors are found by `cargo test` on a machine
 //! without a Vulkan driver (run it with `VK_ICD_FILENAMES=/nonexistent`).
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use proptest::prelude::*;
-use sph_core::model::{Model, SchemeKind};
-use sph_core::scene::Scene;
-use sph_gpu::passes::{Buf, NeighbourMode, Pass};
+use sph_core::model::{Dfsph, Model, SchemeKind};
+use sph_core::scene::{LinearSolver, Scene};
+use sph_gpu::passes::{Buf, NeighbourMode};
 use sph_gpu::scheme::GpuScheme;
 use sph_gpu::shaders::{ShaderDefs, ShaderLibrary, bindings_of};
 use sph_test_support::scenes::{SceneSpace, scenes};
@@ -22,28 +22,36 @@ const MODES: [NeighbourMode; 2] = [NeighbourMode::Lists, NeighbourMode::OnTheFly
 fn validate<const D: usize>(mut model: Model<f32, D>) -> Result<usize, String> {
     let mut checked = 0;
     let mut library = ShaderLibrary::new::<D>(&model.walls.geometry).map_err(|e| e.to_string())?;
+    // The scene's own scheme, the relaxation and DFSPH (Jacobi, the
+    // device's linear solver) on the scene's options.
+    let dfsph = SchemeKind::Dfsph(Dfsph {
+        max_density_error: 1e-3,
+        max_divergence_error: 1e-3,
+        max_iterations: 4,
+        linear_solver: LinearSolver::Jacobi,
+    });
     for scheme_kind in [
         model.scheme,
         SchemeKind::Relaxation {
             tolerance: 1e-4,
             max_iterations: 4,
         },
+        dfsph,
     ] {
         model.scheme = scheme_kind;
         for mode in MODES {
             let scheme: GpuScheme = match sph_gpu::scheme::for_model(&model, mode) {
                 Ok(scheme) => scheme,
-                // The device has no DFSPH scheme yet (issue 16): a DFSPH
-                // scene's shaders are checked through the relaxation's.
-                Err(_) if matches!(scheme_kind, SchemeKind::Dfsph(_)) => continue,
+                // A Krylov solver is refused on the device; DFSPH's passes
+                // are checked with Jacobi above.
+                Err(_) if matches!(scheme_kind, SchemeKind::Dfsph(d) if d.linear_solver != LinearSolver::Jacobi) => {
+                    continue;
+                }
                 Err(e) => return Err(e.to_string()),
             };
             let defs = ShaderDefs::for_model(&model, mode);
             for pass in scheme.passes() {
-                let mut d = defs.clone();
-                if let Pass::IterationCheck(g) = pass {
-                    d.set("GROUP", g);
-                }
+                let d = defs.for_pass(pass);
                 let module = library.compose(pass, &d).map_err(|e| e.to_string())?;
                 for b in bindings_of(&module, "main", pass.name()).map_err(|e| e.to_string())? {
                     if Buf::at(b.binding).is_none() {

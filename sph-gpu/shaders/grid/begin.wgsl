@@ -21,4 +21,15 @@ fn main() {
   st::set_word(st::S_ITERATIONS, 0u);
   st::set_word(st::S_ITER_DONE, 0u);
   st::set_word(st::S_ITER_COUNT, 0u);
+#ifdef DFSPH
+  st::set_word(st::S_DF_ITERS, 0u);
+  st::set_word(st::S_DF_ITERS + 1u, 0u);
+  st::set_word(st::S_DF_ERROR, 0u);
+  st::set_word(st::S_DF_ERROR + 1u, 0u);
+  st::set_word(st::S_DF_LAMBDA, 0u);
+  st::set_word(st::S_DF_SKIP, 0u);
+  st::set_f32_word(st::S_DF_OMEGA, 1.0);
+  st::set_word(st::S_DF_ANY, 0u);
+  st::clear_wide(st::S_DF_COLD);
+#endif
 }

@@ -29,6 +29,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
   ids[i] = ids_in[i];
   sorted[i] = i;
 #ifdef CARRIED
-  carried[i] = carried_in[i];
+  for (var f = 0u; f < #{CARRIED_FIELDS}u; f++) {
+    carried[f * params.n + i] = carried_in[f * params.n + i];
+  }
 #endif
 }

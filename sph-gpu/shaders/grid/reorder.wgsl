@@ -28,6 +28,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
   mass_out[i] = mass[s];
   ids_out[i] = ids[s];
 #ifdef CARRIED
-  carried_out[i] = carried[s];
+  for (var f = 0u; f < #{CARRIED_FIELDS}u; f++) {
+    carried_out[f * params.n + i] = carried[f * params.n + s];
+  }
 #endif
 }

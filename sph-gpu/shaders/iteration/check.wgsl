@@ -4,6 +4,9 @@
 // remaining passes do nothing.
 #import sph::params::params
 #import sph::status as st
+#ifdef DFSPH
+#import sph::dfsph
+#endif
 
 @compute @workgroup_size(1)
 fn main() {
@@ -15,7 +18,29 @@ fn main() {
   let residual = st::read_wide(st::S_ITER_RESIDUAL) / (st::DERR_SCALE * f32(max(params.n, 1u)));
   st::clear_wide(st::S_ITER_RESIDUAL);
   st::set_f32_word(st::S_ITER_LAST, residual);
-  if (residual <= params.iter_tolerance[#{GROUP}u] || count >= params.iter_max[#{GROUP}u]) {
+#ifdef DFSPH
+  // DFSPH's watch on a rising error (`dfsph::watch_growth`): the Jacobi
+  // relaxation is halved after RISES rising iterations in a row.
+  var rises = 0u;
+  if (residual > st::f32_word(st::S_DF_PREVIOUS)) {
+    rises = st::word(st::S_DF_RISES) + 1u;
+  }
+  st::set_f32_word(st::S_DF_PREVIOUS, residual);
+  if (rises >= dfsph::RISES) {
+    st::set_f32_word(st::S_DF_OMEGA, st::f32_word(st::S_DF_OMEGA) * 0.5);
+    rises = 0u;
+  }
+  st::set_word(st::S_DF_RISES, rises);
+#endif
+  let converged = residual <= params.iter_tolerance[#{GROUP}u];
+  if (converged || count >= params.iter_max[#{GROUP}u]) {
     st::set_word(st::S_ITER_DONE, 1u);
+#ifdef DFSPH
+    st::set_word(st::S_DF_ITERS + #{GROUP}u, count);
+    st::set_f32_word(st::S_DF_ERROR + #{GROUP}u, residual);
+    if (!converged) {
+      st::add_word(st::S_BATCH_UNCONVERGED, 1u);
+    }
+#endif
   }
 }

@@ -8,6 +8,7 @@ fn main() {
     return;
   }
   st::add_word(st::S_ITERATIONS, st::word(st::S_ITER_COUNT));
+  st::add_wide(st::S_BATCH_ITERATIONS, st::word(st::S_ITER_COUNT));
   st::set_word(st::S_ITER_DONE, 0u);
   st::set_word(st::S_ITER_COUNT, 0u);
 }

@@ -1,6 +1,7 @@
 // The acceleration of every particle: its force terms (`sph::terms`, and
 // the generated walls), one line each, as `sph_cpu::scheme::wcsph::forces`
-// adds them. Reduces the largest |a| for the CFL step.
+// adds them. Reduces the largest |a| for the CFL step. DFSPH: every term
+// but pressure's (its solves add that).
 #import sph::params::{params, thread_index, gravity}
 #import sph::status as st
 #import sph::reduce::wg_max
@@ -43,7 +44,9 @@ fn main(
         }
         let d = sqrt(p.dist_sq);
         let gf = pressure_gf(d);
+#ifndef DFSPH
         sum_p += terms::pressure_pair(i, p.j, p.r, gf, pi, pr2i);
+#endif
 #ifdef VISCOSITY
         sum_v += terms::viscosity_pair(i, p.j, p.r, p.dist_sq, d, gf, vi, rhoi);
 #endif
@@ -62,7 +65,9 @@ fn main(
 #ifdef WALLS_DENSITY_MAP
     let e = sdf(xi);
     if (e.phi < params.h) {
+#ifndef DFSPH
       a += terms::wall_pressure_acceleration(wall_terms(xi, e), pi, rhoi);
+#endif
 #ifdef WALL_FRICTION
       a += wall_friction(xi, e, vi);
 #endif

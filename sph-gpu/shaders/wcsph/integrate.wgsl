@@ -1,12 +1,13 @@
 // Symplectic Euler into the other side of the position/velocity ping-pong
-// (v + a dt, relaxed while the damping lasts; x + v dt), the guard
+// (v + a dt, relaxed while the damping lasts; x + v dt; DFSPH: the drift
+// with the solves' velocities already there), the guard
 // (GUARD), the stability check, the count of particles inside the solid;
 // with CONTINUITY the new density rides in the velocities' w. Reduces the
 // largest speed and the guard's activations.
 #import sph::params::{params, thread_index}
 #import sph::status as st
 #import sph::reduce::{wg_max, wg_sum}
-#import sph::particles::{position, velocity, acceleration, vec4_of}
+#import sph::particles::{position, velocity, acceleration, vecd, vec4_of}
 #import sph::eos::pressure
 #import sph::geometry::sdf
 
@@ -31,11 +32,16 @@ fn main(
   var outside = 0u;
   if (live) {
     let dt = st::f32_word(st::S_DT);
+#ifdef DFSPH
+    // DFSPH's corrected velocities are already on the other side.
+    var v = vecd(vel_out[i]);
+#else
     var v = velocity(i) + acceleration(i) * dt;
 #ifdef DAMPING
     if (st::f32_word(st::S_DAMP_LEFT) > 0.0) {
       v = v * (1.0 / (1.0 + params.damp_rate * dt));
     }
+#endif
 #endif
     var x = position(i) + v * dt;
     var e = sdf(x);

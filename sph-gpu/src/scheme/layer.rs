@@ -11,6 +11,9 @@ pub enum PassNode {
     Scan,
     /// Passes recorded only on the steps that reorder the particles.
     OnReorder(Vec<Pass>),
+    /// Passes recorded only on the solver's first step (DFSPH's first
+    /// eigenvalue estimate).
+    FirstStep(Vec<Pass>),
     /// An iterated group: recorded as `begin`, then `max` times the body
     /// and the check of group `group` (which sets the done word at the
     /// tolerance or the maximum), then `end`.
@@ -51,7 +54,9 @@ impl GpuScheme {
             match node {
                 PassNode::Pass(p) => add(*p),
                 PassNode::Scan => {}
-                PassNode::OnReorder(ps) => ps.iter().for_each(|&p| add(p)),
+                PassNode::OnReorder(ps) | PassNode::FirstStep(ps) => {
+                    ps.iter().for_each(|&p| add(p));
+                }
                 PassNode::Iterate { group, body, .. } => {
                     add(Pass::IterationBegin);
                     body.iter().for_each(|&p| add(p));
@@ -72,6 +77,7 @@ impl GpuScheme {
             .map(|node| match node {
                 PassNode::Pass(_) | PassNode::Scan => 1,
                 PassNode::OnReorder(ps) => ps.len(),
+                PassNode::FirstStep(_) => 0,
                 PassNode::Iterate { body, max, .. } => 2 + *max as usize * (body.len() + 1),
             })
             .sum()
@@ -90,6 +96,7 @@ impl GpuScheme {
                     "on reorder[{}]",
                     ps.iter().map(|p| p.name()).collect::<Vec<_>>().join(", ")
                 ),
+                PassNode::FirstStep(ps) => format!("first step[{} passes]", ps.len()),
                 PassNode::Iterate { body, max, .. } => format!(
                     "iterate[{}] x {max}",
                     body.iter().map(|p| p.name()).collect::<Vec<_>>().join(", ")

@@ -3,9 +3,11 @@
 //! per step whose remaining groups a status word turns into no-ops once
 //! converged, with no readback per iteration.
 //!
-//! [`wcsph`] is the explicit weakly compressible step; [`relaxation`] the
-//! test scheme of the iteration construct.
+//! [`wcsph`] is the explicit weakly compressible step; [`dfsph`] the
+//! implicit pressure solver; [`relaxation`] the test scheme of the
+//! iteration construct.
 
+pub mod dfsph;
 mod layer;
 pub mod relaxation;
 pub mod wcsph;
@@ -17,7 +19,8 @@ use sph_core::SolverError;
 use sph_core::model::{Model, SchemeKind};
 
 /// The passes of `model`'s scheme, finding neighbours by `mode`;
-/// `Unsupported` for a scheme the device does not run yet (DFSPH).
+/// `Unsupported` for what the device does not run (DFSPH with a Krylov
+/// solver).
 pub fn for_model<const D: usize>(
     model: &Model<f32, D>,
     mode: NeighbourMode,
@@ -25,16 +28,6 @@ pub fn for_model<const D: usize>(
     match model.scheme {
         SchemeKind::Wcsph => Ok(wcsph::scheme(model, mode)),
         SchemeKind::Relaxation { .. } => Ok(relaxation::scheme(model, mode)),
-        SchemeKind::Dfsph(_) => Err(unsupported_dfsph()),
+        SchemeKind::Dfsph(_) => dfsph::scheme(model, mode),
     }
-}
-
-/// The error of a DFSPH scene on the GPU backend.
-#[must_use]
-pub fn unsupported_dfsph() -> SolverError {
-    SolverError::Unsupported(
-        "DFSPH ([physics.pressure] type = \"dfsph\") does not run on the GPU backend yet: \
-         choose the serial or rayon backend (--backend rayon)"
-            .into(),
-    )
 }

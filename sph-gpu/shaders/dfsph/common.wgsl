@@ -1,0 +1,36 @@
+// DFSPH on the device (`sph_cpu::scheme::dfsph`): the constants its
+// passes share and the pair gradient every neighbour sum reads. The
+// unknown is each particle's stiffness kappa_i = p_i / rho_i^2; the
+// pressure acceleration -(G kappa)_i = -sum_j m_j (kappa_i + kappa_j)
+// grad W_ij - kappa_i rho0 grad Gamma_i, the density rate (D u)_i =
+// sum_j m_j (u_i - u_j) . grad W_ij + rho0 grad Gamma_i . u_i, both with
+// the density kernel's gradient.
+#define_import_path sph::dfsph
+
+#import sph::params::params
+#import sph::roles::density_gf
+
+// Below this share of the rest density a particle is short of neighbours
+// and takes no part in the divergence solve (`dfsph::SPARSE`).
+const SPARSE: f32 = 0.9;
+// The Jacobi relaxation is RELAXATION / lambda_max, at most MAX_OMEGA
+// (`dfsph::RELAXATION`, `dfsph::MAX_OMEGA`).
+const RELAXATION: f32 = 1.0;
+const MAX_OMEGA: f32 = 1.0;
+// Iterations in a row of a rising error after which the relaxation is
+// halved (`dfsph::RISES`).
+const RISES: u32 = 10u;
+
+// grad W_ij of the pair at displacement r (x_i - x_j), squared length
+// dist_sq (below h^2).
+fn grad_w(r: vec#{DIM}<f32>, dist_sq: f32) -> vec#{DIM}<f32> {
+  return r * density_gf(sqrt(dist_sq));
+}
+
+// The relaxation of the eigenvalue estimate lambda (0 before one).
+fn omega_of(lambda: f32) -> f32 {
+  if (lambda > 0.0) {
+    return min(RELAXATION / lambda, MAX_OMEGA);
+  }
+  return MAX_OMEGA;
+}

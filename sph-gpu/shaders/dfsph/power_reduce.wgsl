@@ -1,0 +1,46 @@
+// One power iteration of DFSPH's relaxation estimate (one workgroup): the
+// partial sums into |y| and |v|, the eigenvalue estimate lambda = |y| /
+// |v| and the relaxation omega = min(RELAXATION / lambda, MAX_OMEGA); a
+// zero or non-finite norm ends the power iteration for the step, as the
+// CPU's loop breaks.
+#import sph::params::params
+#import sph::status as st
+#import sph::dfsph::omega_of
+
+@group(0) @binding(29) var<storage, read> partials: array<vec2<f32>>;
+
+var<workgroup> red: array<vec2<f32>, #{WG}>;
+
+@compute @workgroup_size(#{WG})
+fn main(@builtin(local_invocation_index) lid: u32) {
+  let running = !st::halted() && st::word(st::S_DF_SKIP) == 0u;
+  let groups = (params.n + #{WG}u - 1u) / #{WG}u;
+  var mine = vec2<f32>(0.0);
+  if (running) {
+    for (var k = lid; k < groups; k += #{WG}u) {
+      mine += partials[k];
+    }
+  }
+  red[lid] = mine;
+  workgroupBarrier();
+  for (var s = #{WG}u / 2u; s > 0u; s = s >> 1u) {
+    if (lid < s) {
+      red[lid] = red[lid] + red[lid + s];
+    }
+    workgroupBarrier();
+  }
+  if (lid != 0u || !running) {
+    return;
+  }
+  let ny = sqrt(red[0].x);
+  let nx = sqrt(red[0].y);
+  var lambda = st::f32_word(st::S_DF_LAMBDA);
+  if (ny > 0.0 && nx > 0.0 && st::finite(ny)) {
+    lambda = ny / nx;
+    st::set_f32_word(st::S_DF_LAMBDA, lambda);
+    st::set_f32_word(st::S_DF_NORM, ny);
+  } else {
+    st::set_word(st::S_DF_SKIP, 1u);
+  }
+  st::set_f32_word(st::S_DF_OMEGA, omega_of(lambda));
+}

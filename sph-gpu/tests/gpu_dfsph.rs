@@ -1,0 +1,193 @@
+//! Contract: DFSPH on the device agrees with `CpuSolver<f32, D, Serial>`'s
+//! DFSPH (Jacobi) on the same scene, in both neighbour modes: every step's
+//! time step, both solves' iterations and errors, and after 20 steps the
+//! positions, densities and pressures; its solves stop at their tolerance
+//! (or their most iterations, reported) inside the batch; a Krylov linear
+//! solver is refused with a message naming the backends that run it.
+//!
+//! Why these tolerances: both compute in f32 and iterate to the same
+//! tolerance on the same operator, but the device sums neighbours and the
+//! errors (fixed point, 2^-20 per particle) in another order, so a solve
+//! whose error lands next to its tolerance may take one sweep more or
+//! less; one Jacobi sweep at the tolerance moves the velocities by about
+//! the tolerance's share of a step, far below 1e-3 h per step.
+
+use sph_core::Solver;
+use sph_core::scene::{LinearSolver, PressureSolver, Scene};
+use sph_cpu::{CpuSolver, Serial};
+use sph_gpu::{GpuSolver, NeighbourMode};
+
+use crate::common;
+use common::{builtin, ctx, differences};
+
+const MODES: [NeighbourMode; 2] = [NeighbourMode::Lists, NeighbourMode::OnTheFly];
+
+/// hydrostatic-2d-dfsph as a 20 x 10 tank (the CPU's unit tests' tank).
+fn small_tank() -> Scene {
+    let mut scene = builtin("hydrostatic-2d-dfsph");
+    let dx = 0.05;
+    scene.fluid[0].counts = vec![20, 10];
+    scene.fluid[0].spacing = dx;
+    scene.fluid[0].origin = vec![0.5 * dx, 0.5 * dx];
+    scene.physics.smoothing_length = 4.0 * dx;
+    scene
+}
+
+/// dam-break-2d-dfsph at a quarter of its particles (20 x 40).
+fn small_dam_break() -> Scene {
+    let mut scene = builtin("dam-break-2d-dfsph");
+    let dx = 0.005;
+    scene.fluid[0].counts = vec![20, 40];
+    scene.fluid[0].spacing = dx;
+    scene.fluid[0].origin = vec![0.5 * dx, 0.5 * dx];
+    scene.physics.smoothing_length = 2.6 * dx;
+    scene
+}
+
+/// Steps both solvers `steps` times, comparing each step's statistics;
+/// returns the largest position difference (in h) and relative density
+/// and pressure differences (pressures relative to the largest).
+fn compare<const D: usize>(scene: &Scene, steps: u64, mode: NeighbourMode) -> (f64, f64, f64) {
+    let mut cpu = CpuSolver::<f32, D, Serial>::new(scene, Serial).unwrap();
+    let mut gpu = GpuSolver::<D>::with_mode(scene, ctx(), mode).unwrap();
+    for k in 1..=steps {
+        let (a, b) = (cpu.step().unwrap(), gpu.step().unwrap());
+        assert!(
+            (a.dt - b.dt).abs() <= 1e-3 * a.dt,
+            "{} ({mode:?}) step {k}: dt {} vs {}",
+            scene.name,
+            a.dt,
+            b.dt
+        );
+        for (what, x, y) in [
+            ("divergence", a.divergence_solve, b.divergence_solve),
+            ("density", a.density_solve, b.density_solve),
+        ] {
+            assert!(
+                x.iterations.abs_diff(y.iterations) <= 2 + x.iterations / 10,
+                "{} ({mode:?}) step {k}: {what} solve took {} iterations on the cpu, {} on the gpu",
+                scene.name,
+                x.iterations,
+                y.iterations
+            );
+            assert_eq!(
+                x.converged, y.converged,
+                "{} ({mode:?}) step {k}: {what} solve {x:?} against {y:?}",
+                scene.name
+            );
+        }
+        assert_eq!(
+            a.iterations,
+            a.divergence_solve.iterations + a.density_solve.iterations
+        );
+        assert_eq!(
+            b.iterations,
+            b.divergence_solve.iterations + b.density_solve.iterations
+        );
+    }
+    let (a, b) = (cpu.snapshot().unwrap(), gpu.snapshot().unwrap());
+    let (dx, drho) = differences(&a, &b, scene.physics.smoothing_length);
+    let pmax = a.pressures.iter().fold(0.0f64, |m, p| m.max(p.abs()));
+    let dp = a
+        .pressures
+        .iter()
+        .zip(&b.pressures)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+        / pmax.max(1e-30);
+    let (sa, sb) = (cpu.stats(), gpu.stats());
+    eprintln!(
+        "{} ({mode:?}): after {steps} steps max |dx| = {dx:.3e} h, densities {drho:.3e}, \
+         pressures {dp:.3e} of {pmax:.3e} Pa; iterations {} / {} (cpu / gpu)",
+        scene.name, sa.solve_iterations, sb.solve_iterations
+    );
+    assert_eq!(sb.step, steps);
+    assert_eq!(sa.unconverged_solves, sb.unconverged_solves);
+    (dx, drho, dp)
+}
+
+#[test]
+fn the_tank_agrees_with_serial_f32() {
+    if common::gpu().is_none() {
+        return;
+    }
+    // Up to step 12 no particle reaches the floor (measured: 7.0e-7 h,
+    // densities 6.0e-7). From step 13 the guard puts floor particles on
+    // the wall (phi = 0, the same particles on both), where the density
+    // map's share is steepest: the two f32 evaluations of the wall's
+    // distance (generated WGSL against the CPU's SDF) then give densities
+    // 4.3e-4 apart in one step, which the solves carry (measured after 20
+    // steps: 1.1e-3 h, densities 9.7e-4, pressures 1.6e-2 of the largest,
+    // with the same iterations in every solve).
+    for mode in MODES {
+        let (dx, drho, dp) = compare::<2>(&small_tank(), 12, mode);
+        assert!(
+            dx < 1e-5 && drho < 1e-5 && dp < 3e-4,
+            "{dx:e} h, {drho:e}, {dp:e}"
+        );
+        let (dx, drho, dp) = compare::<2>(&small_tank(), 20, mode);
+        assert!(
+            dx < 3e-3 && drho < 3e-3 && dp < 5e-2,
+            "{dx:e} h, {drho:e}, {dp:e}"
+        );
+    }
+}
+
+#[test]
+fn the_dam_break_agrees_with_serial_f32() {
+    if common::gpu().is_none() {
+        return;
+    }
+    // Measured: 4.2e-5 h, densities 5.7e-5, pressures 1.7e-4 of the
+    // largest after 20 steps, with the same iterations in every solve.
+    for mode in MODES {
+        let (dx, drho, dp) = compare::<2>(&small_dam_break(), 20, mode);
+        assert!(
+            dx < 4e-4 && drho < 4e-4 && dp < 2e-3,
+            "{dx:e} h, {drho:e}, {dp:e}"
+        );
+    }
+}
+
+#[test]
+fn unconverged_solves_are_counted_alike() {
+    if common::gpu().is_none() {
+        return;
+    }
+    // Two sweeps per solve cannot reach 1e-5: every density solve stops
+    // at its cap, and both backends count the same solves unconverged.
+    let mut scene = small_dam_break();
+    if let PressureSolver::Dfsph {
+        max_iterations,
+        max_density_error,
+        ..
+    } = &mut scene.physics.pressure
+    {
+        *max_iterations = 2;
+        *max_density_error = 1e-5;
+    }
+    let mut gpu = GpuSolver::<2>::new(&scene, ctx()).unwrap();
+    let stats = gpu.steps(5, None).unwrap();
+    assert_eq!(stats.step, 5);
+    assert!(stats.unconverged_solves >= 5, "{stats:?}");
+    assert!(!stats.density_solve.converged && stats.density_solve.iterations == 2);
+    compare::<2>(&scene, 5, NeighbourMode::Lists);
+}
+
+#[test]
+fn a_krylov_solver_is_refused() {
+    if common::gpu().is_none() {
+        return;
+    }
+    for solver in [LinearSolver::Bicgstab, LinearSolver::ConjugateGradient] {
+        let mut scene = small_tank();
+        if let PressureSolver::Dfsph { linear_solver, .. } = &mut scene.physics.pressure {
+            *linear_solver = solver;
+        }
+        let e = GpuSolver::<2>::new(&scene, ctx()).unwrap_err().to_string();
+        assert!(
+            e.contains(solver.name()) && e.contains("jacobi") && e.contains("rayon"),
+            "{e}"
+        );
+    }
+}
