@@ -39,6 +39,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../scenes/hydrostatic-3d.toml"),
     ),
     ("bowl-3d", include_str!("../scenes/bowl-3d.toml")),
+    (
+        "bowl-3d-dfsph",
+        include_str!("../scenes/bowl-3d-dfsph.toml"),
+    ),
     ("dam-break-3d", include_str!("../scenes/dam-break-3d.toml")),
     ("seed-40k", include_str!("../scenes/seed-40k.toml")),
 ];

@@ -57,29 +57,33 @@ macro_rules! builtin_scene_tests {
     (
         in_conformance: $($c_module:ident => $c_name:literal),* ;
         here: $($module:ident => $name:literal),* ;
-        cpu_only: $($cpu_module:ident => $cpu_name:literal),* $(,)?
+        dfsph: $($df_module:ident => $df_name:literal),* $(,)?
     ) => {
         /// Every scene the tests below cover.
-        const COVERED: &[&str] = &[$($c_name,)* $($name,)* $($cpu_name,)*];
+        const COVERED: &[&str] = &[$($c_name,)* $($name,)* $($df_name,)*];
         $(
-            mod $cpu_module {
+            mod $df_module {
                 #[test]
                 fn on_rayon() {
                     super::run_scene(
-                        $cpu_name,
+                        $df_name,
                         sph::Backend::Rayon,
                         super::Length::Steps(super::DFSPH_CI_STEPS),
                     );
                 }
                 #[test]
-                fn is_refused_by_the_gpu() {
-                    super::refused_by_the_gpu($cpu_name);
+                fn on_the_gpu() {
+                    super::run_scene(
+                        $df_name,
+                        sph::Backend::Gpu,
+                        super::Length::Steps(super::DFSPH_CI_STEPS),
+                    );
                 }
                 #[test]
-                #[ignore = "a built-in scene to its end on rayon (the closing note reports it)"]
-                fn to_its_end_on_rayon() {
-                    super::run_scene($cpu_name, sph::Backend::Rayon, super::Length::Full);
+                fn krylov_is_refused_by_the_gpu() {
+                    super::krylov_refused_by_the_gpu($df_name);
                 }
+                to_its_end!($df_name);
             }
         )*
         /// The scenes `conformance::seed_containers` runs to their end.
@@ -121,24 +125,31 @@ builtin_scene_tests! {
         bowl_3d => "bowl-3d",
         dam_break_3d => "dam-break-3d",
         seed_40k => "seed-40k";
-    // DFSPH: the GPU backend does not run it yet (issue 16).
-    cpu_only:
+    // DFSPH: fewer steps in CI (each takes several wcsph steps' time).
+    dfsph:
         dam_break_2d_dfsph => "dam-break-2d-dfsph",
         hydrostatic_2d_dfsph => "hydrostatic-2d-dfsph",
+        bowl_3d_dfsph => "bowl-3d-dfsph",
 }
 
-/// The GPU backend refuses a DFSPH scene with a message that names it and
-/// the backends that run it (where a Vulkan adapter exists at all).
-fn refused_by_the_gpu(name: &str) {
-    let scene = scene(name);
+/// The GPU backend refuses a DFSPH scene switched to a Krylov solver
+/// with a message that names it and the backends that run it (where a
+/// Vulkan adapter exists at all).
+fn krylov_refused_by_the_gpu(name: &str) {
+    let mut scene = scene(name);
+    if let sph::core::scene::PressureSolver::Dfsph { linear_solver, .. } =
+        &mut scene.physics.pressure
+    {
+        *linear_solver = sph::core::scene::LinearSolver::Bicgstab;
+    }
     match SolverBuilder::new(Backend::Gpu, Precision::F32).build_any(&scene) {
-        Ok(_) => panic!("{name}: the GPU took a DFSPH scene"),
-        Err(e) if e.to_string().contains("DFSPH") => {
+        Ok(_) => panic!("{name}: the GPU took a Krylov solver"),
+        Err(e) if e.to_string().contains("bicgstab") => {
             assert!(e.to_string().contains("rayon"), "{name}: {e}");
         }
         // No device to ask (a skip, or a failure where the GPU is required).
         Err(e) => {
-            let _ = sph_test_support::gpu::or_skip::<(), _>(Err(e), "the GPU's DFSPH refusal");
+            let _ = sph_test_support::gpu::or_skip::<(), _>(Err(e), "the GPU's Krylov refusal");
         }
     }
 }

@@ -72,7 +72,15 @@ pub struct GpuSolver<const D: usize> {
     pub(crate) time: f64,
     pub(crate) stats: StepStats,
     pub(crate) speed_bits: u32,
+    /// Iterations recorded per submission of each iterated group: they
+    /// start at [`FIRST_CHUNK`], double each time a group runs out of
+    /// them, and follow the most a step of the latest batch took (the
+    /// power of two at or above it), within the group's most.
+    chunks: [u32; 4],
 }
+
+/// Iterations of an iterated group first recorded per submission.
+const FIRST_CHUNK: u32 = 8;
 
 impl<const D: usize> std::fmt::Debug for GpuSolver<D> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -191,6 +199,7 @@ impl<const D: usize> GpuSolver<D> {
                 ..StepStats::default()
             },
             speed_bits: 0,
+            chunks: [FIRST_CHUNK; 4],
         };
         let prepared = solver.prepare_passes();
         solver.write_params();
@@ -376,16 +385,94 @@ impl<const D: usize> GpuSolver<D> {
                 }
                 PassNode::Iterate { group, body, max } => {
                     self.record(cpass, Pass::IterationBegin, c);
-                    for _ in 0..*max {
-                        for &p in body {
-                            self.record(cpass, p, c);
-                        }
-                        self.record(cpass, Pass::IterationCheck(*group), c);
-                    }
-                    self.record(cpass, Pass::IterationEnd, c);
+                    self.record_iterations(cpass, *group, body, *max, c);
                 }
             }
         }
+    }
+
+    /// Iterations recorded per submission of group `group` with most
+    /// iterations `max`.
+    fn recorded(&self, group: u32, max: u32) -> u32 {
+        self.chunks
+            .get(group as usize)
+            .copied()
+            .unwrap_or(max)
+            .clamp(1, max.max(1))
+    }
+
+    /// Records the iterations of group `group` one submission takes, and
+    /// the group's end.
+    fn record_iterations(
+        &self,
+        cpass: &mut wgpu::ComputePass<'_>,
+        group: u32,
+        body: &[Pass],
+        max: u32,
+        c: usize,
+    ) {
+        for _ in 0..self.recorded(group, max) {
+            for &p in body {
+                self.record(cpass, p, c);
+            }
+            self.record(cpass, Pass::IterationCheck(group), c);
+        }
+        self.record(cpass, Pass::IterationEnd, c);
+    }
+
+    /// Records as many iterations per group as the most a step of `batch`
+    /// took (rounded up to a power of two), so that converged iterations
+    /// cost few empty dispatches and most steps need no continuation.
+    fn follow_iterations(&mut self, batch: &Batch) {
+        for (g, c) in self.chunks.iter_mut().enumerate() {
+            let most = batch.words[st::GROUP_MOST + g];
+            if most > 0 {
+                *c = most.next_power_of_two().max(*c / 2);
+            }
+        }
+    }
+
+    /// Goes on with the step under way from iterated group `group`, which
+    /// ran out of recorded iterations: the batch words of the halted batch
+    /// cleared (the host has booked them), its per-step words kept.
+    fn submit_continuation(&self, group: u32) -> Result<Batch, SolverError> {
+        let q = &self.ctx.queue;
+        let zero = |k: usize, words: usize| {
+            q.write_buffer(
+                &self.bufs.status,
+                (k * 4) as u64,
+                bytemuck::cast_slice(&vec![0u32; words]),
+            );
+        };
+        zero(st::HALT, 1);
+        zero(st::STEPS, 1);
+        zero(st::GUARD, 1);
+        zero(st::BATCH_ITERATIONS, 2);
+        zero(st::BATCH_UNCONVERGED, 1);
+        zero(st::GROUP_MOST, 4);
+        let at = self
+            .scheme
+            .step
+            .iter()
+            .position(|n| matches!(n, PassNode::Iterate { group: g, .. } if *g == group))
+            .ok_or_else(|| SolverError::Device(format!("no iterated group {group} to continue")))?;
+        let mut enc = self.encoder();
+        {
+            let mut cpass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("step, continued"),
+                timestamp_writes: None,
+            });
+            if let PassNode::Iterate { body, max, .. } = &self.scheme.step[at] {
+                self.record_iterations(&mut cpass, group, body, *max, self.parity);
+            }
+            self.record_nodes(
+                &mut cpass,
+                &self.scheme.step[at + 1..],
+                self.parity,
+                (false, false),
+            );
+        }
+        self.finish(enc)
     }
 
     /// Records one step (or, with `initial`, the initial state's grid and
@@ -426,7 +513,10 @@ impl<const D: usize> GpuSolver<D> {
 
     /// The most steps one submission takes.
     fn batch_limit(&self) -> u64 {
-        let per_step = self.scheme.dispatches_per_step().max(1);
+        let per_step = self
+            .scheme
+            .dispatches_per_step(|g, max| self.recorded(g, max))
+            .max(1);
         ((MAX_DISPATCHES / per_step).clamp(1, st::MAX_BATCH)) as u64
     }
 
@@ -490,9 +580,19 @@ impl<const D: usize> GpuSolver<D> {
                 None => f32::INFINITY,
             };
             let k = steps.min(self.batch_limit());
-            let batch = self.submit_steps(k, remaining)?;
+            let mut batch = self.submit_steps(k, remaining)?;
             self.commit(&batch);
-            steps -= batch.steps;
+            while batch.halt == st::HALT_CONTINUE {
+                let group = batch.words[st::ITER_GROUP];
+                if let Some(c) = self.chunks.get_mut(group as usize) {
+                    *c = c.saturating_mul(2);
+                }
+                steps = steps.saturating_sub(batch.steps);
+                batch = self.submit_continuation(group)?;
+                self.commit(&batch);
+            }
+            steps -= batch.steps.min(steps);
+            self.follow_iterations(&batch);
             match batch.halt {
                 0 => {}
                 st::HALT_LANDED => {
@@ -539,6 +639,12 @@ impl<const D: usize> GpuSolver<D> {
         } else {
             w[st::MAX_SPEED]
         };
+        // The batch's solve totals, the in-progress step's finished groups
+        // included (a continuation clears them once booked).
+        if let SchemeKind::Dfsph(_) = self.model.scheme {
+            self.stats.unconverged_solves += u64::from(w[st::BATCH_UNCONVERGED]);
+            self.stats.solve_iterations += u64_at(w, st::BATCH_ITERATIONS);
+        }
         if done == 0 {
             return;
         }
@@ -601,8 +707,6 @@ impl<const D: usize> GpuSolver<D> {
                 self.stats.divergence_solve = solve(0);
                 self.stats.density_solve = solve(1);
             }
-            self.stats.unconverged_solves += u64::from(w[st::BATCH_UNCONVERGED]);
-            self.stats.solve_iterations += u64_at(w, st::BATCH_ITERATIONS);
         }
     }
 

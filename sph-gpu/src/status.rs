@@ -91,6 +91,11 @@ pub const BATCH_ITERATIONS: usize = 40;
 /// Batch: DFSPH solves that stopped at their most iterations short of
 /// their tolerance.
 pub const BATCH_UNCONVERGED: usize = 42;
+/// The iterated group under way (its last check's).
+pub const ITER_GROUP: usize = 43;
+/// Batch: the most iterations group `k` took in one step, at word
+/// `GROUP_MOST + k` (four groups).
+pub const GROUP_MOST: usize = 44;
 /// Words before the dt log.
 pub const WORDS: usize = 48;
 /// Most steps in one batch; the dt of completed step `k` is word
@@ -109,6 +114,10 @@ pub const HALT_DT: u32 = 2;
 pub const HALT_OVERFLOW: u32 = 3;
 /// The step landed on the time limit.
 pub const HALT_LANDED: u32 = 4;
+/// An iterated group ran out of recorded iterations short of its
+/// tolerance and its most iterations: the step goes on in another
+/// submission from the group ([`ITER_GROUP`]).
+pub const HALT_CONTINUE: u32 = 5;
 
 /// Fixed-point scale of [`DERR_SUM`].
 pub const DERR_SCALE: f64 = (1u64 << 20) as f64;
@@ -154,12 +163,15 @@ pub fn named() -> Vec<(&'static str, u64)> {
         ("S_DF_RISES", DF_RISES as u64),
         ("S_BATCH_ITERATIONS", BATCH_ITERATIONS as u64),
         ("S_BATCH_UNCONVERGED", BATCH_UNCONVERGED as u64),
+        ("S_ITER_GROUP", ITER_GROUP as u64),
+        ("S_GROUP_MOST", GROUP_MOST as u64),
         ("S_WORDS", WORDS as u64),
         ("NO_FAILURE", u64::from(NO_FAILURE)),
         ("HALT_FAILED", u64::from(HALT_FAILED)),
         ("HALT_DT", u64::from(HALT_DT)),
         ("HALT_OVERFLOW", u64::from(HALT_OVERFLOW)),
         ("HALT_LANDED", u64::from(HALT_LANDED)),
+        ("HALT_CONTINUE", u64::from(HALT_CONTINUE)),
         ("FAIL_SOLVE", 0),
         ("FAIL_POSITION", 1),
         ("FAIL_VELOCITY", 2),

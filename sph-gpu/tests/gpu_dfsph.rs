@@ -2,7 +2,8 @@
 //! DFSPH (Jacobi) on the same scene, in both neighbour modes: every step's
 //! time step, both solves' iterations and errors, and after 20 steps the
 //! positions, densities and pressures; its solves stop at their tolerance
-//! (or their most iterations, reported) inside the batch; a Krylov linear
+//! (or their most iterations, reported) inside the batch, in 2D and 3D; a
+//! Krylov linear
 //! solver is refused with a message naming the backends that run it.
 //!
 //! Why these tolerances: both compute in f32 and iterate to the same
@@ -103,6 +104,14 @@ fn compare<const D: usize>(scene: &Scene, steps: u64, mode: NeighbourMode) -> (f
     );
     assert_eq!(sb.step, steps);
     assert_eq!(sa.unconverged_solves, sb.unconverged_solves);
+    // Every solve's iterations, booked once (continued steps included).
+    assert!(
+        sa.solve_iterations.abs_diff(sb.solve_iterations) <= 2 * steps + sa.solve_iterations / 20,
+        "{}: {} solve iterations on the cpu, {} on the gpu",
+        scene.name,
+        sa.solve_iterations,
+        sb.solve_iterations
+    );
     (dx, drho, dp)
 }
 
@@ -190,4 +199,21 @@ fn a_krylov_solver_is_refused() {
             "{e}"
         );
     }
+}
+
+#[test]
+fn the_bowl_agrees_with_serial_f32_in_3d() {
+    if common::gpu().is_none() {
+        return;
+    }
+    // bowl-3d-dfsph's cube thrown at 2 m/s from lower down: its bottom
+    // reaches the curved density-map wall within the 60 steps.
+    let mut scene = builtin("bowl-3d-dfsph");
+    scene.fluid[0].origin[1] = 0.15;
+    scene.fluid[0].velocity = Some(vec![0.0, -2.0, 0.0]);
+    let (dx, drho, dp) = compare::<3>(&scene, 60, NeighbourMode::Lists);
+    assert!(
+        dx < 4e-4 && drho < 4e-4 && dp < 2e-3,
+        "{dx:e} h, {drho:e}, {dp:e}"
+    );
 }

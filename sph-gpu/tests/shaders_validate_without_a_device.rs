@@ -44,7 +44,8 @@ fn validate<const D: usize>(mut model: Model<f32, D>) -> Result<usize, String> {
                 Ok(scheme) => scheme,
                 // A Krylov solver is refused on the device; DFSPH's passes
                 // are checked with Jacobi above.
-                Err(_) if matches!(scheme_kind, SchemeKind::Dfsph(d) if d.linear_solver != LinearSolver::Jacobi) => {
+                Err(_) if matches!(scheme_kind, SchemeKind::Dfsph(d) if d.linear_solver != LinearSolver::Jacobi) =>
+                {
                     continue;
                 }
                 Err(e) => return Err(e.to_string()),

@@ -18,12 +18,16 @@
 //!   solid follows the particles, taken as the step moves them.
 //! - [`relaxation`]: the scheme layer's iteration construct converges to
 //!   its tolerance with the same count on every backend.
+//! - [`dfsph`]: DFSPH's solves reach their tolerances on every backend,
+//!   and its hard cases (a fast impact, one cell, a thin film, CFL 0.6)
+//!   end finite and in their containers.
 //! - [`resume`]: a run resumed from a checkpoint takes the steps the run
 //!   that wrote it would have taken (bitwise on the CPU).
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 mod backends;
+mod dfsph;
 mod hard_cases;
 mod hydrostatic_settling;
 mod momentum;

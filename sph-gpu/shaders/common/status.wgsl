@@ -41,6 +41,8 @@ const S_DF_PREVIOUS: u32 = 38u;
 const S_DF_RISES: u32 = 39u;
 const S_BATCH_ITERATIONS: u32 = 40u;
 const S_BATCH_UNCONVERGED: u32 = 42u;
+const S_ITER_GROUP: u32 = 43u;
+const S_GROUP_MOST: u32 = 44u;
 const S_WORDS: u32 = 48u;
 
 const NO_FAILURE: u32 = 4294967295u;
@@ -48,6 +50,7 @@ const HALT_FAILED: u32 = 1u;
 const HALT_DT: u32 = 2u;
 const HALT_OVERFLOW: u32 = 3u;
 const HALT_LANDED: u32 = 4u;
+const HALT_CONTINUE: u32 = 5u;
 // Failure codes: particle * 4 + what.
 const FAIL_SOLVE: u32 = 0u;
 const FAIL_POSITION: u32 = 1u;

@@ -13,6 +13,7 @@ fn main() {
   if (st::halted() || st::iteration_done()) {
     return;
   }
+  st::set_word(st::S_ITER_GROUP, #{GROUP}u);
   let count = st::word(st::S_ITER_COUNT) + 1u;
   st::set_word(st::S_ITER_COUNT, count);
   let residual = st::read_wide(st::S_ITER_RESIDUAL) / (st::DERR_SCALE * f32(max(params.n, 1u)));
@@ -35,6 +36,7 @@ fn main() {
   let converged = residual <= params.iter_tolerance[#{GROUP}u];
   if (converged || count >= params.iter_max[#{GROUP}u]) {
     st::set_word(st::S_ITER_DONE, 1u);
+    st::max_word(st::S_GROUP_MOST + #{GROUP}u, count);
 #ifdef DFSPH
     st::set_word(st::S_DF_ITERS + #{GROUP}u, count);
     st::set_f32_word(st::S_DF_ERROR + #{GROUP}u, residual);

@@ -14,9 +14,11 @@ pub enum PassNode {
     /// Passes recorded only on the solver's first step (DFSPH's first
     /// eigenvalue estimate).
     FirstStep(Vec<Pass>),
-    /// An iterated group: recorded as `begin`, then `max` times the body
-    /// and the check of group `group` (which sets the done word at the
-    /// tolerance or the maximum), then `end`.
+    /// An iterated group: recorded as `begin`, then up to `max` times the
+    /// body and the check of group `group` (which sets the done word at
+    /// the tolerance or the maximum), then `end`. Fewer may be recorded:
+    /// a group that needs more halts the batch at `end`, and the step goes
+    /// on in another submission from the group, its count kept.
     Iterate {
         /// The group's index into the parameters' tolerances and maxima.
         group: u32,
@@ -68,17 +70,20 @@ impl GpuScheme {
         out
     }
 
-    /// Dispatches one step records (scan levels counted as one), for
-    /// sizing batches.
+    /// Dispatches one step records (scan levels counted as one) when
+    /// group `g` with most iterations `max` is recorded `recorded(g, max)`
+    /// times, for sizing batches.
     #[must_use]
-    pub fn dispatches_per_step(&self) -> usize {
+    pub fn dispatches_per_step(&self, recorded: impl Fn(u32, u32) -> u32) -> usize {
         self.step
             .iter()
             .map(|node| match node {
                 PassNode::Pass(_) | PassNode::Scan => 1,
                 PassNode::OnReorder(ps) => ps.len(),
                 PassNode::FirstStep(_) => 0,
-                PassNode::Iterate { body, max, .. } => 2 + *max as usize * (body.len() + 1),
+                PassNode::Iterate { group, body, max } => {
+                    2 + recorded(*group, *max) as usize * (body.len() + 1)
+                }
             })
             .sum()
     }
