@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # GPU benchmark in one command (issue 5): builds the release example and
-# runs 2D and 3D dam breaks at 1e5, 1e6 and 4e6 particles on the first
+# runs 2D and 3D dam breaks (WCSPH, and DFSPH: dam-break-2d-dfsph,
+# bowl-3d-dfsph) at 1e5, 1e6 and 4e6 particles on the first
 # Vulkan adapter, printing its name, ms per step and particle-steps/s.
 # Within 8 minutes on a real GPU (most of it the build). Output also goes to
 # $OUT/gpu-bench.txt when OUT is set (the device tool's results folder).

@@ -1,7 +1,8 @@
 //! Contract: a run resumed from a checkpoint takes the steps the run that
 //! wrote it would have taken. On the CPU (serial and rayon, f32 and f64,
-//! summation and continuity density, and a scheme that carries a field from
-//! step to step) the resumed state is bitwise the uninterrupted one, and a
+//! summation and continuity density, DFSPH, and a scheme that carries a
+//! field from step to step) the resumed state is bitwise the uninterrupted
+//! one, and a
 //! serial checkpoint resumes on rayon alike; on the GPU, whose neighbour
 //! order depends on atomics, positions agree within `GPU_TOLERANCE` of the
 //! smoothing length. The state goes through the checkpoint file's bytes
@@ -59,10 +60,16 @@ fn resumed_and_not(
 
 fn scenes() -> Vec<(&'static str, Scene)> {
     // dam-break-2d: summation density, density-map walls, CFL steps;
-    // hydrostatic-2d: continuity density with diffusion, damping.
+    // hydrostatic-2d: continuity density with diffusion, damping;
+    // dam-break-2d-dfsph: DFSPH's three carried fields (warm starts and
+    // the relaxation's power iteration).
     vec![
         ("dam-break-2d", backends::builtin("dam-break-2d")),
         ("hydrostatic-2d", backends::builtin("hydrostatic-2d")),
+        (
+            "dam-break-2d-dfsph",
+            backends::builtin("dam-break-2d-dfsph"),
+        ),
     ]
 }
 
