@@ -142,11 +142,9 @@ impl<const D: usize> GpuSolver<D> {
                 "periodic domains: the GPU neighbour search does not wrap yet".into(),
             ));
         }
-        if let SchemeKind::Dfsph(d) = model.scheme
-            && d.linear_solver != sph_core::scene::LinearSolver::Jacobi
-        {
-            return Err(scheme::dfsph::unsupported_krylov(d.linear_solver));
-        }
+        // The scheme's passes first: what the device does not run (a Krylov
+        // solver) is refused before anything is allocated.
+        let scheme = scheme::for_model(&model, mode)?;
         let shapes = model.walls.geometry.shapes();
         if shapes > MAX_SDF_SHAPES {
             return Err(SolverError::Capacity {
@@ -178,7 +176,6 @@ impl<const D: usize> GpuSolver<D> {
         let n = bufs.n;
         let scan = Scan::new(&ctx, &mut library, &bufs.counts, bufs.buckets + 1)?;
         let params = Params::new(&model, n, bufs.buckets - 1, u32::MAX, bufs.table_intervals)?;
-        let scheme = scheme::for_model(&model, mode)?;
         let mut solver = Self {
             ctx: ctx.clone(),
             model,

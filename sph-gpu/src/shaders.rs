@@ -100,6 +100,10 @@ const AFTER_GEOMETRY: &[(&str, &str)] = &[
         "dfsph/common.wgsl",
         include_str!("../shaders/dfsph/common.wgsl"),
     ),
+    (
+        "dfsph/rate.wgsl",
+        include_str!("../shaders/dfsph/rate.wgsl"),
+    ),
 ];
 
 /// A shader that could not be composed or did not validate: which pass,

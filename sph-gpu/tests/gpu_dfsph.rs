@@ -17,22 +17,12 @@ use sph_core::Solver;
 use sph_core::scene::{LinearSolver, PressureSolver, Scene};
 use sph_cpu::{CpuSolver, Serial};
 use sph_gpu::{GpuSolver, NeighbourMode};
+use sph_test_support::scenes::small_dfsph_tank as small_tank;
 
 use crate::common;
 use common::{builtin, ctx, differences};
 
 const MODES: [NeighbourMode; 2] = [NeighbourMode::Lists, NeighbourMode::OnTheFly];
-
-/// hydrostatic-2d-dfsph as a 20 x 10 tank (the CPU's unit tests' tank).
-fn small_tank() -> Scene {
-    let mut scene = builtin("hydrostatic-2d-dfsph");
-    let dx = 0.05;
-    scene.fluid[0].counts = vec![20, 10];
-    scene.fluid[0].spacing = dx;
-    scene.fluid[0].origin = vec![0.5 * dx, 0.5 * dx];
-    scene.physics.smoothing_length = 4.0 * dx;
-    scene
-}
 
 /// dam-break-2d-dfsph at a quarter of its particles (20 x 40).
 fn small_dam_break() -> Scene {

@@ -7,11 +7,11 @@
 //! impact on the far wall, every particle in one cell, a thin film
 //! falling on the floor, and CFL factor 0.6.
 
-use super::backends::{self, Subject, builtin};
-use sph::boundaries::Walls;
-use sph::core::geometry::Sdf;
+use super::backends;
+use super::hard_cases::{at_half_resolution, runs_soundly, sound};
+use sph::core::StepStats;
 use sph::core::scene::{PressureSolver, Scene, TimeStep};
-use sph::core::{Snapshot, StepStats};
+use sph_test_support::scenes::small_dfsph_tank as small_tank;
 
 /// The tolerances of a DFSPH scene.
 fn tolerances(scene: &Scene) -> (f64, f64) {
@@ -43,73 +43,9 @@ fn solved(scene: &Scene, stats: &StepStats, what: &str) {
     }
 }
 
-/// Every value finite and every particle inside the container (to the
-/// precision's rounding of positions).
-fn sound<const D: usize>(scene: &Scene, s: &Snapshot<D>, subject: &Subject, what: &str) {
-    let walls = Walls::<f64, D>::from_scene(scene).unwrap();
-    for i in 0..s.len() {
-        let finite = s.positions[i]
-            .iter()
-            .chain(s.velocities[i].iter())
-            .all(|c| c.is_finite())
-            && s.densities[i].is_finite()
-            && s.pressures[i].is_finite();
-        assert!(
-            finite,
-            "{what}: particle {i} is not finite at t = {}",
-            s.time
-        );
-        assert!(
-            walls.sdf.distance(&s.positions[i])
-                >= -subject.position_tolerance(s.positions[i].as_slice()),
-            "{what}: particle {i} left the container at t = {}: {:?}",
-            s.time,
-            s.positions[i].as_slice()
-        );
-    }
-}
-
-/// Runs `scene` to `until` in `samples` stages on every backend, checking
-/// each stage's state.
-fn runs_soundly<const D: usize>(scene: &Scene, until: f64, samples: u32, what: &str) {
-    for subject in backends::all() {
-        let mut s = subject.builder.build::<D>(scene).unwrap();
-        let label = format!("{what} ({})", subject.label);
-        sound(scene, &s.snapshot().unwrap(), &subject, &label);
-        for k in 1..=samples {
-            s.advance_to(until * f64::from(k) / f64::from(samples))
-                .unwrap_or_else(|e| panic!("{label}: {e}"));
-            sound(scene, &s.snapshot().unwrap(), &subject, &label);
-        }
-        eprintln!(
-            "{label}: {} steps to t = {until}, {} solve iterations, {} unconverged solves",
-            s.stats().step,
-            s.stats().solve_iterations,
-            s.stats().unconverged_solves
-        );
-    }
-}
-
-/// hydrostatic-2d-dfsph as a 20 x 10 tank at h = 4 dx.
-fn small_tank() -> Scene {
-    let mut scene = builtin("hydrostatic-2d-dfsph");
-    let dx = 0.05;
-    scene.fluid[0].counts = vec![20, 10];
-    scene.fluid[0].spacing = dx;
-    scene.fluid[0].origin = vec![0.5 * dx, 0.5 * dx];
-    scene.physics.smoothing_length = 4.0 * dx;
-    scene
-}
-
 /// dam-break-2d-dfsph at half its resolution (20 x 40 particles).
 fn coarse_dam_break() -> Scene {
-    let mut s = builtin("dam-break-2d-dfsph");
-    let block = &mut s.fluid[0];
-    block.spacing *= 2.0;
-    block.counts = block.counts.iter().map(|&c| c / 2).collect();
-    block.origin = vec![0.5 * block.spacing; 2];
-    s.physics.smoothing_length *= 2.0;
-    s
+    at_half_resolution("dam-break-2d-dfsph")
 }
 
 #[test]

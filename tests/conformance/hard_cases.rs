@@ -24,7 +24,7 @@ use sph::core::{Snapshot, SolverError};
 
 /// Every value finite and every particle inside the container, to within
 /// the precision's rounding of positions ([`Subject::position_tolerance`]).
-fn sound<const D: usize>(scene: &Scene, s: &Snapshot<D>, subject: &Subject, what: &str) {
+pub(super) fn sound<const D: usize>(scene: &Scene, s: &Snapshot<D>, subject: &Subject, what: &str) {
     let walls = Walls::<f64, D>::from_scene(scene).unwrap();
     for i in 0..s.len() {
         let finite = s.positions[i]
@@ -55,7 +55,14 @@ fn sound<const D: usize>(scene: &Scene, s: &Snapshot<D>, subject: &Subject, what
 /// resolution runs its whole duration in `builtin_scenes_run` and its surge
 /// front against the experiment in `dam_break_front`.
 fn coarse_dam_break() -> Scene {
-    let mut s = builtin("dam-break-2d");
+    at_half_resolution("dam-break-2d")
+}
+
+/// The built-in scene `name` (one fluid block from its corner, half a
+/// spacing from the walls) at half its resolution: spacing and h doubled,
+/// half the particles along each axis.
+pub(super) fn at_half_resolution(name: &str) -> Scene {
+    let mut s = builtin(name);
     let block = &mut s.fluid[0];
     block.spacing *= 2.0;
     block.counts = block.counts.iter().map(|&c| c / 2).collect();
@@ -65,8 +72,8 @@ fn coarse_dam_break() -> Scene {
 }
 
 /// Runs `scene` to `until` in `samples` stages on every backend, checking
-/// each stage.
-fn runs_soundly<const D: usize>(scene: &Scene, until: f64, samples: u32, what: &str) {
+/// each stage; prints each backend's steps (and pressure solves).
+pub(super) fn runs_soundly<const D: usize>(scene: &Scene, until: f64, samples: u32, what: &str) {
     for subject in backends::all() {
         let mut s = subject.builder.build::<D>(scene).unwrap();
         let label = format!("{what} ({})", subject.label);
@@ -76,6 +83,12 @@ fn runs_soundly<const D: usize>(scene: &Scene, until: f64, samples: u32, what: &
                 .unwrap_or_else(|e| panic!("{label}: {e}"));
             sound(scene, &s.snapshot().unwrap(), &subject, &label);
         }
+        eprintln!(
+            "{label}: {} steps to t = {until}, {} solve iterations, {} unconverged solves",
+            s.stats().step,
+            s.stats().solve_iterations,
+            s.stats().unconverged_solves
+        );
     }
 }
 

@@ -735,18 +735,10 @@ fn density_finish<T: Real, const D: usize, X: Executor>(
 mod tests {
     use super::*;
     use crate::Serial;
-    use sph_core::scene::Scene;
 
     /// A 20 x 10 DFSPH tank after its step's factors and time step.
     fn prepared() -> CpuSolver<f64, 2, Serial> {
-        let mut scene =
-            Scene::from_toml_str(include_str!("../../../scenes/hydrostatic-2d-dfsph.toml"))
-                .unwrap_or_else(|e| panic!("{e}"));
-        let dx = 0.05;
-        scene.fluid[0].counts = vec![20, 10];
-        scene.fluid[0].spacing = dx;
-        scene.fluid[0].origin = vec![0.5 * dx, 0.5 * dx];
-        scene.physics.smoothing_length = 4.0 * dx;
+        let scene = sph_test_support::scenes::small_dfsph_tank();
         let mut s =
             CpuSolver::<f64, 2, Serial>::new(&scene, Serial).unwrap_or_else(|e| panic!("{e}"));
         s.current.number = 1;

@@ -2,23 +2,16 @@
 // `start`): b_i = rho_i + dt (D v*)_i - rho0 with the predicted
 // velocities v*, the stiffnesses from the carried ones (field 0), and the
 // cold start's error mean(max(b, 0)) / rho0 summed.
+#define RATE_PREDICTED
 #import sph::params::{params, thread_index}
 #import sph::status as st
 #import sph::reduce::wg_sum
-#import sph::particles::{mass, rho, position, vecd}
-#import sph::pairs::pair
-#import sph::dfsph::grad_w
-#ifdef NEIGHBOUR_LISTS
-#import sph::lists as nbrs
-#else
-#import sph::cells as nbrs
-#endif
+#import sph::particles::rho
+#import sph::density_rate::rate
 
-@group(0) @binding(6) var<storage, read> vel_next: array<vec4<f32>>;
 @group(0) @binding(21) var<storage, read> carried: array<f32>;
 @group(0) @binding(24) var<storage, read_write> source_out: array<f32>;
 @group(0) @binding(25) var<storage, read_write> kappa_out: array<f32>;
-@group(0) @binding(28) var<storage, read> wall_grad: array<vec4<f32>>;
 
 @compute @workgroup_size(#{WG})
 fn main(
@@ -32,21 +25,7 @@ fn main(
   var nonzero = 0u;
   if (live) {
     let dt = st::f32_word(st::S_DT);
-    let xi = position(i);
-    let ui = vecd(vel_next[i]);
-    var sum = 0.0;
-    var ranges = nbrs::ranges(i, xi);
-    while (nbrs::next_range(&ranges)) {
-      for (var t = ranges.start; t < ranges.end; t++) {
-        let p = pair(xi, nbrs::at(i, t));
-        if (p.j == i || p.dist_sq >= params.h_sq) {
-          continue;
-        }
-        sum += mass[p.j] * dot(ui - vecd(vel_next[p.j]), grad_w(p.r, p.dist_sq));
-      }
-    }
-    let rate = sum + dot(vecd(wall_grad[i]), ui);
-    let b = rho[i] + dt * rate - params.rest_density;
+    let b = rho[i] + dt * rate(i) - params.rest_density;
     source_out[i] = b;
     let c = carried[i];
     kappa_out[i] = c;

@@ -2,22 +2,17 @@
 // `start`): b_i = dt (D v)_i (zero for particles short of neighbours,
 // below SPARSE rho0), the stiffnesses from the carried ones (field 1, kept
 // as kappa dt), and the cold start's error mean(max(b, 0)) / rho0 summed.
+#define RATE_VELOCITY
 #import sph::params::{params, thread_index}
 #import sph::status as st
 #import sph::reduce::wg_sum
-#import sph::particles::{mass, rho, position, velocity, vecd}
-#import sph::pairs::pair
-#import sph::dfsph::{grad_w, SPARSE}
-#ifdef NEIGHBOUR_LISTS
-#import sph::lists as nbrs
-#else
-#import sph::cells as nbrs
-#endif
+#import sph::particles::rho
+#import sph::dfsph::SPARSE
+#import sph::density_rate::rate
 
 @group(0) @binding(21) var<storage, read> carried: array<f32>;
 @group(0) @binding(24) var<storage, read_write> source_out: array<f32>;
 @group(0) @binding(25) var<storage, read_write> kappa_out: array<f32>;
-@group(0) @binding(28) var<storage, read> wall_grad: array<vec4<f32>>;
 
 @compute @workgroup_size(#{WG})
 fn main(
@@ -31,20 +26,7 @@ fn main(
   var nonzero = 0u;
   if (live) {
     let dt = st::f32_word(st::S_DT);
-    let xi = position(i);
-    let ui = velocity(i);
-    var sum = 0.0;
-    var ranges = nbrs::ranges(i, xi);
-    while (nbrs::next_range(&ranges)) {
-      for (var t = ranges.start; t < ranges.end; t++) {
-        let p = pair(xi, nbrs::at(i, t));
-        if (p.j == i || p.dist_sq >= params.h_sq) {
-          continue;
-        }
-        sum += mass[p.j] * dot(ui - velocity(p.j), grad_w(p.r, p.dist_sq));
-      }
-    }
-    var b = (sum + dot(vecd(wall_grad[i]), ui)) * dt;
+    var b = rate(i) * dt;
     if (rho[i] < params.rest_density * SPARSE) {
       b = 0.0;
     }

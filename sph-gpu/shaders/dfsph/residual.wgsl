@@ -4,24 +4,16 @@
 // particle's clamped to 1) for the start's or the iteration's check. A
 // non-finite residual fails the particle. Inside an iterated group it
 // does nothing once the group is done.
+#define RATE_PRESSURE
 #import sph::params::{params, thread_index}
 #import sph::status as st
 #import sph::reduce::wg_sum
-#import sph::particles::{mass, position, vecd}
-#import sph::pairs::pair
-#import sph::dfsph::grad_w
-#ifdef NEIGHBOUR_LISTS
-#import sph::lists as nbrs
-#else
-#import sph::cells as nbrs
-#endif
+#import sph::density_rate::rate
 
 @group(0) @binding(23) var<storage, read> diag: array<f32>;
 @group(0) @binding(24) var<storage, read> source: array<f32>;
 @group(0) @binding(25) var<storage, read> kappa: array<f32>;
 @group(0) @binding(26) var<storage, read_write> r_out: array<f32>;
-@group(0) @binding(27) var<storage, read> ap: array<vec4<f32>>;
-@group(0) @binding(28) var<storage, read> wall_grad: array<vec4<f32>>;
 
 @compute @workgroup_size(#{WG})
 fn main(
@@ -35,20 +27,7 @@ fn main(
   if (live) {
     let dt = st::f32_word(st::S_DT);
     let dt2 = dt * dt;
-    let xi = position(i);
-    let ui = vecd(ap[i]);
-    var sum = 0.0;
-    var ranges = nbrs::ranges(i, xi);
-    while (nbrs::next_range(&ranges)) {
-      for (var t = ranges.start; t < ranges.end; t++) {
-        let p = pair(xi, nbrs::at(i, t));
-        if (p.j == i || p.dist_sq >= params.h_sq) {
-          continue;
-        }
-        sum += mass[p.j] * dot(ui - vecd(ap[p.j]), grad_w(p.r, p.dist_sq));
-      }
-    }
-    let r = source[i] + dt2 * (sum + dot(vecd(wall_grad[i]), ui));
+    let r = source[i] + dt2 * rate(i);
     r_out[i] = r;
     let push = kappa[i] * diag[i] * dt2;
     err = abs(min(push, -r)) / params.rest_density;

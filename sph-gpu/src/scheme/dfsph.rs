@@ -42,23 +42,8 @@ pub fn scheme<const D: usize>(
         return Err(unsupported_krylov(cfg.linear_solver));
     }
     let max = cfg.max_iterations.max(1);
-    let grid = || {
-        vec![
-            PassNode::Pass(Pass::Begin),
-            PassNode::Pass(Pass::Hash),
-            PassNode::Scan,
-            PassNode::Pass(Pass::Scatter),
-        ]
-    };
-    let mut initial = grid();
-    let mut step = grid();
-    step.push(PassNode::OnReorder(vec![Pass::Reorder, Pass::Commit]));
-    for s in [&mut initial, &mut step] {
-        if mode == NeighbourMode::Lists {
-            s.push(PassNode::Pass(Pass::Neighbours));
-        }
-        s.push(PassNode::Pass(Pass::Density));
-    }
+    let initial = super::with_density(super::grid(), mode);
+    let mut step = super::with_density(super::reordered_grid(), mode);
     let solve = |group: u32, source: Pass| {
         vec![
             PassNode::Pass(source),

@@ -14,9 +14,37 @@ pub mod wcsph;
 
 pub use layer::{GpuScheme, PassNode};
 
-use crate::passes::NeighbourMode;
+use crate::passes::{NeighbourMode, Pass};
 use sph_core::SolverError;
 use sph_core::model::{Model, SchemeKind};
+
+/// The grid every step (and the initial state) starts with: the status
+/// words reset, hashing, the scan of the bucket counts, the scatter.
+fn grid() -> Vec<PassNode> {
+    vec![
+        PassNode::Pass(Pass::Begin),
+        PassNode::Pass(Pass::Hash),
+        PassNode::Scan,
+        PassNode::Pass(Pass::Scatter),
+    ]
+}
+
+/// A step's grid: [`grid`], then the reorder on the steps that reorder.
+fn reordered_grid() -> Vec<PassNode> {
+    let mut nodes = grid();
+    nodes.push(PassNode::OnReorder(vec![Pass::Reorder, Pass::Commit]));
+    nodes
+}
+
+/// `nodes` followed by the neighbour lists (lists mode) and the density
+/// pass (which counts the neighbours on the fly).
+fn with_density(mut nodes: Vec<PassNode>, mode: NeighbourMode) -> Vec<PassNode> {
+    if mode == NeighbourMode::Lists {
+        nodes.push(PassNode::Pass(Pass::Neighbours));
+    }
+    nodes.push(PassNode::Pass(Pass::Density));
+    nodes
+}
 
 /// The passes of `model`'s scheme, finding neighbours by `mode`;
 /// `Unsupported` for what the device does not run (DFSPH with a Krylov

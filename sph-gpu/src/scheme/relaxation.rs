@@ -13,27 +13,14 @@ pub fn scheme<const D: usize>(model: &Model<f32, D>, mode: NeighbourMode) -> Gpu
         SchemeKind::Relaxation { max_iterations, .. } => max_iterations.max(1),
         SchemeKind::Wcsph | SchemeKind::Dfsph(_) => 1,
     };
-    let grid = || {
-        vec![
-            PassNode::Pass(Pass::Begin),
-            PassNode::Pass(Pass::Hash),
-            PassNode::Scan,
-            PassNode::Pass(Pass::Scatter),
-        ]
-    };
     let neighbours = match mode {
         NeighbourMode::Lists => Pass::Neighbours,
         NeighbourMode::OnTheFly => Pass::Count,
     };
     // The initial state as wcsph's: summed densities and their pressures
     // (the density pass counts the neighbours when there are no lists).
-    let mut initial = grid();
-    if mode == NeighbourMode::Lists {
-        initial.push(PassNode::Pass(Pass::Neighbours));
-    }
-    initial.push(PassNode::Pass(Pass::Density));
-    let mut step = grid();
-    step.push(PassNode::OnReorder(vec![Pass::Reorder, Pass::Commit]));
+    let initial = super::with_density(super::grid(), mode);
+    let mut step = super::reordered_grid();
     step.extend([
         PassNode::Pass(neighbours),
         PassNode::Pass(Pass::WeightedDensity),

@@ -9,23 +9,8 @@ use sph_core::model::Model;
 /// passes its terms need.
 #[must_use]
 pub fn scheme<const D: usize>(model: &Model<f32, D>, mode: NeighbourMode) -> GpuScheme {
-    let grid = || {
-        vec![
-            PassNode::Pass(Pass::Begin),
-            PassNode::Pass(Pass::Hash),
-            PassNode::Scan,
-            PassNode::Pass(Pass::Scatter),
-        ]
-    };
-    let mut initial = grid();
-    let mut step = grid();
-    step.push(PassNode::OnReorder(vec![Pass::Reorder, Pass::Commit]));
-    for s in [&mut initial, &mut step] {
-        if mode == NeighbourMode::Lists {
-            s.push(PassNode::Pass(Pass::Neighbours));
-        }
-        s.push(PassNode::Pass(Pass::Density));
-    }
+    let initial = super::with_density(super::grid(), mode);
+    let mut step = super::with_density(super::reordered_grid(), mode);
     step.push(PassNode::Pass(Pass::Forces));
     step.push(PassNode::Pass(Pass::Control));
     if model.density.continuity.is_some() {
