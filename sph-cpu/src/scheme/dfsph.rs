@@ -271,9 +271,10 @@ fn factors<T: Real, const D: usize, X: Executor>(
 }
 
 /// Stage: every acceleration but pressure's into `a`: Mueller viscosity,
-/// gravity, penalty walls and wall friction. (The density map's
-/// hydrostatic wall term belongs to a wall that counts the particle's
-/// pressure twice, which DFSPH's does not: see [`operator`].)
+/// gravity, penalty walls, the density map's hydrostatic wall term (the
+/// part of the mirrored wall's pressure beyond the particle's own, Adami,
+/// Hu & Adams 2012; its tangential share near a free surface scaled by the
+/// latest density solve's pressure) and wall friction.
 fn non_pressure_forces<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
@@ -297,7 +298,10 @@ fn non_pressure_forces<T: Real, const D: usize, X: Executor>(
             p_over_rho2: &s.p_over_rho2,
             volume: &s.volume,
         };
-        let (nb, wall) = (&s.neighbours, &s.wall);
+        // The latest density solve's stiffnesses (carried field 0,
+        // permuted with the particles): the pressure that scales the
+        // hydrostatic wall term near a free surface.
+        let (nb, wall, latest) = (&s.neighbours, &s.wall, &s.carried[..s.x.len()]);
         let h = model.h;
         let constants = (h, T::of(0.01) * h * h, model.sound_speed);
         s.exec.for_chunks(&mut s.a, |start, out| {
@@ -327,8 +331,15 @@ fn non_pressure_forces<T: Real, const D: usize, X: Executor>(
                     acc += g;
                 }
                 if let Some(w) = wall.get(i).and_then(Option::as_ref) {
-                    if let WallModel::Penalty(_) = walls.model {
-                        acc += walls.acceleration(w, T::zero(), state.rho[i]);
+                    match walls.model {
+                        WallModel::Penalty(_) => {
+                            acc += walls.acceleration(w, T::zero(), state.rho[i]);
+                        }
+                        WallModel::DensityMap(_) => {
+                            let rho = state.rho[i];
+                            acc += walls.hydrostatic_acceleration(w, latest[i] * rho * rho, rho);
+                        }
+                        WallModel::None => {}
                     }
                     if let Some(f) = walls.friction(w, &state.x[i], &state.v[i]) {
                         acc += f;
@@ -763,11 +774,26 @@ mod tests {
     fn the_moved_particles_sum_to_the_predicted_density() {
         // The solve's linear model: the density the step's move produces,
         // summed afresh, is the predicted `rho0 + r` (to the model's
-        // linearisation in dt).
+        // linearisation in dt), less the mirror's share at the walls: the
+        // model's wall closes in at twice the particle's speed
+        // (operator::WALL_MIRROR), the density map's share once.
         let mut s = prepared();
         run_until(&mut s, "density finish");
-        let predicted: Vec<f64> = s.dfsph.r.iter().map(|r| 1000.0 + r).collect();
         let dt = s.current.dt;
+        let mirror_extra: Vec<f64> = (0..s.x.len())
+            .map(|i| {
+                s.walls.sample(&s.x[i]).map_or(0.0, |w| {
+                    (operator::WALL_MIRROR - 1.0) * dt * s.walls.density_rate(&w, &s.v_new[i])
+                })
+            })
+            .collect();
+        // The mirror's share (0.8 kg/m^3 at most here) is well above the
+        // bound below: without it the contract fails.
+        let largest = mirror_extra.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+        assert!(largest > 0.1, "the walls take part: {largest:e}");
+        let predicted: Vec<f64> = (0..s.x.len())
+            .map(|i| 1000.0 + s.dfsph.r[i] - mirror_extra[i])
+            .collect();
         let moved: Vec<_> = s.x.iter().zip(&s.v_new).map(|(x, v)| x + v * dt).collect();
         s.x = moved;
         s.neighbour_stage();
@@ -778,7 +804,10 @@ mod tests {
             .zip(&predicted)
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
-        assert!(worst <= 0.1, "worst |rho - predicted| {worst:.3e} kg/m^3");
+        assert!(
+            worst <= 0.01,
+            "worst |rho - predicted| {worst:.3e} kg/m^3 (mirror {largest:.3e})"
+        );
     }
 
     #[test]
@@ -843,7 +872,8 @@ mod tests {
     }
 
     /// `(D u)_i` by brute force over every pair within h (no neighbour
-    /// list), with the walls' rate.
+    /// list), with the mirrored walls' rate (operator::WALL_MIRROR times
+    /// the density map's).
     fn divergence_by_brute_force(s: &CpuSolver<f64, 2, Serial>, u: &[SVector<f64, 2>]) -> Vec<f64> {
         use sph_core::kernels::Kernel;
         let kernel = &s.model.density.kernel;
@@ -857,7 +887,7 @@ mod tests {
                     }
                 }
                 if let Some(w) = s.walls.sample(&s.x[i]) {
-                    rate += s.walls.density_rate(&w, &u[i]);
+                    rate += operator::WALL_MIRROR * s.walls.density_rate(&w, &u[i]);
                 }
                 rate
             })

@@ -1,6 +1,6 @@
 // DFSPH's pressure accelerations of the stiffnesses (`operator::
 // accelerations`): ap_i = -(sum_j m_j (kappa_i + kappa_j) grad W_ij +
-// rho0 grad Gamma_i kappa_i). Inside an iterated group it does nothing
+// 2 rho0 grad Gamma_i kappa_i, the mirrored wall's). Inside an iterated group it does nothing
 // once the group is done.
 #import sph::params::{params, thread_index}
 #import sph::status as st

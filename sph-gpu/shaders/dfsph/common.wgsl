@@ -2,14 +2,18 @@
 // passes share and the pair gradient every neighbour sum reads. The
 // unknown is each particle's stiffness kappa_i = p_i / rho_i^2; the
 // pressure acceleration -(G kappa)_i = -sum_j m_j (kappa_i + kappa_j)
-// grad W_ij - kappa_i rho0 grad Gamma_i, the density rate (D u)_i =
-// sum_j m_j (u_i - u_j) . grad W_ij + rho0 grad Gamma_i . u_i, both with
-// the density kernel's gradient.
+// grad W_ij - 2 kappa_i rho0 grad Gamma_i, the density rate (D u)_i =
+// sum_j m_j (u_i - u_j) . grad W_ij + 2 rho0 grad Gamma_i . u_i (the wall
+// mirrors the particle, `dfsph::operator::WALL_MIRROR`), both with the
+// density kernel's gradient.
 #define_import_path sph::dfsph
 
 #import sph::params::params
 #import sph::roles::density_gf
 
+// How many times the density-map wall counts in the solves' force and
+// density rate (`dfsph::operator::WALL_MIRROR`).
+const WALL_MIRROR: f32 = 2.0;
 // Below this share of the rest density a particle is short of neighbours
 // and takes no part in the divergence solve (`dfsph::SPARSE`).
 const SPARSE: f32 = 0.9;

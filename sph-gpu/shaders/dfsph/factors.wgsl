@@ -1,11 +1,12 @@
 // DFSPH's factors (`dfsph::operator::diagonal`): A_ii / dt^2 = |sum_j m_j
-// grad W_ij + rho0 grad Gamma_i|^2 + m_i sum_j m_j |grad W_ij|^2, and the
-// walls' rho0 grad Gamma_i (zero away from them) for the solves' sums.
+// grad W_ij + 2 rho0 grad Gamma_i|^2 + m_i sum_j m_j |grad W_ij|^2, and the
+// mirrored walls' 2 rho0 grad Gamma_i (zero away from them) for the solves'
+// sums.
 #import sph::params::{params, thread_index}
 #import sph::status as st
 #import sph::particles::{mass, position, vec4_of}
 #import sph::pairs::pair
-#import sph::dfsph::grad_w
+#import sph::dfsph::{grad_w, WALL_MIRROR}
 #import sph::geometry::{sdf, wall_terms}
 #ifdef NEIGHBOUR_LISTS
 #import sph::lists as nbrs
@@ -41,7 +42,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
 #ifdef WALLS_DENSITY_MAP
   let e = sdf(xi);
   if (e.phi < params.h) {
-    wg = wall_terms(xi, e).share_grad * params.rest_density;
+    wg = wall_terms(xi, e).share_grad * (params.rest_density * WALL_MIRROR);
   }
 #endif
   let s = sum + wg;

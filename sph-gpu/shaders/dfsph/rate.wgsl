@@ -1,6 +1,6 @@
 // DFSPH's density rate under one velocity field (`dfsph::operator::
-// divergence`): (D u)_i = sum_j m_j (u_i - u_j) . grad W_ij + rho0 grad
-// Gamma_i . u_i. The pass that imports it names its field with a define
+// divergence`): (D u)_i = sum_j m_j (u_i - u_j) . grad W_ij + 2 rho0 grad
+// Gamma_i . u_i (the mirrored wall's, from the factors pass). The pass that imports it names its field with a define
 // before the import: RATE_VELOCITY (the state's velocities),
 // RATE_PREDICTED (the predicted velocities on the other side) or
 // RATE_PRESSURE (the pressure accelerations ap).

@@ -1,7 +1,8 @@
 // The acceleration of every particle: its force terms (`sph::terms`, and
 // the generated walls), one line each, as `sph_cpu::scheme::wcsph::forces`
 // adds them. Reduces the largest |a| for the CFL step. DFSPH: every term
-// but pressure's (its solves add that).
+// but pressure's (its solves add that), the walls' hydrostatic term
+// included.
 #import sph::params::{params, thread_index, gravity}
 #import sph::status as st
 #import sph::reduce::wg_max
@@ -17,6 +18,11 @@
 #endif
 
 @group(0) @binding(14) var<storage, read_write> acc_out: array<vec4<f32>>;
+#ifdef DFSPH
+// The latest density solve's stiffnesses (carried field 0, reordered with
+// the particles).
+@group(0) @binding(21) var<storage, read> carried: array<f32>;
+#endif
 
 @compute @workgroup_size(#{WG})
 fn main(
@@ -65,7 +71,12 @@ fn main(
 #ifdef WALLS_DENSITY_MAP
     let e = sdf(xi);
     if (e.phi < params.h) {
-#ifndef DFSPH
+#ifdef DFSPH
+      // The mirrored wall's pressure beyond the particle's own (its solves
+      // take that), at the latest density solve's pressure.
+      let latest = carried[i] * rhoi * rhoi;
+      a += terms::wall_hydrostatic_acceleration(wall_terms(xi, e), latest, rhoi);
+#else
       a += terms::wall_pressure_acceleration(wall_terms(xi, e), pi, rhoi);
 #endif
 #ifdef WALL_FRICTION

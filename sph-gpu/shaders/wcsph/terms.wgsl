@@ -86,12 +86,18 @@ fn wall_pressure_acceleration(wt: WallTerms, pi: f32, rhoi: f32) -> vec#{DIM}<f3
 #else
   let f = pw / rhoi;
 #endif
-  var a = wt.share_grad * (-f);
-  let j = wt.hydro_n + wt.hydro_t * min(pw / params.surface_p, 1.0);
+  return wt.share_grad * (-f) + wall_hydrostatic_acceleration(wt, pi, rhoi);
+}
+
+// The density-map walls' hydrostatic wall pressure (Adami, Hu & Adams
+// 2012): the part of the wall's pressure force beyond the particle's own
+// pressure, its tangential part scaled by p / (rho0 |g| h) near a free
+// surface (`Walls::hydrostatic_acceleration`).
+fn wall_hydrostatic_acceleration(wt: WallTerms, pi: f32, rhoi: f32) -> vec#{DIM}<f32> {
+  let j = wt.hydro_n + wt.hydro_t * min(max(pi, 0.0) / params.surface_p, 1.0);
 #ifdef PRESSURE_SYMMETRIC
-  a += j;
+  return j;
 #else
-  a += j * (params.rest_density / (2.0 * rhoi));
+  return j * (params.rest_density / (2.0 * rhoi));
 #endif
-  return a;
 }

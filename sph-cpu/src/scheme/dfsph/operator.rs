@@ -4,34 +4,43 @@
 //! The unknown is each particle's stiffness `kappa_i = p_i / rho_i^2`. Its
 //! pressure acceleration is
 //!
-//! `a_i = -(G kappa)_i = -sum_j m_j (kappa_i + kappa_j) grad W_ij - kappa_i
-//! rho0 grad Gamma_i`:
+//! `a_i = -(G kappa)_i = -sum_j m_j (kappa_i + kappa_j) grad W_ij - 2
+//! kappa_i rho0 grad Gamma_i`,
 //!
-//! the symmetric pressure force, the density-map wall taking the
-//! particle's own stiffness once (as SPlisHSPlasH's DFSPH does). The wall's
-//! fluid at the particle's own pressure would count it twice (`p_i /
-//! rho_i^2 + p_i / rho0^2`), which balances a uniform pressure exactly; but
-//! a particle at its rest distance from a wall has a density that does not
-//! change as it moves alone (the fluid's share falls as the wall's rises),
-//! so its stiffness is set by its neighbours' needs, and counted twice it
-//! launched the floor's particles off the wall (a settling tank gained
-//! kinetic energy without bound, on every linear solver). Counted once,
-//! the neighbours press a wall particle slightly into the wall until its
-//! density answers; the price is the hydrostatic profile's accuracy in the
-//! first support from the walls (docs/validation.md).
+//! and the density's rate under a velocity field `u`, as the solves see
+//! it, is
 //!
-//! The density's rate under a velocity field `u` is
+//! `(D u)_i = sum_j m_j (u_i - u_j) . grad W_ij + 2 rho0 grad Gamma_i . u_i`.
 //!
-//! `(D u)_i = sum_j m_j (u_i - u_j) . grad W_ij + rho0 grad Gamma_i . u_i`,
+//! The density-map wall is the particle's mirror image ([`WALL_MIRROR`]):
+//! the wall's fluid at the particle's pressure (as the wcsph walls take it,
+//! `p_i / rho_i^2 + p_i / rho0^2`, to first order in `rho_i / rho0 - 1`)
+//! and moving as the particle's reflection, so that approaching the wall
+//! closes the gap at twice the particle's normal speed. Both terms count
+//! the wall twice, and so `D = M^-1 G^T M` holds (`M` the masses, exactly,
+//! for any masses): `M A = dt^2 G^T M G` stays symmetric positive
+//! semi-definite, which the conjugate gradient solves. With the walls'
+//! hydrostatic term in the non-pressure forces, a column at the exact
+//! hydrostatic pressure is in balance at a wall.
 //!
-//! the time derivative of the summed density with its wall share. Both
-//! take the density kernel's gradient. A velocity change `dt a` changes the
-//! density over a step by `dt^2 D a`, so the pressure system of both solves
-//! is `A kappa = b` with `A = dt^2 D G`. With `M` the masses, `D = M^-1 G^T
-//! M` (exactly, for any masses, walls included): `M A = dt^2 G^T M G` is
-//! symmetric positive semi-definite, which the conjugate gradient solves.
-//! Its diagonal, DFSPH's factor, is `A_ii = dt^2 (|sum_j m_j grad W_ij +
-//! rho0 grad Gamma_i|^2 + m_i sum_j m_j |grad W_ij|^2)`.
+//! The wall taken once in both (SPlisHSPlasH's DFSPH) is symmetric too but
+//! does not balance a uniform pressure: the neighbours pressed each wall
+//! particle into the wall with `kappa_i rho0 grad Gamma_i` (the settled
+//! tank's floor row at 1 to 3 mm of the wall instead of 5, held there by
+//! the guard, its pressure 2.4 times hydrostatic, L2 error 52 %); twice in
+//! the force alone (not symmetric) launched the floor's particles off the
+//! wall whenever the solve stopped short of convergence. Twice in both: the
+//! floor row at its rest distance, its pressure within 1 % of hydrostatic,
+//! L2 error 13 % (docs/validation.md).
+//!
+//! The solves' system is `A kappa = b` with `A = dt^2 D G`: a velocity
+//! change `dt a` changes the density over a step by `dt^2 D a`. The summed
+//! density, which the density solve's source starts from, has the wall's
+//! share once (`rho0 Gamma_i`); at rest, where the solves find `D v = 0`
+//! and `rho = rho0`, the mirror's doubled rate is zero too. Both take the
+//! density kernel's gradient. The diagonal of `A`, DFSPH's factor, is `A_ii
+//! = dt^2 (|sum_j m_j grad W_ij + 2 rho0 grad Gamma_i|^2 + m_i sum_j m_j
+//! |grad W_ij|^2)`.
 //!
 //! The particles do not move within a step's solves, so each pair's
 //! `grad W_ij` is evaluated once per step ([`pair_gradients`], in the
@@ -47,6 +56,11 @@ use sph_boundaries::{WallSample, Walls};
 use sph_core::kernels::{Kernel, KernelVisitor};
 use sph_core::model::Model;
 use sph_core::{Displace, Real};
+
+/// How many times the density-map wall counts in the solves' force and
+/// density rate: the wall's fluid mirrors the particle, its pressure and
+/// its motion (see the module's documentation).
+pub const WALL_MIRROR: f64 = 2.0;
 
 /// What the operator reads of the solver, borrowed for one stage.
 pub(crate) struct Operator<'a, T: Real, const D: usize, X> {
@@ -117,10 +131,12 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
         self.wall.get(i).and_then(Option::as_ref)
     }
 
-    /// `rho0 grad Gamma_i` (zero away from the walls).
+    /// `2 rho0 grad Gamma_i`, the mirrored wall's (zero away from the
+    /// walls).
     fn wall_gradient(&self, i: usize) -> SVector<T, D> {
-        self.wall(i)
-            .map_or_else(SVector::zeros, |w| self.walls.density_gradient(w))
+        self.wall(i).map_or_else(SVector::zeros, |w| {
+            self.walls.density_gradient(w) * T::of(WALL_MIRROR)
+        })
     }
 
     /// Runs `sum` over particle `i`'s neighbours `nb` (not itself) with
