@@ -44,9 +44,52 @@ pub fn bounded_cfl_step(cfl: Option<f64>, dt_min: f64, dt_max: f64) -> Result<f6
     if dt < dt_min { Err(dt) } else { Ok(dt) }
 }
 
+/// The step `dt` as it lands on a time `max_dt` away (an output or end
+/// time): `max_dt` itself where `dt` reaches it, and with CFL stepping
+/// (`cfl`) half of it where `dt` would leave less than a whole step, so
+/// that no step lands shorter than half its CFL step; `dt` otherwise. A
+/// sliver of a step is no harm to a weakly compressible step, but DFSPH
+/// corrects the whole density error within each step, with pressures and
+/// velocity changes growing as the step shrinks: on hydrostatic-2d-dfsph,
+/// sampled every 0.0125 s (2.5 steps of 5 ms), the slivers took the
+/// averaged pressure's L2 error from 7 % to 50 %.
+#[must_use]
+pub fn landing_step(dt: f64, max_dt: Option<f64>, cfl: bool) -> f64 {
+    match max_dt {
+        Some(limit) if limit < dt => limit,
+        Some(limit) if cfl && limit < 2.0 * dt => 0.5 * limit,
+        _ => dt,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_landing_step_is_never_below_half_the_cfl_step() {
+        assert_eq!(landing_step(1.0, None, true), 1.0);
+        assert_eq!(landing_step(1.0, Some(3.0), true), 1.0);
+        assert_eq!(landing_step(1.0, Some(1.5), true), 0.75);
+        assert_eq!(landing_step(1.0, Some(0.75), true), 0.75);
+        // Fixed steps are the scene's: only the landing one is cut.
+        assert_eq!(landing_step(1.0, Some(1.5), false), 1.0);
+        assert_eq!(landing_step(1.0, Some(0.5), false), 0.5);
+        // From any start, landing takes no step below half of dt (but
+        // where the time asked for is itself closer).
+        for k in 1..200 {
+            let (mut left, mut shortest) = (f64::from(k) * 0.037, f64::INFINITY);
+            while left > 1e-12 {
+                let step = landing_step(1.0, Some(left), true);
+                shortest = shortest.min(step);
+                left -= step;
+            }
+            assert!(
+                shortest >= 0.5 || f64::from(k) * 0.037 < 1.0,
+                "{k}: {shortest}"
+            );
+        }
+    }
 
     #[test]
     fn smallest_limit_wins() {

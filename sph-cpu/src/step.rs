@@ -202,7 +202,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
 
     /// Stage: the step's dt, the scene's fixed one or the CFL step from
     /// this step's speeds and accelerations, never above the step's
-    /// `max_dt`.
+    /// `max_dt` ([`sph_core::landing_step`]).
     pub(crate) fn time_step_stage(&mut self) -> Result<(), SolverError> {
         let dt = match self.model.time_step {
             TimeStepping::Fixed { dt } => T::of(dt),
@@ -240,10 +240,12 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
                 }
             }
         };
-        self.current.dt = match self.current.max_dt {
-            Some(limit) if limit < dt.as_f64() => T::of(limit),
-            _ => dt,
-        };
+        let cfl = matches!(self.model.time_step, TimeStepping::Cfl { .. });
+        self.current.dt = T::of(sph_core::landing_step(
+            dt.as_f64(),
+            self.current.max_dt,
+            cfl,
+        ));
         Ok(())
     }
 

@@ -2,7 +2,8 @@
 // the batch (the host regrows the lists and the step is taken again), a
 // failed particle halts it; then dt, fixed or with CFL the bounded CFL
 // step (`sph_core::bounded_cfl_step`) from the previous step's largest
-// speed and this step's largest |a|, shortened to land on the time limit.
+// speed and this step's largest |a|, shortened to land on the time limit
+// (with CFL, halved where it would leave a sliver).
 #import sph::params::params
 #import sph::status as st
 
@@ -44,5 +45,12 @@ fn main() {
     dt = remaining;
     st::set_word(st::S_LANDED, 1u);
   }
+#ifdef CFL
+  // No CFL step lands shorter than half of itself
+  // (`sph_core::landing_step`).
+  else if (2.0 * dt > remaining) {
+    dt = 0.5 * remaining;
+  }
+#endif
   st::set_f32_word(st::S_DT, dt);
 }
