@@ -48,3 +48,21 @@ fn wg_sum(lid: u32, v: u32) -> u32 {
   workgroupBarrier();
   return r;
 }
+
+var<workgroup> red2: array<vec2<f32>, WG>;
+
+// The workgroup's sum of a pair of f32 (a tree in shared memory: the same
+// order on every run).
+fn wg_sum2(lid: u32, v: vec2<f32>) -> vec2<f32> {
+  red2[lid] = v;
+  workgroupBarrier();
+  for (var s = WG / 2u; s > 0u; s = s >> 1u) {
+    if (lid < s) {
+      red2[lid] = red2[lid] + red2[lid + s];
+    }
+    workgroupBarrier();
+  }
+  let r = red2[0];
+  workgroupBarrier();
+  return r;
+}

@@ -59,6 +59,12 @@ const FAIL_DENSITY: u32 = 3u;
 // Fixed-point scale of the 64-bit sums of per-particle errors.
 const DERR_SCALE: f32 = 1048576.0;
 
+// A particle's error as a fixed-point word for those sums, clamped to 1 so
+// that a workgroup's sum cannot overflow.
+fn error_word(e: f32) -> u32 {
+  return u32(min(e, 1.0) * DERR_SCALE);
+}
+
 @group(0) @binding(1) var<storage, read_write> status: array<atomic<u32>>;
 
 fn word(k: u32) -> u32 {

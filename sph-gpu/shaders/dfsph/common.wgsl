@@ -9,6 +9,8 @@
 #define_import_path sph::dfsph
 
 #import sph::params::params
+#import sph::status as st
+#import sph::reduce::wg_sum
 #import sph::roles::density_gf
 
 // How many times the density-map wall counts in the solves' force and
@@ -37,4 +39,18 @@ fn omega_of(lambda: f32) -> f32 {
     return min(RELAXATION / lambda, MAX_OMEGA);
   }
   return MAX_OMEGA;
+}
+
+// One workgroup's share of a solve's start (`dfsph::start`): the cold
+// start's error into S_DF_COLD, and S_DF_ANY where a carried stiffness is
+// nonzero. Every thread of the workgroup calls it.
+fn record_start(lid: u32, cold: f32, carried_nonzero: bool) {
+  let csum = wg_sum(lid, st::error_word(cold));
+  let asum = wg_sum(lid, select(0u, 1u, carried_nonzero));
+  if (lid == 0u) {
+    st::add_wide(st::S_DF_COLD, csum);
+    if (asum > 0u) {
+      st::set_word(st::S_DF_ANY, 1u);
+    }
+  }
 }

@@ -5,8 +5,8 @@
 #define RATE_PREDICTED
 #import sph::params::{params, thread_index}
 #import sph::status as st
-#import sph::reduce::wg_sum
 #import sph::particles::rho
+#import sph::dfsph::record_start
 #import sph::density_rate::rate
 
 @group(0) @binding(21) var<storage, read> carried: array<f32>;
@@ -22,22 +22,15 @@ fn main(
   let i = thread_index(gid, nw);
   let live = i < params.n && !st::halted();
   var cold = 0.0;
-  var nonzero = 0u;
+  var nonzero = false;
   if (live) {
     let dt = st::f32_word(st::S_DT);
     let b = rho[i] + dt * rate(i) - params.rest_density;
     source_out[i] = b;
     let c = carried[i];
     kappa_out[i] = c;
-    nonzero = select(0u, 1u, c != 0.0);
+    nonzero = c != 0.0;
     cold = max(b, 0.0) / params.rest_density;
   }
-  let csum = wg_sum(lid, u32(min(cold, 1.0) * st::DERR_SCALE));
-  let asum = wg_sum(lid, nonzero);
-  if (lid == 0u) {
-    st::add_wide(st::S_DF_COLD, csum);
-    if (asum > 0u) {
-      st::set_word(st::S_DF_ANY, 1u);
-    }
-  }
+  record_start(lid, cold, nonzero);
 }

@@ -5,14 +5,13 @@
 #define RATE_PRESSURE
 #import sph::params::{params, thread_index}
 #import sph::status as st
+#import sph::reduce::wg_sum2
 #import sph::density_rate::rate
 
 @group(0) @binding(23) var<storage, read> diag: array<f32>;
 @group(0) @binding(25) var<storage, read> kappa: array<f32>;
 @group(0) @binding(26) var<storage, read_write> y_out: array<f32>;
 @group(0) @binding(29) var<storage, read_write> partials: array<vec2<f32>>;
-
-var<workgroup> red: array<vec2<f32>, #{WG}>;
 
 @compute @workgroup_size(#{WG})
 fn main(
@@ -33,15 +32,8 @@ fn main(
     y_out[i] = y;
     mine = vec2<f32>(y * y, kappa[i] * kappa[i]);
   }
-  red[lid] = mine;
-  workgroupBarrier();
-  for (var s = #{WG}u / 2u; s > 0u; s = s >> 1u) {
-    if (lid < s) {
-      red[lid] = red[lid] + red[lid + s];
-    }
-    workgroupBarrier();
-  }
+  let sum = wg_sum2(lid, mine);
   if (lid == 0u && i < params.n) {
-    partials[i / #{WG}u] = red[0];
+    partials[i / #{WG}u] = sum;
   }
 }

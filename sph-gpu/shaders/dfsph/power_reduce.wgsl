@@ -5,11 +5,10 @@
 // CPU's loop breaks.
 #import sph::params::params
 #import sph::status as st
+#import sph::reduce::wg_sum2
 #import sph::dfsph::omega_of
 
 @group(0) @binding(29) var<storage, read> partials: array<vec2<f32>>;
-
-var<workgroup> red: array<vec2<f32>, #{WG}>;
 
 @compute @workgroup_size(#{WG})
 fn main(@builtin(local_invocation_index) lid: u32) {
@@ -21,19 +20,12 @@ fn main(@builtin(local_invocation_index) lid: u32) {
       mine += partials[k];
     }
   }
-  red[lid] = mine;
-  workgroupBarrier();
-  for (var s = #{WG}u / 2u; s > 0u; s = s >> 1u) {
-    if (lid < s) {
-      red[lid] = red[lid] + red[lid + s];
-    }
-    workgroupBarrier();
-  }
+  let sum = wg_sum2(lid, mine);
   if (lid != 0u || !running) {
     return;
   }
-  let ny = sqrt(red[0].x);
-  let nx = sqrt(red[0].y);
+  let ny = sqrt(sum.x);
+  let nx = sqrt(sum.y);
   var lambda = st::f32_word(st::S_DF_LAMBDA);
   if (ny > 0.0 && nx > 0.0 && st::finite(ny)) {
     lambda = ny / nx;

@@ -36,7 +36,7 @@ fn main(
       err = 1.0;
     }
   }
-  let esum = wg_sum(lid, u32(min(err, 1.0) * st::DERR_SCALE));
+  let esum = wg_sum(lid, st::error_word(err));
   if (lid == 0u) {
     st::add_wide(st::S_ITER_RESIDUAL, esum);
   }

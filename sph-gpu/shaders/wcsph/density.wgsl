@@ -75,7 +75,7 @@ fn main(
   neighbour_stats::record(lid, count, live);
 #endif
   let emax = wg_max(lid, bitcast<u32>(err));
-  let esum = wg_sum(lid, u32(min(err, 1.0) * st::DERR_SCALE));
+  let esum = wg_sum(lid, st::error_word(err));
   if (lid == 0u) {
     st::max_word(st::S_MAX_DERR, emax);
     st::add_wide(st::S_DERR_SUM, esum);
