@@ -30,8 +30,8 @@
 //! the guard, its pressure 2.4 times hydrostatic, L2 error 52 %); twice in
 //! the force alone (not symmetric) launched the floor's particles off the
 //! wall whenever the solve stopped short of convergence. Twice in both: the
-//! floor row at its rest distance, its pressure within 1 % of hydrostatic,
-//! L2 error 13 % (docs/validation.md).
+//! floor row at its rest distance, its pressure 0.96 to 1.0 times
+//! hydrostatic, L2 error 7 to 13 % (docs/validation.md).
 //!
 //! The solves' system is `A kappa = b` with `A = dt^2 D G`: a velocity
 //! change `dt a` changes the density over a step by `dt^2 D a`. The summed
