@@ -43,10 +43,22 @@ use sph_core::{Displace, OpenAxes, Real, SolveStats, SolverError};
 /// count: 5.5 for Wendland C2 at h = 4 dx in 2D, where the paper's
 /// `omega = 1` diverges), estimated by power iteration on a vector carried
 /// from step to step, and never above [`MAX_OMEGA`].
-pub const RELAXATION: f64 = 1.0;
+///
+/// Projected Jacobi is a projected gradient method with the diagonal as
+/// its metric, and converges for any `omega lambda < 2` (`M A` is
+/// symmetric). Its smooth modes (the eigenvalues near zero, which set the
+/// sweep count) shrink by `1 - omega lambda_k` a sweep, so the sweeps
+/// needed fall as `1 / RELAXATION`; the top mode's factor is `1 -
+/// RELAXATION`. 1.8 leaves the estimate (a power iteration, from below)
+/// 10 % of margin. On the 12,800-particle dam break the density solve's
+/// sweeps fell from 10,017 (`RELAXATION = 1`) to 6,448 (1.5) and 5,209
+/// (1.8), the run's wall time from 9.5 s to 6.8 s (BENCHMARKS.md).
+pub const RELAXATION: f64 = 1.8;
 
-/// The largest Jacobi relaxation taken.
-pub const MAX_OMEGA: f64 = 1.0;
+/// The largest Jacobi relaxation taken (`lambda >= 1`: each unit vector's
+/// Rayleigh quotient of `diag(A)^-1 A` is 1), also the relaxation before
+/// any estimate.
+pub const MAX_OMEGA: f64 = RELAXATION;
 
 /// Power iterations of the first step's eigenvalue estimate; later steps
 /// refine the carried vector by one each.
@@ -261,6 +273,7 @@ fn factors<T: Real, const D: usize, X: Executor>(
             &s.model,
             disp,
             &s.x,
+            &s.m,
             &s.neighbours,
             &mut s.dfsph.grads,
         );
@@ -552,13 +565,7 @@ fn apply<T: Real, const D: usize, X: Executor>(s: &mut CpuSolver<T, D, X>) {
     let dt2 = s.current.dt * s.current.dt;
     let op = operator_of!(s);
     op.accelerations(&s.dfsph.kappa, &mut s.dfsph.ap);
-    op.divergence(&s.dfsph.ap, &mut s.dfsph.r);
-    let b = &s.dfsph.source;
-    s.exec.for_chunks(&mut s.dfsph.r, |start, r| {
-        for (k, r) in r.iter_mut().enumerate() {
-            *r = b[start + k] + dt2 * *r;
-        }
-    });
+    op.affine_divergence(&s.dfsph.ap, &s.dfsph.source, dt2, &mut s.dfsph.r);
 }
 
 /// Jacobi stage: `kappa_i <- max(0, kappa_i + omega r_i / A_ii)`.
@@ -813,8 +820,9 @@ mod tests {
     #[test]
     fn the_relaxation_estimate_is_the_largest_eigenvalue() {
         // 300 power iterations against the relaxation stage's estimate
-        // (omega = 1 / lambda_max of diag(A)^-1 A), well above 2 at h = 4
-        // dx, where the paper's omega = 1 diverges.
+        // (omega = RELAXATION / lambda_max of diag(A)^-1 A), well above 2
+        // at h = 4 dx, where the paper's omega = 1 diverges. Within 5 %,
+        // so that omega lambda_max stays below 1.89 (convergence needs 2).
         let mut s = prepared();
         let dt2 = s.current.dt * s.current.dt;
         let n = s.x.len();
@@ -834,7 +842,7 @@ mod tests {
         }
         assert!(lambda > 2.0 && lambda < 20.0, "lambda_max = {lambda}");
         relaxation(&mut s).unwrap_or_else(|e| panic!("{e}"));
-        let estimate = 1.0 / s.dfsph.omega;
+        let estimate = RELAXATION / s.dfsph.omega;
         assert!(
             (estimate - lambda).abs() <= 0.05 * lambda,
             "estimated {estimate}, power iteration {lambda}"

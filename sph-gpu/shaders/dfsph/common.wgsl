@@ -21,8 +21,8 @@ const WALL_MIRROR: f32 = 2.0;
 const SPARSE: f32 = 0.9;
 // The Jacobi relaxation is RELAXATION / lambda_max, at most MAX_OMEGA
 // (`dfsph::RELAXATION`, `dfsph::MAX_OMEGA`).
-const RELAXATION: f32 = 1.0;
-const MAX_OMEGA: f32 = 1.0;
+const RELAXATION: f32 = 1.8;
+const MAX_OMEGA: f32 = RELAXATION;
 // Iterations in a row of a rising error after which the relaxation is
 // halved (`dfsph::RISES`).
 const RISES: u32 = 10u;
