@@ -43,10 +43,11 @@
 //! |grad W_ij|^2)`.
 //!
 //! The particles do not move within a step's solves, so each pair's
-//! `grad W_ij` is evaluated once per step ([`pair_gradients`], in the
+//! `m_j grad W_ij` is evaluated once per step ([`pair_gradients`], in the
 //! factors stage) and every product with `A` reads it back in neighbour
-//! order: the same sums in the same order as evaluating the kernel in
-//! place (bitwise), at half the dam break's stepping time.
+//! order (half the dam break's stepping time against evaluating the
+//! kernel in place; the mass inside saves a gather and a product per pair
+//! on each of the iteration's two passes).
 
 use crate::executor::{CHUNK, Executor, chunk_range};
 use crate::neighbour_search::NeighbourList;
@@ -69,20 +70,22 @@ pub(crate) struct Operator<'a, T: Real, const D: usize, X> {
     pub m: &'a [T],
     pub neighbours: &'a NeighbourList,
     pub wall: &'a [Option<WallSample<T, D>>],
-    /// Each pair's `grad W_ij`, per chunk of [`CHUNK`] particles in
+    /// Each pair's `m_j grad W_ij`, per chunk of [`CHUNK`] particles in
     /// neighbour-list order ([`pair_gradients`]): the positions do not
     /// move within a step's solves, so the kernel is evaluated once per
     /// step instead of twice per iteration.
     pub grads: &'a [Vec<SVector<T, D>>],
 }
 
-/// Every pair's `grad W_ij` of the density kernel (zero for the particle
-/// itself), per chunk of [`CHUNK`] particles, in neighbour-list order.
+/// Every pair's `m_j grad W_ij` of the density kernel (zero for the
+/// particle itself), per chunk of [`CHUNK`] particles, in neighbour-list
+/// order.
 pub(crate) fn pair_gradients<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
     exec: &X,
     model: &Model<T, D>,
     disp: P,
     x: &[SVector<T, D>],
+    m: &[T],
     neighbours: &NeighbourList,
     out: &mut Vec<Vec<SVector<T, D>>>,
 ) {
@@ -95,6 +98,7 @@ pub(crate) fn pair_gradients<T: Real, const D: usize, X: Executor, P: Displace<T
             range: chunk_range(c, n),
             neighbours,
             x,
+            m,
             buf,
         });
     });
@@ -106,6 +110,7 @@ struct FillGradients<'a, T: Real, const D: usize, P> {
     range: std::ops::Range<usize>,
     neighbours: &'a NeighbourList,
     x: &'a [SVector<T, D>],
+    m: &'a [T],
     buf: &'a mut Vec<SVector<T, D>>,
 }
 
@@ -119,7 +124,7 @@ impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D>
                 self.buf.push(if p.j == i {
                     SVector::zeros()
                 } else {
-                    p.r * kernel.grad_factor(p.d2.sqrt())
+                    p.r * (kernel.grad_factor(p.d2.sqrt()) * self.m[p.j])
                 });
             });
         }
@@ -140,8 +145,8 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
     }
 
     /// Runs `sum` over particle `i`'s neighbours `nb` (not itself) with
-    /// each pair's `grad W_ij` from `grads`, `i`'s slice of its chunk's
-    /// cache.
+    /// each pair's `m_j grad W_ij` from `grads`, `i`'s slice of its
+    /// chunk's cache.
     #[inline]
     fn pairs<S: PairSum<T, D>>(
         i: usize,
@@ -198,7 +203,6 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
 
     /// Every particle's pressure acceleration `-(G kappa)_i`.
     pub fn accelerations(&self, kappa: &[T], out: &mut [SVector<T, D>]) {
-        let m = self.m;
         self.each(out, |i, nb, grads, a| {
             let ki = kappa[i];
             let sum = Self::pairs(
@@ -206,7 +210,6 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
                 nb,
                 grads,
                 Accelerate {
-                    m,
                     kappa,
                     ki,
                     sum: SVector::zeros(),
@@ -218,22 +221,38 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
 
     /// Every particle's density rate `(D u)_i` under velocities `u`.
     pub fn divergence(&self, u: &[SVector<T, D>], out: &mut [T]) {
-        let m = self.m;
         self.each(out, |i, nb, grads, r| {
-            let ui = u[i];
-            let sum = Self::pairs(
-                i,
-                nb,
-                grads,
-                Divergence {
-                    m,
-                    u,
-                    ui,
-                    sum: T::zero(),
-                },
-            );
-            *r = sum + self.wall_gradient(i).dot(&ui);
+            *r = self.divergence_of(i, nb, grads, u)
         });
+    }
+
+    /// Every particle's `b_i + scale (D u)_i`: a residual in one pass.
+    pub fn affine_divergence(&self, u: &[SVector<T, D>], b: &[T], scale: T, out: &mut [T]) {
+        self.each(out, |i, nb, grads, r| {
+            *r = b[i] + scale * self.divergence_of(i, nb, grads, u);
+        });
+    }
+
+    #[inline(always)]
+    fn divergence_of(
+        &self,
+        i: usize,
+        nb: &[u32],
+        grads: &[SVector<T, D>],
+        u: &[SVector<T, D>],
+    ) -> T {
+        let ui = u[i];
+        let sum = Self::pairs(
+            i,
+            nb,
+            grads,
+            Divergence {
+                u,
+                ui,
+                sum: T::zero(),
+            },
+        );
+        sum + self.wall_gradient(i).dot(&ui)
     }
 }
 
@@ -244,7 +263,8 @@ trait PairSum<T: Real, const D: usize> {
     fn done(self) -> Self::Output;
 }
 
-/// `(sum_j m_j grad W_ij, sum_j m_j |grad W_ij|^2)`.
+/// `(sum_j m_j grad W_ij, sum_j m_j |grad W_ij|^2)` from `g = m_j grad
+/// W_ij`.
 struct Diagonal<'a, T, const D: usize> {
     m: &'a [T],
     sum: SVector<T, D>,
@@ -255,8 +275,8 @@ impl<T: Real, const D: usize> PairSum<T, D> for Diagonal<'_, T, D> {
     type Output = (SVector<T, D>, T);
     #[inline(always)]
     fn pair(&mut self, j: usize, g: SVector<T, D>) {
-        self.sum += g * self.m[j];
-        self.sum2 += self.m[j] * g.norm_squared();
+        self.sum += g;
+        self.sum2 += g.norm_squared() / self.m[j];
     }
     fn done(self) -> Self::Output {
         (self.sum, self.sum2)
@@ -265,7 +285,6 @@ impl<T: Real, const D: usize> PairSum<T, D> for Diagonal<'_, T, D> {
 
 /// `sum_j m_j (kappa_i + kappa_j) grad W_ij`.
 struct Accelerate<'a, T, const D: usize> {
-    m: &'a [T],
     kappa: &'a [T],
     ki: T,
     sum: SVector<T, D>,
@@ -275,7 +294,7 @@ impl<T: Real, const D: usize> PairSum<T, D> for Accelerate<'_, T, D> {
     type Output = SVector<T, D>;
     #[inline(always)]
     fn pair(&mut self, j: usize, g: SVector<T, D>) {
-        self.sum += g * (self.m[j] * (self.ki + self.kappa[j]));
+        self.sum += g * (self.ki + self.kappa[j]);
     }
     fn done(self) -> Self::Output {
         self.sum
@@ -284,7 +303,6 @@ impl<T: Real, const D: usize> PairSum<T, D> for Accelerate<'_, T, D> {
 
 /// `sum_j m_j (u_i - u_j) . grad W_ij`.
 struct Divergence<'a, T, const D: usize> {
-    m: &'a [T],
     u: &'a [SVector<T, D>],
     ui: SVector<T, D>,
     sum: T,
@@ -294,7 +312,7 @@ impl<T: Real, const D: usize> PairSum<T, D> for Divergence<'_, T, D> {
     type Output = T;
     #[inline(always)]
     fn pair(&mut self, j: usize, g: SVector<T, D>) {
-        self.sum += self.m[j] * (self.ui - self.u[j]).dot(&g);
+        self.sum += (self.ui - self.u[j]).dot(&g);
     }
     fn done(self) -> Self::Output {
         self.sum
