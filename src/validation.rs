@@ -167,6 +167,18 @@ pub struct Hydrostatic {
     pub l2_deep: f64,
     /// The same over every particle.
     pub l2_all: f64,
+    /// Relative L2 error of the pressure profile: the time-averaged
+    /// pressure averaged over each horizontal layer one spacing thick
+    /// (every particle; each layer against the exact pressure at its mean
+    /// height, weighted by its particles). `l2_all` without the particles'
+    /// scatter about their layer.
+    pub l2_profile: f64,
+    /// The particles' scatter about their layer's pressure: the rms of the
+    /// time-averaged pressure less its layer's mean, over the exact
+    /// pressure's rms. A scatter that persists through the time average
+    /// (DFSPH's: the stiffnesses carried from step to step hold modes that
+    /// the pressure gradient barely sees, docs/validation.md).
+    pub scatter: f64,
     /// The bottom layer's relative pressure error.
     pub bottom: f64,
     /// Largest |rho - rho_hydrostatic| / rho0 below h of the surface.
@@ -273,12 +285,39 @@ fn density_at(scene: &Scene, p: f64) -> f64 {
     }
 }
 
+/// Steps `solver` whole steps until its time reaches `t` (the last step
+/// may pass it), so that a sample does not shorten the step before it;
+/// `after_step(solver, dt)` follows each step.
+///
+/// `Solver::advance_to` lands on `t` with a shortened step, and a DFSPH
+/// step's pressure corrects the density error it starts from in that step
+/// (a share that grows as `1 / dt^2`): sampled after landing every 2.5
+/// steps (dt 0.75 of the regular), the settled `hydrostatic-2d-dfsph`
+/// tank read 1.18 times the hydrostatic pressure at every depth; after
+/// whole steps, 0.996 to 1.002 (docs/validation.md). A weakly
+/// compressible step's pressure is the state's, which the step length
+/// does not change.
+fn step_past<const D: usize>(
+    solver: &mut dyn Solver<D>,
+    t: f64,
+    mut after_step: impl FnMut(&dyn Solver<D>, f64) -> Result<(), SolverError>,
+) -> Result<(), SolverError> {
+    while solver.stats().time < t {
+        let dt = solver.step()?.dt;
+        after_step(solver, dt)?;
+    }
+    Ok(())
+}
+
 /// Runs the tank `solver` of `scene` (an `inside-box` tank, gravity along
 /// -y, optional damping) to its duration, averages each particle's
-/// pressure, height and density over the last `window` seconds (20
-/// samples), and compares with the exact hydrostatic state of its fluid
-/// ([`hydrostatic_pressure`]); "the free surface" is at the depth H the
-/// fluid's mass fills at rest density.
+/// pressure, height and density over the last `window` seconds (every
+/// step, weighted by its dt, after whole steps: no step is shortened to
+/// land on a sample time), and compares
+/// with the exact hydrostatic state of its fluid ([`hydrostatic_pressure`]);
+/// "the free surface" is at the depth H the fluid's mass fills at rest
+/// density. The energy's trend is sampled 10 times before the window and
+/// 20 times in it.
 pub fn hydrostatic_error<const D: usize>(
     solver: &mut dyn Solver<D>,
     scene: &Scene,
@@ -305,20 +344,41 @@ pub fn hydrostatic_error<const D: usize>(
     // Energy over the undamped part: 10 samples before the window, 20 in it.
     let mut energies = vec![energy(scene, &masses, &solver.snapshot()?)];
     for k in 1..=10 {
-        solver.advance_to(damped_until + (start - damped_until) * f64::from(k) / 10.0)?;
+        step_past(
+            solver,
+            damped_until + (start - damped_until) * f64::from(k) / 10.0,
+            |_, _| Ok(()),
+        )?;
         energies.push(energy(scene, &masses, &solver.snapshot()?));
     }
     let n = solver.len();
     let (mut p, mut y, mut rho) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    // The time average: every step's state weighted by its dt.
+    let mut span = 0.0;
     let samples = 20;
     for k in 1..=samples {
-        solver.advance_to(start + (end - start) * f64::from(k) / f64::from(samples))?;
-        let s = solver.snapshot()?;
+        let t = start + (end - start) * f64::from(k) / f64::from(samples);
+        let mut last = None;
+        step_past(solver, t, |solver, dt| {
+            let s = solver.snapshot()?;
+            for i in 0..n {
+                p[i] += s.pressures[i] * dt;
+                y[i] += s.positions[i][1] * dt;
+                rho[i] += s.densities[i] * dt;
+            }
+            span += dt;
+            last = Some(s);
+            Ok(())
+        })?;
+        let s = match last {
+            Some(s) => s,
+            None => solver.snapshot()?,
+        };
         energies.push(energy(scene, &masses, &s));
-        for i in 0..n {
-            p[i] += s.pressures[i] / f64::from(samples);
-            y[i] += s.positions[i][1] / f64::from(samples);
-            rho[i] += s.densities[i] / f64::from(samples);
+    }
+    if span > 0.0 {
+        for v in [&mut p, &mut y, &mut rho] {
+            v.iter_mut().for_each(|v| *v /= span);
         }
     }
     // The trend: the last quarter's mean against the first quarter's (the
@@ -345,6 +405,7 @@ pub fn hydrostatic_error<const D: usize>(
     let l2 = |keep: &dyn Fn(usize) -> bool| l2_against(&exact, keep);
     let deep = |i: usize| y[i] < depth - h;
     let dx = scene.fluid[0].spacing;
+    let (l2_profile, scatter) = profile_error(&p, &y, dx, &exact);
     let bottom: Vec<usize> = (0..n).filter(|&i| y[i] < dx).collect();
     let pb = bottom.iter().map(|&i| p[i]).sum::<f64>();
     let pe = bottom.iter().map(|&i| exact(y[i])).sum::<f64>();
@@ -357,11 +418,45 @@ pub fn hydrostatic_error<const D: usize>(
         l2_incompressible: l2_against(&incompressible, &|i| y[i] < depth - 2.0 * h),
         l2_deep: l2(&deep),
         l2_all: l2(&|_| true),
+        l2_profile,
+        scatter,
         bottom: (pb - pe) / pe,
         density,
         energy_growth: growth,
         outside: solver.stats().particles_outside,
     })
+}
+
+/// The pressure profile's relative L2 error and the particles' scatter
+/// about it ([`Hydrostatic::l2_profile`], [`Hydrostatic::scatter`]): `p`
+/// and `y` per particle, layers `dx` thick from `y = 0`.
+fn profile_error(p: &[f64], y: &[f64], dx: f64, exact: &dyn Fn(f64) -> f64) -> (f64, f64) {
+    let layer = |yi: f64| (yi / dx).floor().max(0.0) as usize;
+    let layers = y.iter().map(|&yi| layer(yi) + 1).max().unwrap_or(0);
+    // Per layer: particles, sum of p, sum of y.
+    let mut sums = vec![(0usize, 0.0, 0.0); layers];
+    for (&pi, &yi) in p.iter().zip(y) {
+        let l = &mut sums[layer(yi)];
+        *l = (l.0 + 1, l.1 + pi, l.2 + yi);
+    }
+    let (mut num, mut den, mut spread) = (0.0, 0.0, 0.0);
+    for &(count, sp, sy) in &sums {
+        if count > 0 {
+            let c = count as f64;
+            let e = exact(sy / c);
+            num += c * (sp / c - e).powi(2);
+        }
+    }
+    for (&pi, &yi) in p.iter().zip(y) {
+        let (count, sp, _) = sums[layer(yi)];
+        spread += (pi - sp / count as f64).powi(2);
+        den += exact(yi).powi(2);
+    }
+    if den > 0.0 {
+        ((num / den).sqrt(), (spread / den).sqrt())
+    } else {
+        (f64::NAN, f64::NAN)
+    }
 }
 
 /// `sum_j W(x_i - x_j) dx^D` over an infinite lattice of spacing `dx`

@@ -20,7 +20,8 @@
 //! column's weight); the incompressible `rho0 |g| (H - y)`, H the depth the
 //! mass fills at rest density, is up to 1 % above it at depth and is
 //! reported beside it (`l2_incompressible`, below 2 h of the surface).
-//! Pressures are averaged per particle over the last 0.25 s.
+//! Pressures are averaged per particle over the last 0.25 s (every step,
+//! weighted by its dt).
 //!
 //! Measured (docs/validation.md): 2D (layered walls, dissipative diffusion)
 //! L2 0.37 %, bottom -1.1 %, energy +1.7e-6; 3D (continuum walls) 1.7 %,

@@ -207,9 +207,11 @@ fn execute(plan: &Plan) -> Outcome {
                 (
                     m.l2_all,
                     format!(
-                        "below 2 h {:.1} %, bottom {:+.1} %",
+                        "below 2 h {:.1} %, bottom {:+.1} %, profile {:.1} %, scatter {:.1} %",
                         100.0 * m.l2_2h,
-                        100.0 * m.bottom
+                        100.0 * m.bottom,
+                        100.0 * m.l2_profile,
+                        100.0 * m.scatter
                     ),
                 )
             });
