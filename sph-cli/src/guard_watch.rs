@@ -4,7 +4,7 @@
 //! warns about the whole run.
 
 use serde::{Deserialize, Serialize};
-use sph::core::scene::{BoundaryModel, Scene, TimeStep};
+use sph::core::scene::{BoundaryModel, PressureSolver, Scene, TimeStep};
 
 /// The share of particle-steps, over one frame interval, above which the
 /// non-penetration guard's acting is reported as a warning: the guard is a
@@ -92,11 +92,17 @@ fn guard_warning(share: f64, from: f64, to: f64, scene: &Scene) -> String {
                 ));
             }
         }
-        TimeStep::Cfl { .. } => advice.push(
-            "lower time.step.lambda_f and lambda_v (smaller steps) or soften the equation of state \
-             (physics.eos.stiffness or sound_speed)"
-                .to_owned(),
-        ),
+        TimeStep::Cfl { .. } => advice.push(match scene.physics.pressure {
+            PressureSolver::StateEquation => {
+                "lower time.step.lambda_f and lambda_v (smaller steps) or soften the equation of \
+                 state (physics.eos.stiffness or sound_speed)"
+            }
+            PressureSolver::Dfsph { .. } => {
+                "lower time.step.lambda_f and lambda_v (smaller steps) or tighten the pressure \
+                 solves (physics.pressure.max_density_error and max_divergence_error)"
+            }
+        }
+        .to_owned()),
     }
     match scene.boundary.model {
         BoundaryModel::Penalty { stiffness, .. } => advice.push(format!(
@@ -117,4 +123,28 @@ fn guard_warning(share: f64, from: f64, to: f64, scene: &Scene) -> String {
         100.0 * share,
         advice.join("; or ")
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn builtin(name: &str) -> Scene {
+        let text = sph::scenes::builtin(name).unwrap_or_else(|| panic!("no scene {name}"));
+        Scene::from_toml_str(text).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// Contract: the advice fits the scene's pressure solver: an equation
+    /// of state to soften only where there is one.
+    #[test]
+    fn the_advice_names_the_pressure_solvers_own_settings() {
+        let wcsph = guard_warning(0.2, 0.0, 0.1, &builtin("dam-break-2d"));
+        assert!(wcsph.contains("physics.eos.stiffness"), "{wcsph}");
+        let dfsph = guard_warning(0.2, 0.0, 0.1, &builtin("dam-break-2d-dfsph"));
+        assert!(
+            dfsph.contains("physics.pressure.max_density_error"),
+            "{dfsph}"
+        );
+        assert!(!dfsph.contains("equation of state"), "{dfsph}");
+    }
 }

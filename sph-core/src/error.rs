@@ -48,7 +48,8 @@ pub enum SolverError {
     /// state of the previous step is the last good one.
     #[error(
         "unstable at step {step}: particle {particle} has {quantity} = {value:e}; \
-         reduce the time step (or use CFL stepping) or soften the equation of state"
+         reduce the time step (or use CFL stepping); or soften the equation of state \
+         (weakly compressible scenes) or tighten the pressure solves' tolerances (DFSPH)"
     )]
     Unstable {
         /// The step that produced the bad value (the first step is 1).
