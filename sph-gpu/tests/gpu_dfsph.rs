@@ -137,8 +137,9 @@ fn the_dam_break_agrees_with_serial_f32() {
     if common::gpu().is_none() {
         return;
     }
-    // Measured: 4.2e-5 h, densities 5.7e-5, pressures 1.7e-4 of the
-    // largest after 20 steps, with the same iterations in every solve.
+    // Measured (half warm start, 2026-12-21): 9.3e-6 h, densities
+    // 2.2e-5, pressures 5.5e-4 of the largest after 20 steps, with the
+    // same iterations in every solve (154).
     for mode in MODES {
         let (dx, drho, dp) = compare::<2>(&small_dam_break(), 20, mode);
         assert!(

@@ -60,6 +60,21 @@ pub const RELAXATION: f64 = 1.8;
 /// any estimate.
 pub const MAX_OMEGA: f64 = RELAXATION;
 
+/// The share of the last step's stiffnesses a solve starts from, where
+/// its source compresses (`b_i > 0`; zero elsewhere), as SPlisHSPlasH's
+/// DFSPH starts both solves (Bender & Koschier's reference code).
+///
+/// The full stiffnesses carried the operator's near-null modes (the
+/// pressure patterns `A` barely sees: layers alternating near a free
+/// surface, particle-to-particle scatter) from step to step, where no
+/// sweep damps them. On hydrostatic-2d-dfsph (tolerances 1e-3) the full
+/// warm start left the time-averaged pressure 7.8 % from hydrostatic
+/// (L2), its particles' scatter 7.6 %, and the settled tank's energy
+/// growing by 2.1e-4; half of it, zero where not compressed: L2 3.0 %,
+/// scatter 2.2 %, energy +1.9e-6, for 43 % more sweeps there and 31 %
+/// more on the 3,200-particle dam break (docs/validation.md).
+pub const WARM_START: f64 = 0.5;
+
 /// Power iterations of the first step's eigenvalue estimate; later steps
 /// refine the carried vector by one each.
 const FIRST_POWER_ITERATIONS: u32 = 20;
@@ -508,8 +523,9 @@ fn density_source<T: Real, const D: usize, X: Executor>(
     start(s, Solve::Density, T::one())
 }
 
-/// Starts `solve`: the warm start (the carried stiffnesses times `scale`)
-/// or zero, whichever leaves the smaller error; sets the residual.
+/// Starts `solve`: the warm start (the carried stiffnesses times `scale`
+/// and [`WARM_START`], zero where the source does not compress) or zero,
+/// whichever leaves the smaller error; sets the residual.
 fn start<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
     solve: Solve,
@@ -520,9 +536,14 @@ fn start<T: Real, const D: usize, X: Executor>(
     s.dfsph.solve = solve;
     let cold = compression(&s.exec, &s.dfsph.source, rho0);
     let carried = &s.carried[solve.field() * n..(solve.field() + 1) * n];
+    let (source, scale) = (&s.dfsph.source, scale * T::of(WARM_START));
     s.exec.for_chunks(&mut s.dfsph.kappa, |start, k| {
         for (q, k) in k.iter_mut().enumerate() {
-            *k = carried[start + q] * scale;
+            *k = if source[start + q] > T::zero() {
+                carried[start + q] * scale
+            } else {
+                T::zero()
+            };
         }
     });
     let warm_error = if carried.iter().any(|&k| k != T::zero()) {

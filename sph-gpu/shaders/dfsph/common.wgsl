@@ -23,6 +23,9 @@ const SPARSE: f32 = 0.9;
 // (`dfsph::RELAXATION`, `dfsph::MAX_OMEGA`).
 const RELAXATION: f32 = 1.8;
 const MAX_OMEGA: f32 = RELAXATION;
+// The share of the carried stiffnesses a solve starts from where its
+// source compresses (`dfsph::WARM_START`).
+const WARM_START: f32 = 0.5;
 // Iterations in a row of a rising error after which the relaxation is
 // halved (`dfsph::RISES`).
 const RISES: u32 = 10u;

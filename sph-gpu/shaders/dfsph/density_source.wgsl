@@ -1,12 +1,13 @@
 // The density solve's source and warm start (`dfsph::density_source`,
 // `start`): b_i = rho_i + dt (D v*)_i - rho0 with the predicted
-// velocities v*, the stiffnesses from the carried ones (field 0), and the
-// cold start's error mean(max(b, 0)) / rho0 summed.
+// velocities v*, the stiffnesses from WARM_START of the carried ones
+// (field 0) where b > 0, zero elsewhere, and the cold start's error
+// mean(max(b, 0)) / rho0 summed.
 #define RATE_PREDICTED
 #import sph::params::{params, thread_index}
 #import sph::status as st
 #import sph::particles::rho
-#import sph::dfsph::record_start
+#import sph::dfsph::{WARM_START, record_start}
 #import sph::density_rate::rate
 
 @group(0) @binding(21) var<storage, read> carried: array<f32>;
@@ -28,7 +29,7 @@ fn main(
     let b = rho[i] + dt * rate(i) - params.rest_density;
     source_out[i] = b;
     let c = carried[i];
-    kappa_out[i] = c;
+    kappa_out[i] = select(0.0, c * WARM_START, b > 0.0);
     nonzero = c != 0.0;
     cold = max(b, 0.0) / params.rest_density;
   }

@@ -1,12 +1,13 @@
 // The divergence solve's source and warm start (`dfsph::divergence_source`,
 // `start`): b_i = dt (D v)_i (zero for particles short of neighbours,
-// below SPARSE rho0), the stiffnesses from the carried ones (field 1, kept
-// as kappa dt), and the cold start's error mean(max(b, 0)) / rho0 summed.
+// below SPARSE rho0), the stiffnesses from WARM_START of the carried ones
+// (field 1, kept as kappa dt) where b > 0, zero elsewhere, and the cold
+// start's error mean(max(b, 0)) / rho0 summed.
 #define RATE_VELOCITY
 #import sph::params::{params, thread_index}
 #import sph::status as st
 #import sph::particles::rho
-#import sph::dfsph::{SPARSE, record_start}
+#import sph::dfsph::{SPARSE, WARM_START, record_start}
 #import sph::density_rate::rate
 
 @group(0) @binding(21) var<storage, read> carried: array<f32>;
@@ -31,7 +32,7 @@ fn main(
     }
     source_out[i] = b;
     let c = carried[params.n + i];
-    kappa_out[i] = c * (1.0 / dt);
+    kappa_out[i] = select(0.0, c * (WARM_START / dt), b > 0.0);
     nonzero = c != 0.0;
     cold = max(b, 0.0) / params.rest_density;
   }
