@@ -136,9 +136,10 @@ fn penalty_walls_on_the_hydrostatic_tank_are_measured() {
 #[test]
 #[ignore = "minutes: DFSPH on the 2D tank with each linear solver, recorded in docs/validation.md"]
 fn dfsph_on_the_2d_tank_is_measured() {
-    // Issue 16's targets (L2 <= 1 %, no energy growth, the mean density
-    // error within max_density_error every step) are not met yet: this
-    // records where DFSPH stands, held only to staying in the tank.
+    // Issue 16's L2 target (1 %) is not met yet (Jacobi 3.0 %, 1.05 %
+    // below 2 h of the surface): this records where DFSPH stands, held
+    // to staying in the tank and, on Jacobi (measured +1.9e-6 with the
+    // half warm start), to the WCSPH tanks' energy bound.
     for solver in [
         LinearSolver::Jacobi,
         LinearSolver::Bicgstab,
@@ -156,5 +157,12 @@ fn dfsph_on_the_2d_tank_is_measured() {
             start.elapsed().as_secs_f64()
         );
         assert_eq!(m.outside, 0, "{}: particles left the tank", solver.name());
+        if solver == LinearSolver::Jacobi {
+            assert!(
+                m.energy_growth <= TARGETS.energy,
+                "jacobi: energy grew by {}",
+                m.energy_growth
+            );
+        }
     }
 }
