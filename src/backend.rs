@@ -3,6 +3,7 @@
 use sph_core::scene::Scene;
 use sph_core::{ParameterError, Solver, SolverError};
 use sph_cpu::{CpuSolver, Rayon, Serial};
+use std::any::Any;
 use std::fmt;
 use std::str::FromStr;
 use std::sync::Arc;
@@ -165,8 +166,38 @@ impl SolverBuilder {
     }
 
     /// Builds a solver for a `D`-dimensional scene.
+    ///
+    /// The solvers of each dimension are built by one non-generic function
+    /// of this crate ([`Self::build_2d`], [`Self::build_3d`]), so that a
+    /// crate calling `build::<D>` does not compile every backend's solver
+    /// again for itself (generic code is compiled where it is used: eight
+    /// CPU solvers and the GPU's per dimension were half of each test
+    /// binary's build).
     pub fn build<const D: usize>(&self, scene: &Scene) -> Result<Box<dyn Solver<D>>, SolverError> {
         sph_core::constants::assert_dimension::<D>();
+        let built: Box<dyn Any> = match D {
+            2 => Box::new(self.build_2d(scene)?),
+            _ => Box::new(self.build_3d(scene)?),
+        };
+        match built.downcast::<Box<dyn Solver<D>>>() {
+            Ok(solver) => Ok(*solver),
+            Err(_) => unreachable!("a solver of dimension {D} is a Box<dyn Solver<{D}>>"),
+        }
+    }
+
+    /// Builds a solver for a two-dimensional scene.
+    pub fn build_2d(&self, scene: &Scene) -> Result<Box<dyn Solver<2>>, SolverError> {
+        self.build_in::<2>(scene)
+    }
+
+    /// Builds a solver for a three-dimensional scene.
+    pub fn build_3d(&self, scene: &Scene) -> Result<Box<dyn Solver<3>>, SolverError> {
+        self.build_in::<3>(scene)
+    }
+
+    /// The backends' solvers of dimension `D`: instantiated here only,
+    /// through [`Self::build_2d`] and [`Self::build_3d`].
+    fn build_in<const D: usize>(&self, scene: &Scene) -> Result<Box<dyn Solver<D>>, SolverError> {
         match (self.backend, self.precision) {
             (Backend::Serial, _) if self.threads.is_some_and(|t| t != 1) => {
                 Err(ParameterError::plain(
@@ -209,8 +240,8 @@ impl SolverBuilder {
     /// Builds a solver for a scene of either dimension.
     pub fn build_any(&self, scene: &Scene) -> Result<AnySolver, SolverError> {
         match scene.dimension {
-            2 => Ok(AnySolver::D2(self.build::<2>(scene)?)),
-            3 => Ok(AnySolver::D3(self.build::<3>(scene)?)),
+            2 => Ok(AnySolver::D2(self.build_2d(scene)?)),
+            3 => Ok(AnySolver::D3(self.build_3d(scene)?)),
             d => {
                 Err(ParameterError::plain("dimension", &format!("must be 2 or 3, got {d}")).into())
             }

@@ -9,35 +9,44 @@
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use proptest::prelude::*;
+use sph::core::Snapshot;
 use sph::core::scene::Scene;
-use sph::core::{Real, Snapshot, Solver};
-use sph::cpu::{CpuSolver, Rayon, Serial};
+use sph::{Backend, Precision, SolverBuilder};
 use sph_test_support::compare::bits;
 use sph_test_support::scenes::{SceneSpace, scenes};
 
+/// The serial backend in `precision`.
+fn serial(precision: Precision) -> SolverBuilder {
+    SolverBuilder::new(Backend::Serial, precision)
+}
+
+/// The rayon backend in `precision` on a pool of `threads`.
+fn rayon(precision: Precision, threads: usize) -> SolverBuilder {
+    SolverBuilder::new(Backend::Rayon, precision).threads(threads)
+}
+
 /// Runs `steps` steps and returns the snapshot, or the error's text.
-fn run<T: Real, const D: usize, X: sph::cpu::Executor>(
+fn run<const D: usize>(
     scene: &Scene,
-    exec: X,
+    builder: &SolverBuilder,
     steps: u64,
 ) -> Result<Snapshot<D>, String> {
-    let mut s = CpuSolver::<T, D, X>::new(scene, exec).map_err(|e| e.to_string())?;
+    let mut s = builder.build::<D>(scene).map_err(|e| e.to_string())?;
     for _ in 0..steps {
         s.step().map_err(|e| e.to_string())?;
     }
     s.snapshot().map_err(|e| e.to_string())
 }
 
-fn parity<T: Real, const D: usize>(scene: &Scene, steps: u64) {
-    let serial = run::<T, D, _>(scene, Serial, steps);
+fn parity<const D: usize>(scene: &Scene, precision: Precision, steps: u64) {
+    let serial = run::<D>(scene, &serial(precision), steps);
     for threads in [1, 2, 7] {
-        let rayon = run::<T, D, _>(scene, Rayon::with_threads(threads).unwrap(), steps);
+        let rayon = run::<D>(scene, &rayon(precision, threads), steps);
         match (&serial, &rayon) {
             (Ok(a), Ok(b)) => assert!(
                 bits(a) == bits(b),
-                "{} {}: rayon({threads}) differs from serial",
+                "{} {precision:?}: rayon({threads}) differs from serial",
                 scene.name,
-                T::NAME
             ),
             (a, b) => assert_eq!(
                 a.as_ref().err(),
@@ -49,9 +58,8 @@ fn parity<T: Real, const D: usize>(scene: &Scene, steps: u64) {
     }
     assert!(
         serial.is_ok(),
-        "{} {} failed: {:?}",
+        "{} {precision:?} failed: {:?}",
         scene.name,
-        T::NAME,
         serial.err()
     );
 }
@@ -64,8 +72,8 @@ fn builtin(name: &str) -> Scene {
 fn seed_scenes_and_dam_break_are_bitwise_identical_for_500_steps() {
     for name in ["seed-1", "seed-2", "seed-3", "dam-break-2d"] {
         let scene = builtin(name);
-        parity::<f32, 2>(&scene, 500);
-        parity::<f64, 2>(&scene, 500);
+        parity::<2>(&scene, Precision::F32, 500);
+        parity::<2>(&scene, Precision::F64, 500);
     }
 }
 
@@ -75,16 +83,16 @@ proptest! {
     #[test]
     fn random_small_scenes_are_bitwise_identical(scene in scenes::<2>(SceneSpace::wide()), threads in 1usize..8) {
         scene.validate().unwrap();
-        let a = run::<f64, 2, _>(&scene, Serial, 40);
-        let b = run::<f64, 2, _>(&scene, Rayon::with_threads(threads).unwrap(), 40);
+        let a = run::<2>(&scene, &serial(Precision::F64), 40);
+        let b = run::<2>(&scene, &rayon(Precision::F64, threads), 40);
         prop_assert_eq!(a.as_ref().map(bits).map_err(Clone::clone), b.as_ref().map(bits).map_err(Clone::clone));
     }
 
     #[test]
     fn random_small_scenes_are_bitwise_identical_3d(scene in scenes::<3>(SceneSpace::wide()), threads in 1usize..8) {
         scene.validate().unwrap();
-        let a = run::<f32, 3, _>(&scene, Serial, 20);
-        let b = run::<f32, 3, _>(&scene, Rayon::with_threads(threads).unwrap(), 20);
+        let a = run::<3>(&scene, &serial(Precision::F32), 20);
+        let b = run::<3>(&scene, &rayon(Precision::F32, threads), 20);
         prop_assert_eq!(a.as_ref().map(bits).map_err(Clone::clone), b.as_ref().map(bits).map_err(Clone::clone));
     }
 }
