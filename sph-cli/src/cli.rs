@@ -47,6 +47,14 @@ pub struct ReportArgs {
     /// Smaller resolutions: minutes, not tens of minutes.
     #[arg(long)]
     pub quick: bool,
+    /// The scenes measured, comma separated: dam-break-2d (surge front
+    /// against Martin & Moyce), hydrostatic-2d (the exact pressure).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "dam-break-2d,hydrostatic-2d"
+    )]
+    pub scene: Vec<String>,
     /// Output directory.
     #[arg(long, default_value = "runs/report")]
     pub out: PathBuf,

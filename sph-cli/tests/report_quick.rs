@@ -1,9 +1,12 @@
-//! Contract: `sph report --quick` runs the dam break and the hydrostatic
-//! tank over resolutions, backends, precisions, time steps, kernels, density
-//! models, wall layers, diffusion limiters and wall friction, and
-//! writes report.md (conclusions first, machine, commit, a row per run),
-//! results.csv and the three SVG plots; bad arguments are input errors.
-//! (This is the one CI run of the command; about a minute here.)
+//! Contract: `sph report --quick` runs the dam break over resolutions,
+//! backends, precisions, time steps, kernels, density models, wall layers,
+//! wall friction, DFSPH and the smoothing length, and writes report.md
+//! (conclusions first, machine, commit, a row per run), results.csv and
+//! the three SVG plots; bad arguments, a scene it cannot measure among
+//! them, are input errors. (This is the one CI run of the command, on the
+//! dam break alone, `--scene dam-break-2d`: its tank half took 120 of the
+//! whole quick report's 170 s here, the GPU's run on lavapipe 52 s of it;
+//! the tank's plans are checked in `report::matrix`'s unit tests.)
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
@@ -11,9 +14,19 @@ use std::process::Command;
 
 #[test]
 fn quick_report_writes_every_output() {
+    // The dam break's half of `sph report --quick` (its tank half takes
+    // twice as long; the matrix of both is checked in the crate's unit
+    // tests, report::matrix::tests).
     let out = std::env::temp_dir().join(format!("sph-report-{}", std::process::id()));
     let o = Command::new(env!("CARGO_BIN_EXE_sph"))
-        .args(["report", "--quick", "--quiet", "--out"])
+        .args([
+            "report",
+            "--quick",
+            "--scene",
+            "dam-break-2d",
+            "--quiet",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();
@@ -24,7 +37,6 @@ fn quick_report_writes_every_output() {
     assert!(conclusions < runs);
     for needle in [
         "**dam-break-2d**",
-        "**hydrostatic-2d**",
         "Pareto front",
         "- machine: ",
         "- commit: ",
@@ -34,19 +46,19 @@ fn quick_report_writes_every_output() {
         "CFL factors x0.5",
         "fixed dt",
         "continuity density (delta 0.1)",
-        "summed density",
         "layered walls",
-        "continuum walls",
-        "diffusion not dissipative",
         "wall friction (Spalding, water)",
+        "DFSPH (jacobi)",
+        "h = 4 dx",
     ] {
         assert!(md.contains(needle), "report.md lacks {needle}:\n{md}");
     }
+    assert!(!md.contains("**hydrostatic-2d**"), "{md}");
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
-    // 14 runs of the dam break and 13 of the tank without a GPU, one more
-    // each with one; 3 resolutions each.
+    // 14 runs of the dam break without a GPU, one more with one; 3
+    // resolutions.
     let rows = csv.lines().count() - 1;
-    assert!((27..=29).contains(&rows), "{rows} rows:\n{csv}");
+    assert!((14..=15).contains(&rows), "{rows} rows:\n{csv}");
     for svg in [
         "error_vs_wall.svg",
         "error_vs_resolution.svg",
@@ -60,6 +72,27 @@ fn quick_report_writes_every_output() {
         );
     }
     std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn a_scene_the_report_cannot_measure_is_an_input_error() {
+    let out = std::env::temp_dir().join(format!("sph-report-bad-{}", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(["report", "--scene", "seed-1", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("--scene") && e.contains("seed-1") && e.contains("hydrostatic-2d"),
+        "{e}"
+    );
+    assert!(
+        !out.exists(),
+        "the refused report created {}",
+        out.display()
+    );
 }
 
 #[test]

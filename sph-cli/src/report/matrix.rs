@@ -5,7 +5,7 @@
 //! implicit pressure solver (DFSPH, with each linear solver), and for the
 //! dam break wall friction and the smoothing length.
 
-use crate::error::CliError;
+use crate::error::{CliError, input};
 use crate::scene_source::load;
 use sph::core::kernels::KernelKind;
 use sph::core::scene::{
@@ -49,13 +49,39 @@ fn sizes(measure: Measure, quick: bool) -> ([u64; 3], u64) {
     }
 }
 
-/// The runs before the fixed-dt ones (which need the baseline's mean dt).
-pub fn plans(quick: bool, gpu: bool) -> Result<Vec<Plan>, CliError> {
+/// The scenes a report can measure, and by which error.
+pub const SCENES: [(&str, Measure); 2] = [
+    ("dam-break-2d", Measure::Front),
+    ("hydrostatic-2d", Measure::Hydrostatic),
+];
+
+/// The entries of [`SCENES`] named in `scenes`, in [`SCENES`]' order; a
+/// name not there, or none at all, is an input error that lists them.
+pub fn chosen(scenes: &[String]) -> Result<Vec<(&'static str, Measure)>, CliError> {
+    let known: Vec<&str> = SCENES.iter().map(|(s, _)| *s).collect();
+    if let Some(bad) = scenes.iter().find(|n| !known.contains(&n.as_str())) {
+        return Err(input(format!(
+            "--scene: the report measures {}, not {bad:?}",
+            known.join(" and ")
+        )));
+    }
+    if scenes.is_empty() {
+        return Err(input(format!(
+            "--scene: name at least one of {}",
+            known.join(", ")
+        )));
+    }
+    Ok(SCENES
+        .into_iter()
+        .filter(|(s, _)| scenes.iter().any(|n| n == s))
+        .collect())
+}
+
+/// The runs before the fixed-dt ones (which need the baseline's mean dt),
+/// for the [`chosen`] scenes.
+pub fn plans(quick: bool, gpu: bool, scenes: &[String]) -> Result<Vec<Plan>, CliError> {
     let mut out = Vec::new();
-    for (name, measure) in [
-        ("dam-break-2d", Measure::Front),
-        ("hydrostatic-2d", Measure::Hydrostatic),
-    ] {
+    for (name, measure) in chosen(scenes)? {
         let (levels, base_n) = sizes(measure, quick);
         let scene = load(name, &[])?.scene;
         let base = sph::scenes::resized(&scene, base_n);
@@ -248,4 +274,79 @@ pub fn fixed_dt_plans(baseline: &Plan, dt: f64) -> Vec<Plan> {
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{SCENES, plans};
+
+    fn labels(quick: bool, gpu: bool, scenes: &[&str]) -> Vec<(String, String)> {
+        let names: Vec<String> = scenes.iter().map(|s| (*s).to_owned()).collect();
+        plans(quick, gpu, &names)
+            .unwrap()
+            .into_iter()
+            .map(|p| (p.scene.name.clone(), p.label))
+            .collect()
+    }
+
+    #[test]
+    fn every_factor_is_planned_for_both_scenes() {
+        // What `sph report --quick` runs (its end-to-end test runs the dam
+        // break's half): each scene's factors, the GPU where there is one.
+        let all = labels(true, true, &["dam-break-2d", "hydrostatic-2d"]);
+        let has = |scene: &str, label: &str| {
+            all.iter()
+                .any(|(s, l)| s.starts_with(scene) && l.as_str() == label)
+        };
+        for scene in ["dam-break-2d", "hydrostatic-2d"] {
+            for label in [
+                "rayon f64",
+                "serial f64",
+                "gpu f32",
+                "rayon f32",
+                "CFL factors x0.5",
+                "DFSPH (jacobi)",
+            ] {
+                assert!(has(scene, label), "{scene} lacks {label}: {all:?}");
+            }
+        }
+        assert!(has("dam-break-2d", "wall friction (Spalding, water)"));
+        assert!(has("dam-break-2d", "h = 4 dx"));
+        assert!(has("hydrostatic-2d", "diffusion not dissipative"));
+        assert!(has("hydrostatic-2d", "summed density"));
+        // Three resolutions each: the baseline and two more.
+        for scene in ["dam-break-2d", "hydrostatic-2d"] {
+            let n = all
+                .iter()
+                .filter(|(s, l)| s == scene && l.ends_with(" particles"))
+                .count();
+            assert_eq!(n, 2, "{scene}");
+        }
+        // The full report runs every linear solver; without a GPU no gpu row.
+        let full = labels(false, false, &["hydrostatic-2d"]);
+        assert!(
+            full.iter()
+                .all(|(s, l)| s.starts_with("hydrostatic-2d") && l != "gpu f32")
+        );
+        assert_eq!(
+            full.iter().filter(|(_, l)| l.starts_with("DFSPH")).count(),
+            3
+        );
+    }
+
+    #[test]
+    fn scenes_are_chosen_in_order_and_others_refused() {
+        let only = labels(true, false, &["hydrostatic-2d"]);
+        assert!(only.iter().all(|(s, _)| s.starts_with("hydrostatic-2d")));
+        let both = labels(true, false, &["hydrostatic-2d", "dam-break-2d"]);
+        assert!(both[0].0 == SCENES[0].0, "{both:?}");
+        let e = plans(true, false, &["seed-1".to_owned()])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("--scene") && e.contains("seed-1") && e.contains("hydrostatic-2d"),
+            "{e}"
+        );
+        assert!(plans(true, false, &[]).is_err());
+    }
 }

@@ -67,6 +67,8 @@ pub fn report(args: &ReportArgs) -> Result<(), CliError> {
     if args.threads == Some(0) {
         return Err(input("--threads: must be >= 1, got 0"));
     }
+    // Before anything is created: a scene the report cannot measure.
+    matrix::chosen(&args.scene)?;
     std::fs::create_dir_all(&args.out).map_err(|e| {
         input(format!(
             "--out {}: cannot create the directory: {e}",
@@ -83,7 +85,7 @@ pub fn report(args: &ReportArgs) -> Result<(), CliError> {
         }
     };
     let started = Instant::now();
-    let mut plans = matrix::plans(args.quick, gpu.is_some())?;
+    let mut plans = matrix::plans(args.quick, gpu.is_some(), &args.scene)?;
     if let Some(t) = args.threads {
         for p in &mut plans {
             if p.builder.backend == sph::Backend::Rayon {
