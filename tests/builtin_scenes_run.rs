@@ -3,8 +3,11 @@
 //! inside its geometry and the non-penetration guard acting on fewer than
 //! `GUARD_SHARE` of the particle-steps (the share at which `sph run` warns
 //! that the run is unstable). In the normal test command a scene of more
-//! than `FULL_IN_CI` particles runs its first `CI_STEPS` steps, a smaller
-//! one to its end; the write-up's scenes (seed-1..3 and the gravity
+//! than `FULL_IN_CI` particles runs its first `CI_STEPS` steps on rayon
+//! and `GPU_CI_STEPS` on the GPU (lavapipe, a software device, takes a
+//! quarter of a second per step of the 40,000-particle scene: CI time is
+//! spent where the physics is checked, in `conformance` and the GPU
+//! agreement suite), a smaller one to its end; the write-up's scenes (seed-1..3 and the gravity
 //! variants) run to their end on every backend in
 //! `conformance::seed_containers`, which checks the guard's share too, and
 //! are not run twice. The tests marked `#[ignore]` run every scene to its
@@ -25,10 +28,19 @@ const FULL_IN_CI: u64 = 1_000;
 /// Steps that larger scenes take in the normal test command.
 const CI_STEPS: u64 = 500;
 
+/// Steps that larger scenes take on the GPU in the normal test command
+/// (lavapipe: hydrostatic-3d's and seed-40k's 500 steps took 140 s each).
+const GPU_CI_STEPS: u64 = 100;
+
 /// Steps of the DFSPH scenes in the normal test command: each takes
 /// several times a wcsph step's time (hydrostatic-2d-dfsph's 300 steps
 /// took 122 s here in f32), and their whole runs are ignored tests.
 const DFSPH_CI_STEPS: u64 = 60;
+
+/// Steps of the DFSPH scenes on the GPU in the normal test command: the
+/// settling tank's first solves take hundreds of sweeps, each a few
+/// passes on lavapipe (its 60 steps took 111 s).
+const DFSPH_GPU_CI_STEPS: u64 = 15;
 
 /// The guard's share of particle-steps above which a run counts as
 /// unstable (`sph run` warns at 10 % over a frame interval).
@@ -76,7 +88,7 @@ macro_rules! builtin_scene_tests {
                     super::run_scene(
                         $df_name,
                         sph::Backend::Gpu,
-                        super::Length::Steps(super::DFSPH_CI_STEPS),
+                        super::Length::Steps(super::DFSPH_GPU_CI_STEPS),
                     );
                 }
                 #[test]
@@ -194,7 +206,7 @@ fn seed_40k_has_the_write_ups_gpu_size() {
 #[derive(Clone, Copy)]
 enum Length {
     /// To the end where the scene has at most [`FULL_IN_CI`] particles,
-    /// else [`CI_STEPS`] steps.
+    /// else [`CI_STEPS`] steps ([`GPU_CI_STEPS`] on the GPU).
     Ci,
     /// To the end.
     Full,
@@ -214,6 +226,9 @@ fn scene(name: &str) -> Scene {
 fn run_scene(name: &str, backend: Backend, length: Length) {
     let scene = scene(name);
     let steps = match length {
+        Length::Ci if scene.particle_count() > FULL_IN_CI && backend == Backend::Gpu => {
+            GPU_CI_STEPS
+        }
         Length::Ci if scene.particle_count() > FULL_IN_CI => CI_STEPS,
         Length::Steps(k) => k,
         _ => u64::MAX,

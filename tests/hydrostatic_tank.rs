@@ -106,6 +106,7 @@ fn hydrostatic_3d_matches_the_exact_pressure() {
 }
 
 #[test]
+#[ignore = "a study: the summed density on the 2D tank, recorded in docs/validation.md"]
 fn summed_density_on_the_2d_tank_is_measured() {
     // The summation density on the same tank, recorded in
     // docs/validation.md: within 2 h of the free surface it lacks the
@@ -119,6 +120,7 @@ fn summed_density_on_the_2d_tank_is_measured() {
 }
 
 #[test]
+#[ignore = "a study: the penalty walls on the 2D tank, recorded in docs/validation.md"]
 fn penalty_walls_on_the_hydrostatic_tank_are_measured() {
     // The seed's walls on the same tank: recorded in docs/validation.md,
     // not held to the density map's bounds. The particle radius is half a

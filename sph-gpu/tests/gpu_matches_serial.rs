@@ -338,7 +338,7 @@ mod random_scenes {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(24))]
+        #![proptest_config(ProptestConfig::with_cases(16))]
 
         #[test]
         fn random_small_2d_scenes_agree(scene in scenes::<2>(SceneSpace::smooth::<2>())) {

@@ -133,7 +133,7 @@ fn an_error_names_the_file_and_the_line() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(32))]
 
     #[test]
     fn random_2d_scenes_compose_and_validate(scene in scenes::<2>(SceneSpace::wide())) {

@@ -66,7 +66,7 @@ pub(super) fn at_half_resolution(name: &str) -> Scene {
     let block = &mut s.fluid[0];
     block.spacing *= 2.0;
     block.counts = block.counts.iter().map(|&c| c / 2).collect();
-    block.origin = vec![0.5 * block.spacing; 2];
+    block.origin = vec![0.5 * block.spacing; block.counts.len()];
     s.physics.smoothing_length *= 2.0;
     s
 }
@@ -195,9 +195,12 @@ fn bowl_3d_runs_soundly() {
 #[test]
 fn continuity_density_tanks_with_cfl_steps() {
     // The shipped tanks (continuity density, dynamic relaxation) through
-    // their settling and the impact of the dam break's surge with it.
-    runs_soundly::<2>(&builtin("hydrostatic-2d"), 0.3, 3, "hydrostatic-2d");
-    runs_soundly::<3>(&builtin("hydrostatic-3d"), 0.1, 2, "hydrostatic-3d");
+    // the start of their settling (its first, largest density transient:
+    // 0.15 s is about 200 steps of the 2D tank, 50 of the 3D one) and the
+    // impact of the dam break's surge with it. Their whole runs are in
+    // `builtin_scenes_run` (rayon) and `hydrostatic_tank` (f64).
+    runs_soundly::<2>(&builtin("hydrostatic-2d"), 0.15, 3, "hydrostatic-2d");
+    runs_soundly::<3>(&builtin("hydrostatic-3d"), 0.05, 2, "hydrostatic-3d");
     let mut dam = coarse_dam_break();
     dam.physics.density = DensitySpec::Continuity {
         delta: 0.1,

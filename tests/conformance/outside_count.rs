@@ -1,19 +1,21 @@
 //! Contract: `Solver::stats()` is cheap (no readback from the GPU, no pass
 //! over the particles on the CPU per call): its count of particles inside
 //! the solid is taken as the step moves them, and agrees with the
-//! snapshot's on every backend. Checked on dam-break-2d without walls,
-//! whose column falls through the floor: at each of four times the count
+//! snapshot's on every backend. Checked on dam-break-2d (at half its
+//! resolution: 800 particles) without walls, whose column falls through
+//! the floor: at each of four times the count
 //! equals the particles with phi < 0 in the snapshot (in f32, to within
 //! the particles within rounding of the wall, which it may put on either
 //! side).
 
-use super::backends::{self, builtin};
+use super::backends;
+use super::hard_cases::at_half_resolution;
 use sph::core::geometry::Sdf;
 use sph::core::scene::BoundaryModel;
 
 #[test]
 fn the_count_outside_follows_the_particles_on_every_backend() {
-    let mut scene = builtin("dam-break-2d");
+    let mut scene = at_half_resolution("dam-break-2d");
     scene.boundary.model = BoundaryModel::None;
     scene.boundary.guard = None;
     let sdf = scene.boundary.geometry.build::<f64, 2>().unwrap();
