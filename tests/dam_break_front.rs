@@ -35,7 +35,7 @@
 
 #![allow(clippy::unwrap_used, clippy::print_stderr)] // a test reports
 
-use sph::core::scene::{ParticleVolume, Scene, WallFriction};
+use sph::core::scene::{DensitySpec, ParticleVolume, Scene, WallFriction};
 use sph::validation::{
     MARTIN_MOYCE_COLUMNS, SurgeFront, reynolds_matched_viscosity, surge_front_error,
 };
@@ -167,10 +167,27 @@ fn dfsph_front_and_wall_time_against_wcsph() {
     // error of each scheme. Issue 16's targets: mean dt at least 5 times
     // WCSPH's, wall time per simulated second at least 3 times lower from
     // 10,000 particles, front error no larger.
+    // DFSPH twice: with the summed density (as shipped) and with the
+    // density transported by the continuity equation (delta = 0).
     for columns in [40u64, 80] {
-        for name in ["dam-break-2d", "dam-break-2d-dfsph"] {
+        for (name, transported) in [
+            ("dam-break-2d", false),
+            ("dam-break-2d-dfsph", false),
+            ("dam-break-2d-dfsph", true),
+        ] {
             let shipped = Scene::from_toml_str(sph::scenes::builtin(name).unwrap()).unwrap();
-            let scene = sph::scenes::resized(&shipped, 2 * columns * columns);
+            let mut scene = sph::scenes::resized(&shipped, 2 * columns * columns);
+            if transported {
+                scene.physics.density = DensitySpec::Continuity {
+                    delta: 0.0,
+                    dissipative: false,
+                };
+            }
+            let name = if transported {
+                "dam-break-2d-dfsph (transported density)"
+            } else {
+                name
+            };
             let mut solver = SolverBuilder::new(Backend::Rayon, Precision::F64)
                 .build::<2>(&scene)
                 .unwrap();

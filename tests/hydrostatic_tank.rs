@@ -168,3 +168,37 @@ fn dfsph_on_the_2d_tank_is_measured() {
         }
     }
 }
+
+#[test]
+#[ignore = "minutes: DFSPH with the transported density on the 2D tank, recorded in docs/validation.md"]
+fn dfsph_with_the_transported_density_on_the_2d_tank_is_measured() {
+    // The summed density's deficiency within a support of the free
+    // surface is what keeps the summed DFSPH tank at 3 % (its top layers
+    // alternate); transported by the continuity equation (delta = 0, the
+    // pressure system's own divergence) the surface keeps rho0.
+    let mut scene = builtin("hydrostatic-2d-dfsph");
+    scene.physics.density = DensitySpec::Continuity {
+        delta: 0.0,
+        dissipative: false,
+    };
+    let start = std::time::Instant::now();
+    let m = measure::<2>(&scene);
+    eprintln!(
+        "hydrostatic-2d-dfsph (transported density): {m:?} in {:.1} s",
+        start.elapsed().as_secs_f64()
+    );
+    assert_eq!(m.outside, 0, "particles left the tank");
+    // Issue 16's tank target, and the WCSPH tanks' energy bound (measured
+    // L2 0.61 %, bottom +0.31 %, energy -6.3e-5).
+    assert!(m.l2_all <= 0.01, "L2 {:.2} %", 100.0 * m.l2_all);
+    assert!(
+        m.bottom.abs() <= TARGETS.bottom,
+        "bottom {:.2} %",
+        100.0 * m.bottom
+    );
+    assert!(
+        m.energy_growth <= TARGETS.energy,
+        "energy grew by {}",
+        m.energy_growth
+    );
+}

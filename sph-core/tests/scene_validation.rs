@@ -315,12 +315,12 @@ fn invalid_scenes() -> Vec<(&'static str, String, &'static str)> {
             "physics.pressure_form: `seed` is not used",
         ),
         (
-            "dfsph with the continuity density",
+            "dfsph with the continuity density's diffusion",
             dfsph(
                 "viscosity = { type = \"mueller\", mu = 0.01 }",
                 "viscosity = { type = \"mueller\", mu = 0.01 }\ndensity = { type = \"continuity\" }",
             ),
-            "physics.density: the continuity equation is not used",
+            "physics.density.delta: DFSPH transports density by its pressure system's own divergence, without diffusion",
         ),
         (
             "dfsph with a pressure kernel other than the density's",

@@ -2,9 +2,12 @@
 //! reaches its tolerance and the state it leaves keeps it; the warm start
 //! never starts worse than zero; serial and rayon agree bitwise with every
 //! linear solver; Jacobi and the Krylov solvers find the same pressures;
-//! a saved state resumes bitwise.
+//! a saved state resumes bitwise. With the transported density (the
+//! continuity equation, `delta = 0`): each step's new density is the
+//! density solve's prediction, within its tolerance of rho0 where
+//! compressed, serial and rayon agree bitwise, and it resumes bitwise.
 
-use sph_core::scene::{LinearSolver, PressureSolver, Scene};
+use sph_core::scene::{DensitySpec, LinearSolver, PressureSolver, Scene};
 use sph_core::{Snapshot, Solver};
 use sph_cpu::{CpuSolver, Executor, Rayon, Serial};
 
@@ -180,4 +183,88 @@ fn the_step_is_bound_by_the_flow_not_a_speed_of_sound() {
     let stats = s.step().unwrap();
     assert_eq!(stats.dt, 5e-3);
     assert_eq!(s.model().sound_speed, 0.0);
+}
+
+/// [`tank`] with the density transported by the continuity equation.
+fn transported(across: u64, solver: LinearSolver, tolerance: f64) -> Scene {
+    let mut s = tank(across, solver, tolerance);
+    s.physics.density = DensitySpec::Continuity {
+        delta: 0.0,
+        dissipative: false,
+    };
+    s
+}
+
+#[test]
+fn the_transported_density_is_the_density_solves_prediction() {
+    // rho^{n+1} = rho^n + dt D v^{n+1} is the density solve's rho* with
+    // the corrected velocities: its compression is the solve's error, at
+    // most the tolerance, every step (not only to the linearisation, as
+    // the summed density of the moved particles).
+    let tol = 1e-4;
+    let scene = transported(40, LinearSolver::Jacobi, tol);
+    let mut s = solver(&scene, Serial);
+    let start = s.snapshot().unwrap();
+    assert!(
+        start.densities.iter().all(|&r| r == 1000.0),
+        "starts at rho0"
+    );
+    for _ in 0..60 {
+        let stats = s.step().unwrap();
+        let density = s.solve_reports()[1];
+        assert!(
+            density.converged && density.error <= tol,
+            "step {}: {density:?}",
+            stats.step
+        );
+        let c = compression(&s.snapshot().unwrap(), 1000.0);
+        assert!(
+            c <= density.error * (1.0 + 1e-9) + 1e-12,
+            "step {}: the state is compressed by {c:e}, the solve left {:e}",
+            stats.step,
+            density.error
+        );
+    }
+    // The free surface keeps its density: the top row's mean is within
+    // 1 % of rho0 (summed, it lacks the neighbours above: about 0.6 rho0).
+    let snap = s.snapshot().unwrap();
+    let top = snap
+        .positions
+        .iter()
+        .zip(&snap.densities)
+        .filter(|(x, _)| x[1] > 0.5 - 1.0 / 40.0)
+        .map(|(_, r)| *r)
+        .collect::<Vec<_>>();
+    let mean = top.iter().sum::<f64>() / top.len().max(1) as f64;
+    assert!(
+        !top.is_empty() && (mean / 1000.0 - 1.0).abs() < 0.01,
+        "top row {mean}"
+    );
+}
+
+#[test]
+fn the_transported_density_agrees_bitwise_on_rayon_and_resumes() {
+    for ls in SOLVERS {
+        let scene = transported(24, ls, 1e-4);
+        let mut a = solver(&scene, Serial);
+        let mut b = solver(&scene, Rayon::with_threads(3).unwrap());
+        for _ in 0..15 {
+            a.step().unwrap();
+            b.step().unwrap();
+        }
+        let (sa, sb) = (a.snapshot().unwrap(), b.snapshot().unwrap());
+        assert_eq!(sa.positions, sb.positions, "{ls:?}");
+        assert_eq!(sa.densities, sb.densities, "{ls:?}");
+        assert_eq!(sa.pressures, sb.pressures, "{ls:?}");
+        assert_eq!(a.stats(), b.stats(), "{ls:?}");
+    }
+    let scene = transported(24, LinearSolver::Jacobi, 1e-4);
+    let mut whole = solver(&scene, Serial);
+    whole.steps(10, None).unwrap();
+    let saved = whole.save_state().unwrap();
+    whole.steps(10, None).unwrap();
+    let mut resumed = solver(&scene, Serial);
+    resumed.restore_state(&saved).unwrap();
+    resumed.steps(10, None).unwrap();
+    assert!(whole.save_state().unwrap() == resumed.save_state().unwrap());
 }

@@ -14,7 +14,7 @@
 //! the tolerance's share of a step, far below 1e-3 h per step.
 
 use sph_core::Solver;
-use sph_core::scene::{LinearSolver, PressureSolver, Scene};
+use sph_core::scene::{DensitySpec, LinearSolver, PressureSolver, Scene};
 use sph_cpu::{CpuSolver, Serial};
 use sph_gpu::{GpuSolver, NeighbourMode};
 use sph_test_support::scenes::small_dfsph_tank as small_tank;
@@ -190,6 +190,23 @@ fn a_krylov_solver_is_refused() {
             "{e}"
         );
     }
+}
+
+#[test]
+fn the_transported_density_is_refused() {
+    if common::gpu().is_none() {
+        return;
+    }
+    let mut scene = small_tank();
+    scene.physics.density = DensitySpec::Continuity {
+        delta: 0.0,
+        dissipative: false,
+    };
+    let e = GpuSolver::<2>::new(&scene, ctx()).unwrap_err().to_string();
+    assert!(
+        e.contains("continuity") && e.contains("CPU backends") && e.contains("rayon"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -258,8 +258,9 @@ impl Scene {
 
     /// `[physics.pressure]` and the fields each pressure solver needs or
     /// refuses: the state equation needs `physics.eos`; DFSPH has no
-    /// equation of state, sums density, takes the symmetric pressure form
-    /// and no artificial viscosity (which needs a speed of sound).
+    /// equation of state, sums or transports density (the continuity
+    /// equation without diffusion), takes the symmetric pressure form and
+    /// no artificial viscosity (which needs a speed of sound).
     fn validate_pressure_solver(&self, p: &mut Problems) {
         let ph = &self.physics;
         match ph.pressure {
@@ -314,10 +315,15 @@ impl Scene {
                         ),
                     );
                 }
-                if !ph.density.is_summation() {
+                if let DensitySpec::Continuity { delta, .. } = ph.density
+                    && delta != 0.0
+                {
                     p.push(
-                        "physics.density",
-                        format!("the continuity equation {unused}, which sums density: remove physics.density"),
+                        "physics.density.delta",
+                        format!(
+                            "DFSPH transports density by its pressure system's own divergence, without diffusion (whose rate needs a speed of sound, which DFSPH has none of): set delta = 0, not {}",
+                            short(delta)
+                        ),
                     );
                 }
                 if matches!(ph.viscosity, ViscositySpec::Monaghan { .. }) {

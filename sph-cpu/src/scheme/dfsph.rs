@@ -169,6 +169,9 @@ pub(crate) struct DfsphWork<T, const D: usize> {
     pub rises: u32,
     /// The reports of the latest step: divergence, density.
     pub reports: [SolveReport; 2],
+    /// The summed densities of the step where the density is transported
+    /// (the continuity equation): what [`SPARSE`] is tested on.
+    pub summed: Vec<T>,
 }
 
 /// The tolerances of `model`'s DFSPH.
@@ -191,6 +194,9 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
 ) -> Scheme<CpuSolver<T, D, X>> {
     let cfg = settings(model);
     let mut nodes: Vec<Node<CpuSolver<T, D, X>>> = super::summed_density_opening();
+    if model.density.continuity.is_some() {
+        nodes.push(Node::stage("summed density", summed_density));
+    }
     nodes.extend([
         Node::stage("factors", factors),
         Node::stage("non-pressure forces", non_pressure_forces),
@@ -206,8 +212,11 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
     nodes.push(Node::stage("density source", density_source));
     nodes.push(solve_node(Solve::Density, cfg.max_density_error, cfg));
     nodes.push(Node::stage("density finish", density_finish));
+    if model.density.continuity.is_some() {
+        nodes.push(Node::stage("transported density", transported_density));
+    }
     nodes.push(Node::stage("drift", super::wcsph::drift));
-    nodes.push(Node::stage("commit", super::wcsph::commit));
+    nodes.push(Node::stage("commit", commit));
     Scheme {
         name: "dfsph",
         nodes,
@@ -492,7 +501,12 @@ fn divergence_source<T: Real, const D: usize, X: Executor>(
     // those with few neighbours: a pair of droplets closing in has a
     // tiny diagonal, and its stiffness blew them apart (the
     // 12,800-particle dam break's splash reached 3 km/s).
-    let (rho, sparse) = (&s.rho_new, s.model.rest_density * T::of(SPARSE));
+    let rho = if s.model.density.continuity.is_some() {
+        &s.dfsph.summed
+    } else {
+        &s.rho_new
+    };
+    let sparse = s.model.rest_density * T::of(SPARSE);
     s.exec.for_chunks(&mut s.dfsph.source, |start, b| {
         for (k, b) in b.iter_mut().enumerate() {
             *b = if rho[start + k] < sparse {
@@ -767,6 +781,70 @@ fn density_finish<T: Real, const D: usize, X: Executor>(
             *p = (kappa[i] + divergence[i] / dt) * rho[i] * rho[i];
         }
     });
+    Ok(())
+}
+
+/// Stage, with the continuity density: the summed densities into
+/// `dfsph.summed`, for the divergence solve's test of particles short of
+/// neighbours ([`SPARSE`]); the step's density is the transported one.
+fn summed_density<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    fn run<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+        s: &mut CpuSolver<T, D, X>,
+        disp: P,
+    ) -> Result<(), SolverError> {
+        let (model, walls) = (&s.model, &s.walls);
+        let (x, m, nb, wall) = (&s.x, &s.m, &s.neighbours, &s.wall);
+        s.dfsph.summed.resize(x.len(), T::zero());
+        s.exec.for_chunks(&mut s.dfsph.summed, |start, rho| {
+            for (k, rho) in rho.iter_mut().enumerate() {
+                let i = start + k;
+                let w = wall.get(i).and_then(Option::as_ref);
+                *rho = crate::physics::density(model, disp, walls, i, nb.of(i), x, m, w);
+            }
+        });
+        Ok(())
+    }
+    with_displacement!(s, run)
+}
+
+/// Stage, with the continuity density: the density transported over the
+/// step by the pressure system's own divergence, `rho^{n+1} = rho^n + dt D
+/// v^{n+1}` (the operator at the step's positions, walls included), into
+/// `rho_next`. It is the density solve's prediction `rho*` with the
+/// corrected velocities: within the solve's tolerance of `rho0` wherever
+/// the step compressed, and a free surface keeps the density it arrived
+/// with instead of summing short of its missing neighbours.
+fn transported_density<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    let dt = s.current.dt;
+    operator_of!(s).divergence(&s.v_new, &mut s.dfsph.source);
+    let (rho, rate) = (&s.rho_new, &s.dfsph.source);
+    s.rho_next.resize(rho.len(), T::zero());
+    s.exec.for_chunks(&mut s.rho_next, |start, out| {
+        for (k, r) in out.iter_mut().enumerate() {
+            *r = rho[start + k] + dt * rate[start + k];
+        }
+    });
+    Ok(())
+}
+
+/// Stage: the step's state becomes the solver's: positions, velocities,
+/// the densities (summed at the step's start, or transported to its end)
+/// and the pressures that acted.
+fn commit<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    if s.model.density.continuity.is_none() {
+        return super::wcsph::commit(s);
+    }
+    std::mem::swap(&mut s.x, &mut s.x_new);
+    std::mem::swap(&mut s.v, &mut s.v_new);
+    std::mem::swap(&mut s.rho, &mut s.rho_next);
+    std::mem::swap(&mut s.p, &mut s.p_new);
+    s.book_step();
     Ok(())
 }
 
