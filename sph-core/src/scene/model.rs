@@ -167,7 +167,11 @@ pub enum DensitySpec {
     /// c0^2`; here `(q_i + q_j) / 2 g . x_ji` with `q = rho drho/dp`, exact
     /// to second order for any law), `h_s = h / 2` the smoothing length of
     /// a support `h`. A free surface
-    /// keeps rho0, and the pressure there falls to zero.
+    /// keeps rho0, and the pressure there falls to zero. With
+    /// `[physics.pressure] type = "dfsph"` (CPU backends, `delta = 0`
+    /// only: the diffusion's rate needs a speed of sound) the rate is the
+    /// pressure system's own divergence, and each step's new density is
+    /// the density solve's prediction.
     Continuity {
         /// The diffusion coefficient delta in [0, 1] (0.1 is usual; 0:
         /// none).
