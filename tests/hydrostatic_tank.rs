@@ -202,3 +202,49 @@ fn dfsph_with_the_transported_density_on_the_2d_tank_is_measured() {
         m.energy_growth
     );
 }
+
+#[test]
+#[ignore = "minutes: DFSPH on the 3D tank, two walls and two densities, recorded in docs/validation.md"]
+fn dfsph_on_the_3d_tank_is_measured() {
+    // hydrostatic-3d (20 x 12 x 20 particles, h = 3.5 dx) with
+    // hydrostatic-2d-dfsph's DFSPH settings: no equation of state, Mueller
+    // viscosity mu = 1, the lattice's kernel-sum volume, CFL steps bound by
+    // the flow; the shipped continuum walls and the 2D DFSPH tank's
+    // layered ones, each with the summed and the transported density.
+    // Issue 16's 3D target (L2 <= 2 %) is not met: this records where it
+    // stands (docs/validation.md).
+    let dfsph = builtin("hydrostatic-2d-dfsph");
+    for layered in [false, true] {
+        for transported in [false, true] {
+            let mut scene = builtin("hydrostatic-3d");
+            scene.name = "hydrostatic-3d-dfsph".into();
+            scene.physics.eos = None;
+            scene.physics.pressure_form = None;
+            scene.physics.pressure = dfsph.physics.pressure;
+            scene.physics.viscosity = dfsph.physics.viscosity;
+            scene.fluid[0].volume = dfsph.fluid[0].volume;
+            scene.time.step = dfsph.time.step;
+            if layered {
+                scene.boundary.model = dfsph.boundary.model;
+            }
+            if transported {
+                scene.physics.density = DensitySpec::Continuity {
+                    delta: 0.0,
+                    dissipative: false,
+                };
+            } else {
+                scene.physics.density = DensitySpec::Summation;
+            }
+            let start = std::time::Instant::now();
+            let m = measure::<3>(&scene);
+            eprintln!(
+                "hydrostatic-3d-dfsph ({} walls, {} density): {m:?} in {:.1} s",
+                if layered { "layered" } else { "continuum" },
+                if transported { "transported" } else { "summed" },
+                start.elapsed().as_secs_f64()
+            );
+            assert_eq!(m.outside, 0, "particles left the tank");
+            assert!(m.l2_all.is_finite() && m.bottom.is_finite());
+        }
+    }
+}
