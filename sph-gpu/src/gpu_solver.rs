@@ -142,8 +142,12 @@ impl<const D: usize> GpuSolver<D> {
                 "periodic domains: the GPU neighbour search does not wrap yet".into(),
             ));
         }
-        // The scheme's passes first: what the device does not run (a Krylov
-        // solver) is refused before anything is allocated.
+        // What the device does not run (DFSPH's transported density, a
+        // Krylov solver: the scheme's passes) is refused before anything
+        // is allocated.
+        if matches!(model.scheme, SchemeKind::Dfsph(_)) && model.density.continuity.is_some() {
+            return Err(scheme::dfsph::unsupported_transported_density());
+        }
         let scheme = scheme::for_model(&model, mode)?;
         let shapes = model.walls.geometry.shapes();
         if shapes > MAX_SDF_SHAPES {

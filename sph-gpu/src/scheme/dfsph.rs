@@ -28,7 +28,7 @@ const POWER: [Pass; 5] = [
 ];
 
 /// The DFSPH step for `model`, finding neighbours by `mode`; `Unsupported`
-/// for a Krylov linear solver and for the continuity density.
+/// for a Krylov linear solver.
 pub fn scheme<const D: usize>(
     model: &Model<f32, D>,
     mode: NeighbourMode,
@@ -40,14 +40,6 @@ pub fn scheme<const D: usize>(
     };
     if cfg.linear_solver != LinearSolver::Jacobi {
         return Err(unsupported_krylov(cfg.linear_solver));
-    }
-    if model.density.continuity.is_some() {
-        return Err(SolverError::Unsupported(
-            "DFSPH with the continuity density (physics.density = { type = \"continuity\", delta = 0 }) \
-             runs on the CPU backends only: on the GPU backend remove physics.density (summed \
-             density), or choose --backend rayon"
-                .into(),
-        ));
     }
     let max = cfg.max_iterations.max(1);
     let initial = super::with_density(super::grid(), mode);
@@ -101,4 +93,16 @@ pub fn unsupported_krylov(solver: LinearSolver) -> SolverError {
          GPU backend set [physics.pressure] linear_solver = \"jacobi\", or choose --backend rayon",
         solver.name()
     ))
+}
+
+/// The error of a DFSPH scene with the transported (continuity) density,
+/// on the GPU backend.
+#[must_use]
+pub fn unsupported_transported_density() -> SolverError {
+    SolverError::Unsupported(
+        "DFSPH with the continuity density (physics.density = { type = \"continuity\", delta = 0 }) \
+         runs on the CPU backends only: on the GPU backend remove physics.density (summed \
+         density), or choose --backend rayon"
+            .into(),
+    )
 }
