@@ -91,21 +91,27 @@ fn the_warm_start_never_starts_worse_than_zero() {
     assert!(warm > 20, "the warm start was taken in {warm} of 80 solves");
 }
 
+/// 15 steps of `scene` on serial and on rayon (3 threads): positions,
+/// velocities, densities, pressures and statistics bitwise equal.
+fn serial_equals_rayon(scene: &Scene, what: &str) {
+    let mut a = solver(scene, Serial);
+    let mut b = solver(scene, Rayon::with_threads(3).unwrap());
+    for _ in 0..15 {
+        a.step().unwrap();
+        b.step().unwrap();
+    }
+    let (sa, sb) = (a.snapshot().unwrap(), b.snapshot().unwrap());
+    assert_eq!(sa.positions, sb.positions, "{what}");
+    assert_eq!(sa.velocities, sb.velocities, "{what}");
+    assert_eq!(sa.densities, sb.densities, "{what}");
+    assert_eq!(sa.pressures, sb.pressures, "{what}");
+    assert_eq!(a.stats(), b.stats(), "{what}");
+}
+
 #[test]
 fn serial_and_rayon_agree_bitwise_with_every_linear_solver() {
     for ls in SOLVERS {
-        let scene = tank(24, ls, 1e-4);
-        let mut a = solver(&scene, Serial);
-        let mut b = solver(&scene, Rayon::with_threads(3).unwrap());
-        for _ in 0..15 {
-            a.step().unwrap();
-            b.step().unwrap();
-        }
-        let (sa, sb) = (a.snapshot().unwrap(), b.snapshot().unwrap());
-        assert_eq!(sa.positions, sb.positions, "{ls:?}");
-        assert_eq!(sa.velocities, sb.velocities, "{ls:?}");
-        assert_eq!(sa.pressures, sb.pressures, "{ls:?}");
-        assert_eq!(a.stats(), b.stats(), "{ls:?}");
+        serial_equals_rayon(&tank(24, ls, 1e-4), &format!("{ls:?}"));
     }
 }
 
@@ -245,18 +251,7 @@ fn the_transported_density_is_the_density_solves_prediction() {
 #[test]
 fn the_transported_density_agrees_bitwise_on_rayon_and_resumes() {
     for ls in SOLVERS {
-        let scene = transported(24, ls, 1e-4);
-        let mut a = solver(&scene, Serial);
-        let mut b = solver(&scene, Rayon::with_threads(3).unwrap());
-        for _ in 0..15 {
-            a.step().unwrap();
-            b.step().unwrap();
-        }
-        let (sa, sb) = (a.snapshot().unwrap(), b.snapshot().unwrap());
-        assert_eq!(sa.positions, sb.positions, "{ls:?}");
-        assert_eq!(sa.densities, sb.densities, "{ls:?}");
-        assert_eq!(sa.pressures, sb.pressures, "{ls:?}");
-        assert_eq!(a.stats(), b.stats(), "{ls:?}");
+        serial_equals_rayon(&transported(24, ls, 1e-4), &format!("transported, {ls:?}"));
     }
     let scene = transported(24, LinearSolver::Jacobi, 1e-4);
     let mut whole = solver(&scene, Serial);
