@@ -142,12 +142,8 @@ impl<const D: usize> GpuSolver<D> {
                 "periodic domains: the GPU neighbour search does not wrap yet".into(),
             ));
         }
-        // What the device does not run (DFSPH's transported density, a
-        // Krylov solver: the scheme's passes) is refused before anything
-        // is allocated.
-        if matches!(model.scheme, SchemeKind::Dfsph(_)) && model.density.continuity.is_some() {
-            return Err(scheme::dfsph::unsupported_transported_density());
-        }
+        // What the device does not run (a Krylov solver: the scheme's
+        // passes) is refused before anything is allocated.
         let scheme = scheme::for_model(&model, mode)?;
         let shapes = model.walls.geometry.shapes();
         if shapes > MAX_SDF_SHAPES {

@@ -91,6 +91,9 @@ pub enum Pass {
     DfDivergenceFinish,
     /// DFSPH: the corrected velocities and the reported pressures.
     DfDensityFinish,
+    /// DFSPH with the continuity density: the density transported to the
+    /// end of the step by the corrected velocities.
+    DfTransported,
 }
 
 impl Pass {
@@ -137,6 +140,7 @@ impl Pass {
             Pass::DfJacobi => file!("dfsph/jacobi.wgsl"),
             Pass::DfDivergenceFinish => file!("dfsph/divergence_finish.wgsl"),
             Pass::DfDensityFinish => file!("dfsph/density_finish.wgsl"),
+            Pass::DfTransported => file!("dfsph/transported.wgsl"),
         }
     }
 
@@ -195,7 +199,9 @@ pub enum Buf {
     IdsTmp,
     /// Densities.
     Rho,
-    /// Continuity density at the end of the step.
+    /// Continuity density at the end of the step (DFSPH's transported
+    /// density: until its transport pass, the summed densities that the
+    /// divergence solve tests for particles short of neighbours).
     RhoNext,
     /// Pressures.
     Prs,

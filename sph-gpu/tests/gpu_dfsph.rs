@@ -2,9 +2,9 @@
 //! DFSPH (Jacobi) on the same scene, in both neighbour modes: every step's
 //! time step, both solves' iterations and errors, and after 20 steps the
 //! positions, densities and pressures; its solves stop at their tolerance
-//! (or their most iterations, reported) inside the batch, in 2D and 3D; a
-//! Krylov linear
-//! solver is refused with a message naming the backends that run it.
+//! (or their most iterations, reported) inside the batch, in 2D and 3D,
+//! with the summed and the transported density; a Krylov linear solver is
+//! refused with a message naming the backends that run it.
 //!
 //! Why these tolerances: both compute in f32 and iterate to the same
 //! tolerance on the same operator, but the device sums neighbours and the
@@ -192,21 +192,59 @@ fn a_krylov_solver_is_refused() {
     }
 }
 
-#[test]
-fn the_transported_density_is_refused() {
-    if common::gpu().is_none() {
-        return;
-    }
-    let mut scene = small_tank();
+/// `scene` with the transported density (`physics.density = {
+/// type = "continuity", delta = 0 }`).
+fn transported(mut scene: Scene) -> Scene {
     scene.physics.density = DensitySpec::Continuity {
         delta: 0.0,
         dissipative: false,
     };
-    let e = GpuSolver::<2>::new(&scene, ctx()).unwrap_err().to_string();
+    scene
+}
+
+#[test]
+fn the_transported_density_agrees_with_serial_f32() {
+    if common::gpu().is_none() {
+        return;
+    }
+    // The densities ride the step (the pressure system's own rate under
+    // the corrected velocities) instead of being summed, so the floor's
+    // density-map share, which parts the summed tank's backends from step
+    // 13 (above), does not enter them; the divergence solve still tests
+    // the summed ones for particles short of neighbours. Measured
+    // (2026-12-22, lavapipe, both modes): the tank after 20 steps 1.5e-6
+    // h, densities 5.5e-7, pressures 1.3e-4 of the largest; the dam break
+    // after 20 steps 2.3e-6 h, densities 8.6e-7, pressures 2.0e-5; the
+    // thrown bowl (3D, lists) after 60 steps 2.0e-6 h, densities 2.5e-6,
+    // pressures 1.7e-5; the same iterations in every solve. (The device's
+    // sums run in another order from run to run: figures vary in their
+    // second digit.)
+    for mode in MODES {
+        let (dx, drho, dp) = compare::<2>(&transported(small_tank()), 20, mode);
+        assert!(
+            dx < 2e-5 && drho < 1e-5 && dp < 1e-3,
+            "{dx:e} h, {drho:e}, {dp:e}"
+        );
+        let (dx, drho, dp) = compare::<2>(&transported(small_dam_break()), 20, mode);
+        assert!(
+            dx < 2e-5 && drho < 1e-5 && dp < 2e-4,
+            "{dx:e} h, {drho:e}, {dp:e}"
+        );
+    }
+    let (dx, drho, dp) = compare::<3>(&transported(thrown_bowl()), 60, NeighbourMode::Lists);
     assert!(
-        e.contains("continuity") && e.contains("CPU backends") && e.contains("rayon"),
-        "{e}"
+        dx < 2e-5 && drho < 2e-5 && dp < 2e-4,
+        "{dx:e} h, {drho:e}, {dp:e}"
     );
+}
+
+/// bowl-3d-dfsph's cube thrown at 2 m/s from lower down: its bottom
+/// reaches the curved density-map wall within 60 steps.
+fn thrown_bowl() -> Scene {
+    let mut scene = builtin("bowl-3d-dfsph");
+    scene.fluid[0].origin[1] = 0.15;
+    scene.fluid[0].velocity = Some(vec![0.0, -2.0, 0.0]);
+    scene
 }
 
 #[test]
@@ -214,12 +252,7 @@ fn the_bowl_agrees_with_serial_f32_in_3d() {
     if common::gpu().is_none() {
         return;
     }
-    // bowl-3d-dfsph's cube thrown at 2 m/s from lower down: its bottom
-    // reaches the curved density-map wall within the 60 steps.
-    let mut scene = builtin("bowl-3d-dfsph");
-    scene.fluid[0].origin[1] = 0.15;
-    scene.fluid[0].velocity = Some(vec![0.0, -2.0, 0.0]);
-    let (dx, drho, dp) = compare::<3>(&scene, 60, NeighbourMode::Lists);
+    let (dx, drho, dp) = compare::<3>(&thrown_bowl(), 60, NeighbourMode::Lists);
     assert!(
         dx < 4e-4 && drho < 4e-4 && dp < 2e-3,
         "{dx:e} h, {drho:e}, {dp:e}"

@@ -1,8 +1,10 @@
 // The divergence solve's source and warm start (`dfsph::divergence_source`,
 // `start`): b_i = dt (D v)_i (zero for particles short of neighbours,
-// below SPARSE rho0), the stiffnesses from WARM_START of the carried ones
-// (field 1, kept as kappa dt) where b > 0, zero elsewhere, and the cold
-// start's error mean(max(b, 0)) / rho0 summed.
+// whose density is below SPARSE rho0: with CONTINUITY the summed density
+// that the density pass left in the end-of-step densities' buffer), the
+// stiffnesses from WARM_START of the carried ones (field 1, kept as kappa
+// dt) where b > 0, zero elsewhere, and the cold start's error mean(max(b,
+// 0)) / rho0 summed.
 #define RATE_VELOCITY
 #import sph::params::{params, thread_index}
 #import sph::status as st
@@ -10,6 +12,9 @@
 #import sph::dfsph::{SPARSE, WARM_START, record_start}
 #import sph::density_rate::rate
 
+#ifdef CONTINUITY
+@group(0) @binding(12) var<storage, read> summed: array<f32>;
+#endif
 @group(0) @binding(21) var<storage, read> carried: array<f32>;
 @group(0) @binding(24) var<storage, read_write> source_out: array<f32>;
 @group(0) @binding(25) var<storage, read_write> kappa_out: array<f32>;
@@ -27,7 +32,12 @@ fn main(
   if (live) {
     let dt = st::f32_word(st::S_DT);
     var b = rate(i) * dt;
-    if (rho[i] < params.rest_density * SPARSE) {
+#ifdef CONTINUITY
+    let full = summed[i];
+#else
+    let full = rho[i];
+#endif
+    if (full < params.rest_density * SPARSE) {
       b = 0.0;
     }
     source_out[i] = b;

@@ -1,7 +1,9 @@
 // Density and pressure of every particle: summed over its neighbours (and
 // the walls' share), or with CONTINUITY the continuity equation's density
-// carried in the velocities' w. Reduces the density error; without
-// neighbour lists it also counts the neighbours.
+// carried in the velocities' w (DFSPH's transported density: the summed
+// one too, into the end-of-step densities' buffer, which its divergence
+// source reads before the transport pass overwrites it). Reduces the
+// density error; without neighbour lists it also counts the neighbours.
 #import sph::params::{params, thread_index}
 #import sph::status as st
 #import sph::reduce::{wg_max, wg_sum}
@@ -18,7 +20,36 @@
 #endif
 
 @group(0) @binding(11) var<storage, read_write> rho_out: array<f32>;
+#ifdef CONTINUITY
+#ifdef DFSPH
+@group(0) @binding(12) var<storage, read_write> summed_out: array<f32>;
+#endif
+#endif
 @group(0) @binding(13) var<storage, read_write> prs_out: array<f32>;
+
+// The summed density of particle i at xi (its neighbours and the walls'
+// share); its neighbours within h counted into count.
+fn summed(i: u32, xi: vec#{DIM}<f32>, count: ptr<function, u32>) -> f32 {
+  var sum = 0.0;
+  var ranges = nbrs::ranges(i, xi);
+  while (nbrs::next_range(&ranges)) {
+    for (var t = ranges.start; t < ranges.end; t++) {
+      let p = pair(xi, nbrs::at(i, t));
+      if (p.dist_sq >= params.h_sq) {
+        continue;
+      }
+      sum += mass[p.j] * density_w(sqrt(p.dist_sq));
+      *count += 1u;
+    }
+  }
+#ifdef WALLS_DENSITY_MAP
+  let e = sdf(xi);
+  if (e.phi < params.h) {
+    sum += params.rest_density * wall_terms(xi, e).share;
+  }
+#endif
+  return sum;
+}
 
 @compute @workgroup_size(#{WG})
 fn main(
@@ -32,8 +63,12 @@ fn main(
   var err = 0.0;
   if (live) {
     let xi = position(i);
-    var sum = 0.0;
 #ifdef CONTINUITY
+#ifdef DFSPH
+    // DFSPH's divergence solve tests the summed density for particles
+    // short of neighbours (`dfsph::SPARSE`); the step's is transported.
+    summed_out[i] = summed(i, xi, &count);
+#else
 #ifndef NEIGHBOUR_LISTS
     var ranges = nbrs::ranges(i, xi);
     while (nbrs::next_range(&ranges)) {
@@ -43,25 +78,10 @@ fn main(
       }
     }
 #endif
-    sum = vel[i].w;
-#else
-    var ranges = nbrs::ranges(i, xi);
-    while (nbrs::next_range(&ranges)) {
-      for (var t = ranges.start; t < ranges.end; t++) {
-        let p = pair(xi, nbrs::at(i, t));
-        if (p.dist_sq >= params.h_sq) {
-          continue;
-        }
-        sum += mass[p.j] * density_w(sqrt(p.dist_sq));
-        count++;
-      }
-    }
-#ifdef WALLS_DENSITY_MAP
-    let e = sdf(xi);
-    if (e.phi < params.h) {
-      sum += params.rest_density * wall_terms(xi, e).share;
-    }
 #endif
+    let sum = vel[i].w;
+#else
+    let sum = summed(i, xi, &count);
 #endif
     rho_out[i] = sum;
     prs_out[i] = pressure(sum);

@@ -2,7 +2,8 @@
 // (v + a dt, relaxed while the damping lasts; x + v dt; DFSPH: the drift
 // with the solves' velocities already there), the guard
 // (GUARD), the stability check, the count of particles inside the solid;
-// with CONTINUITY the new density rides in the velocities' w. Reduces the
+// with CONTINUITY the new density rides in the velocities' w (and, but
+// for DFSPH, its pressure by the state equation). Reduces the
 // largest speed and the guard's activations.
 #import sph::params::{params, thread_index}
 #import sph::status as st
@@ -80,7 +81,10 @@ fn main(
     let rn = rho_next[i];
     pv.w = rn;
     rho[i] = rn;
+#ifndef DFSPH
+    // DFSPH keeps the pressures its solves applied (density finish).
     prs[i] = pressure(rn);
+#endif
 #endif
     pos_out[i] = vec4_of(x);
     vel_out[i] = pv;

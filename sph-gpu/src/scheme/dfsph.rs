@@ -4,8 +4,12 @@
 //! readback per iteration: the check pass's done word turns the remaining
 //! iterations into no-ops), their errors reduced on the device.
 //!
-//! Group 0 is the divergence solve, group 1 the density solve. The Krylov
-//! solvers run on the CPU backends only ([`unsupported_krylov`]).
+//! Group 0 is the divergence solve, group 1 the density solve. With the
+//! continuity density (`physics.density = { type = "continuity", delta = 0
+//! }`) the density pass also sums the densities for the divergence
+//! solve's test of particles short of neighbours, and a transport pass
+//! after the density solve gives the end of the step's density. The
+//! Krylov solvers run on the CPU backends only ([`unsupported_krylov`]).
 
 use super::{GpuScheme, PassNode};
 use crate::passes::{NeighbourMode, Pass};
@@ -72,11 +76,11 @@ pub fn scheme<const D: usize>(
     step.extend(solve(0, Pass::DfDivergenceSource));
     step.push(PassNode::Pass(Pass::DfDivergenceFinish));
     step.extend(solve(1, Pass::DfDensitySource));
-    step.extend([
-        PassNode::Pass(Pass::DfDensityFinish),
-        PassNode::Pass(Pass::Integrate),
-        PassNode::Pass(Pass::End),
-    ]);
+    step.push(PassNode::Pass(Pass::DfDensityFinish));
+    if model.density.continuity.is_some() {
+        step.push(PassNode::Pass(Pass::DfTransported));
+    }
+    step.extend([PassNode::Pass(Pass::Integrate), PassNode::Pass(Pass::End)]);
     Ok(GpuScheme {
         name: "dfsph",
         initial,
@@ -93,16 +97,4 @@ pub fn unsupported_krylov(solver: LinearSolver) -> SolverError {
          GPU backend set [physics.pressure] linear_solver = \"jacobi\", or choose --backend rayon",
         solver.name()
     ))
-}
-
-/// The error of a DFSPH scene with the transported (continuity) density,
-/// on the GPU backend.
-#[must_use]
-pub fn unsupported_transported_density() -> SolverError {
-    SolverError::Unsupported(
-        "DFSPH with the continuity density (physics.density = { type = \"continuity\", delta = 0 }) \
-         runs on the CPU backends only: on the GPU backend remove physics.density (summed \
-         density), or choose --backend rayon"
-            .into(),
-    )
 }
