@@ -138,10 +138,12 @@ fn penalty_walls_on_the_hydrostatic_tank_are_measured() {
 #[test]
 #[ignore = "minutes: DFSPH on the 2D tank with each linear solver, recorded in docs/validation.md"]
 fn dfsph_on_the_2d_tank_is_measured() {
-    // Issue 16's L2 target (1 %) is not met yet (Jacobi 3.0 %, 1.05 %
-    // below 2 h of the surface): this records where DFSPH stands, held
-    // to staying in the tank and, on Jacobi (measured +1.9e-6 with the
-    // half warm start), to the WCSPH tanks' energy bound.
+    // hydrostatic-2d-dfsph as shipped: the density transported by the
+    // pressure system's own divergence (continuity, delta = 0), where the
+    // free surface keeps rho0. Issue 16's L2 target (1 %) and the WCSPH
+    // tanks' energy bound hold on Jacobi (measured L2 0.61 %, bottom
+    // +0.31 %, energy -6.3e-5); the Krylov solvers are recorded and held
+    // to staying in the tank.
     for solver in [
         LinearSolver::Jacobi,
         LinearSolver::Bicgstab,
@@ -160,6 +162,12 @@ fn dfsph_on_the_2d_tank_is_measured() {
         );
         assert_eq!(m.outside, 0, "{}: particles left the tank", solver.name());
         if solver == LinearSolver::Jacobi {
+            assert!(m.l2_all <= 0.01, "jacobi: L2 {:.2} %", 100.0 * m.l2_all);
+            assert!(
+                m.bottom.abs() <= TARGETS.bottom,
+                "jacobi: bottom {:.2} %",
+                100.0 * m.bottom
+            );
             assert!(
                 m.energy_growth <= TARGETS.energy,
                 "jacobi: energy grew by {}",
@@ -170,32 +178,46 @@ fn dfsph_on_the_2d_tank_is_measured() {
 }
 
 #[test]
-#[ignore = "minutes: DFSPH with the transported density on the 2D tank, recorded in docs/validation.md"]
-fn dfsph_with_the_transported_density_on_the_2d_tank_is_measured() {
-    // The summed density's deficiency within a support of the free
-    // surface is what keeps the summed DFSPH tank at 3 % (its top layers
-    // alternate); transported by the continuity equation (delta = 0, the
-    // pressure system's own divergence) the surface keeps rho0.
-    let mut scene = builtin("hydrostatic-2d-dfsph");
-    scene.physics.density = DensitySpec::Continuity {
-        delta: 0.0,
-        dissipative: false,
+#[ignore = "minutes on lavapipe: DFSPH on the 2D tank on the GPU, recorded in docs/validation.md"]
+fn dfsph_on_the_2d_tank_on_the_gpu_is_measured() {
+    // The shipped tank (transported density, Jacobi) on the device, f32:
+    // held to the same targets as the CPU's f64 run above.
+    let scene = builtin("hydrostatic-2d-dfsph");
+    let built = SolverBuilder::new(Backend::Gpu, Precision::F32).build::<2>(&scene);
+    let Some(mut solver) = sph_test_support::gpu::or_skip(built, "the GPU tank") else {
+        return;
     };
     let start = std::time::Instant::now();
-    let m = measure::<2>(&scene);
+    let m = hydrostatic_error(solver.as_mut(), &scene, 0.25).unwrap();
     eprintln!(
-        "hydrostatic-2d-dfsph (transported density): {m:?} in {:.1} s",
+        "hydrostatic-2d-dfsph (gpu, f32): {m:?} in {:.1} s",
         start.elapsed().as_secs_f64()
     );
     assert_eq!(m.outside, 0, "particles left the tank");
-    // Issue 16's tank target, and the WCSPH tanks' energy bound (measured
-    // L2 0.61 %, bottom +0.31 %, energy -6.3e-5).
     assert!(m.l2_all <= 0.01, "L2 {:.2} %", 100.0 * m.l2_all);
     assert!(
         m.bottom.abs() <= TARGETS.bottom,
         "bottom {:.2} %",
         100.0 * m.bottom
     );
+}
+
+#[test]
+#[ignore = "minutes: DFSPH with the summed density on the 2D tank, recorded in docs/validation.md"]
+fn dfsph_with_the_summed_density_on_the_2d_tank_is_measured() {
+    // The summed density's deficiency within a support of the free
+    // surface keeps the summed DFSPH tank at 3 % (its top layers
+    // alternate): recorded, held to staying in the tank and to the energy
+    // bound (measured L2 3.0 %, energy +1.9e-6).
+    let mut scene = builtin("hydrostatic-2d-dfsph");
+    scene.physics.density = DensitySpec::Summation;
+    let start = std::time::Instant::now();
+    let m = measure::<2>(&scene);
+    eprintln!(
+        "hydrostatic-2d-dfsph (summed density): {m:?} in {:.1} s",
+        start.elapsed().as_secs_f64()
+    );
+    assert_eq!(m.outside, 0, "particles left the tank");
     assert!(
         m.energy_growth <= TARGETS.energy,
         "energy grew by {}",

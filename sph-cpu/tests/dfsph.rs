@@ -18,7 +18,9 @@ const SOLVERS: [LinearSolver; 3] = [
 ];
 
 /// hydrostatic-2d-dfsph with `across` particles across (its proportions
-/// and h = 4 dx kept), solved by `solver` to `tolerance` (both solves).
+/// and h = 4 dx kept) and the summed density (the shipped scene
+/// transports it: [`transported`]), solved by `solver` to `tolerance`
+/// (both solves).
 fn tank(across: u64, solver: LinearSolver, tolerance: f64) -> Scene {
     let mut s =
         Scene::from_toml_str(include_str!("../../scenes/hydrostatic-2d-dfsph.toml")).unwrap();
@@ -27,6 +29,7 @@ fn tank(across: u64, solver: LinearSolver, tolerance: f64) -> Scene {
     s.fluid[0].spacing = dx;
     s.fluid[0].origin = vec![0.5 * dx, 0.5 * dx];
     s.physics.smoothing_length = 4.0 * dx;
+    s.physics.density = DensitySpec::Summation;
     s.physics.pressure = PressureSolver::Dfsph {
         max_density_error: tolerance,
         max_divergence_error: tolerance,

@@ -332,11 +332,14 @@ pub fn tank<const D: usize>(shape: usize) -> SdfSpec {
 
 /// The built-in hydrostatic-2d-dfsph scene as a 20 x 10 tank of spacing
 /// 0.05 at h = 4 spacings (where the Jacobi relaxation's eigenvalue is
-/// 5.5): DFSPH's small test tank on every backend.
+/// 5.5), with the summed density (the shipped scene transports it; the
+/// tests of the transported density set it back): DFSPH's small test
+/// tank on every backend.
 #[must_use]
 pub fn small_dfsph_tank() -> Scene {
     let mut scene = Scene::from_toml_str(include_str!("../../scenes/hydrostatic-2d-dfsph.toml"))
         .unwrap_or_else(|e| panic!("{e}"));
+    scene.physics.density = DensitySpec::Summation;
     let dx = 0.05;
     scene.fluid[0].counts = vec![20, 10];
     scene.fluid[0].spacing = dx;
