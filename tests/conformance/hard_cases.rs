@@ -75,6 +75,7 @@ pub(super) fn at_half_resolution(name: &str) -> Scene {
 /// each stage; prints each backend's steps (and pressure solves).
 pub(super) fn runs_soundly<const D: usize>(scene: &Scene, until: f64, samples: u32, what: &str) {
     for subject in backends::all() {
+        let start = std::time::Instant::now();
         let mut s = subject.builder.build::<D>(scene).unwrap();
         let label = format!("{what} ({})", subject.label);
         sound(scene, &s.snapshot().unwrap(), &subject, &label);
@@ -84,10 +85,12 @@ pub(super) fn runs_soundly<const D: usize>(scene: &Scene, until: f64, samples: u
             sound(scene, &s.snapshot().unwrap(), &subject, &label);
         }
         eprintln!(
-            "{label}: {} steps to t = {until}, {} solve iterations, {} unconverged solves",
+            "{label}: {} steps to t = {until}, {} solve iterations, {} unconverged solves \
+             ({:.1} s)",
             s.stats().step,
             s.stats().solve_iterations,
-            s.stats().unconverged_solves
+            s.stats().unconverged_solves,
+            start.elapsed().as_secs_f64()
         );
     }
 }
