@@ -35,11 +35,12 @@
 
 #![allow(clippy::unwrap_used, clippy::print_stderr)] // a test reports
 
-use sph::core::scene::{DensitySpec, ParticleVolume, Scene, WallFriction};
+use sph::core::scene::{ParticleVolume, Scene, WallFriction};
 use sph::validation::{
     MARTIN_MOYCE_COLUMNS, SurgeFront, reynolds_matched_viscosity, surge_front_error,
 };
 use sph::{Backend, Precision, SolverBuilder};
+use sph_test_support::scenes::TRANSPORTED_DENSITY;
 
 /// `dam-break-2d` with `columns` particles across its column (twice as
 /// many up it) and h = 4 spacings; its kernel-sum volume makes the initial
@@ -178,10 +179,7 @@ fn dfsph_front_and_wall_time_against_wcsph() {
             let shipped = Scene::from_toml_str(sph::scenes::builtin(name).unwrap()).unwrap();
             let mut scene = sph::scenes::resized(&shipped, 2 * columns * columns);
             if transported {
-                scene.physics.density = DensitySpec::Continuity {
-                    delta: 0.0,
-                    dissipative: false,
-                };
+                scene.physics.density = TRANSPORTED_DENSITY;
             }
             let name = if transported {
                 "dam-break-2d-dfsph (transported density)"

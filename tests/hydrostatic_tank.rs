@@ -37,6 +37,7 @@
 use sph::core::scene::{BoundaryModel, DensitySpec, LinearSolver, PressureSolver, Scene};
 use sph::validation::{Hydrostatic, hydrostatic_error};
 use sph::{Backend, Precision, SolverBuilder};
+use sph_test_support::scenes::TRANSPORTED_DENSITY;
 
 fn builtin(name: &str) -> Scene {
     Scene::from_toml_str(sph::scenes::builtin(name).unwrap()).unwrap()
@@ -250,10 +251,7 @@ fn dfsph_on_the_3d_tank_is_measured() {
                 scene.boundary.model = dfsph.boundary.model;
             }
             if transported {
-                scene.physics.density = DensitySpec::Continuity {
-                    delta: 0.0,
-                    dissipative: false,
-                };
+                scene.physics.density = TRANSPORTED_DENSITY;
             } else {
                 scene.physics.density = DensitySpec::Summation;
             }

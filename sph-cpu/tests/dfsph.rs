@@ -10,6 +10,7 @@
 use sph_core::scene::{DensitySpec, LinearSolver, PressureSolver, Scene};
 use sph_core::{Snapshot, Solver};
 use sph_cpu::{CpuSolver, Executor, Rayon, Serial};
+use sph_test_support::scenes::TRANSPORTED_DENSITY;
 
 const SOLVERS: [LinearSolver; 3] = [
     LinearSolver::Jacobi,
@@ -197,10 +198,7 @@ fn the_step_is_bound_by_the_flow_not_a_speed_of_sound() {
 /// [`tank`] with the density transported by the continuity equation.
 fn transported(across: u64, solver: LinearSolver, tolerance: f64) -> Scene {
     let mut s = tank(across, solver, tolerance);
-    s.physics.density = DensitySpec::Continuity {
-        delta: 0.0,
-        dissipative: false,
-    };
+    s.physics.density = TRANSPORTED_DENSITY;
     s
 }
 

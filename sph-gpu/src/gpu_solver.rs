@@ -142,8 +142,8 @@ impl<const D: usize> GpuSolver<D> {
                 "periodic domains: the GPU neighbour search does not wrap yet".into(),
             ));
         }
-        // What the device does not run (a Krylov solver: the scheme's
-        // passes) is refused before anything is allocated.
+        // The scheme's passes first: what the device does not run (a Krylov
+        // solver) is refused before anything is allocated.
         let scheme = scheme::for_model(&model, mode)?;
         let shapes = model.walls.geometry.shapes();
         if shapes > MAX_SDF_SHAPES {

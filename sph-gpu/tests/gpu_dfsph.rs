@@ -14,13 +14,14 @@
 //! the tolerance's share of a step, far below 1e-3 h per step.
 
 use sph_core::Solver;
-use sph_core::scene::{DensitySpec, LinearSolver, PressureSolver, Scene};
+use sph_core::scene::{LinearSolver, PressureSolver, Scene};
 use sph_cpu::{CpuSolver, Serial};
 use sph_gpu::{GpuSolver, NeighbourMode};
 use sph_test_support::scenes::small_dfsph_tank as small_tank;
 
 use crate::common;
 use common::{builtin, ctx, differences};
+use sph_test_support::scenes::TRANSPORTED_DENSITY;
 
 const MODES: [NeighbourMode; 2] = [NeighbourMode::Lists, NeighbourMode::OnTheFly];
 
@@ -195,10 +196,7 @@ fn a_krylov_solver_is_refused() {
 /// `scene` with the transported density (`physics.density = {
 /// type = "continuity", delta = 0 }`).
 fn transported(mut scene: Scene) -> Scene {
-    scene.physics.density = DensitySpec::Continuity {
-        delta: 0.0,
-        dissipative: false,
-    };
+    scene.physics.density = TRANSPORTED_DENSITY;
     scene
 }
 

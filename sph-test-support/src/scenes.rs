@@ -330,6 +330,15 @@ pub fn tank<const D: usize>(shape: usize) -> SdfSpec {
     }
 }
 
+/// DFSPH's transported density, `physics.density = { type = "continuity",
+/// delta = 0 }` (as hydrostatic-2d-dfsph ships it): the density carried
+/// over the step by the pressure system's own divergence, without
+/// diffusion.
+pub const TRANSPORTED_DENSITY: DensitySpec = DensitySpec::Continuity {
+    delta: 0.0,
+    dissipative: false,
+};
+
 /// The built-in hydrostatic-2d-dfsph scene as a 20 x 10 tank of spacing
 /// 0.05 at h = 4 spacings (where the Jacobi relaxation's eigenvalue is
 /// 5.5), with the summed density (the shipped scene transports it; the
@@ -346,4 +355,16 @@ pub fn small_dfsph_tank() -> Scene {
     scene.fluid[0].origin = vec![0.5 * dx, 0.5 * dx];
     scene.physics.smoothing_length = 4.0 * dx;
     scene
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_transported_density_is_the_shipped_dfsph_tanks() {
+        let shipped = Scene::from_toml_str(include_str!("../../scenes/hydrostatic-2d-dfsph.toml"))
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(shipped.physics.density, TRANSPORTED_DENSITY);
+    }
 }
