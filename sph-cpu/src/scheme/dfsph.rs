@@ -151,6 +151,8 @@ pub(crate) struct DfsphWork<T, const D: usize> {
     pub diag: Vec<T>,
     /// The step's pair gradients ([`operator::pair_gradients`]).
     pub grads: Vec<Vec<SVector<T, D>>>,
+    /// Each particle's total gradient `S_i` ([`Operator::diagonal`]).
+    pub total: Vec<SVector<T, D>>,
     /// The solve's source `b` (density units).
     pub source: Vec<T>,
     /// The solve's unknown, `kappa`.
@@ -258,6 +260,7 @@ macro_rules! operator_of {
             neighbours: &$s.neighbours,
             wall: &$s.wall,
             grads: &$s.dfsph.grads,
+            total: &$s.dfsph.total,
         }
     };
 }
@@ -301,7 +304,12 @@ fn factors<T: Real, const D: usize, X: Executor>(
             &s.neighbours,
             &mut s.dfsph.grads,
         );
-        operator_of!(s).diagonal(&mut s.dfsph.diag);
+        let mut total = std::mem::take(&mut s.dfsph.total);
+        total.resize(n, SVector::zeros());
+        let mut diag = std::mem::take(&mut s.dfsph.diag);
+        operator_of!(s).diagonal(&mut diag, &mut total);
+        s.dfsph.diag = diag;
+        s.dfsph.total = total;
         Ok(())
     }
     with_displacement!(s, run)

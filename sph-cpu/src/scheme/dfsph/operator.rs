@@ -47,7 +47,13 @@
 //! factors stage) and every product with `A` reads it back in neighbour
 //! order (half the dam break's stepping time against evaluating the
 //! kernel in place; the mass inside saves a gather and a product per pair
-//! on each of the iteration's two passes).
+//! on each of the iteration's two passes). Each particle's own share of
+//! both sums, `kappa_i S_i` and `u_i . S_i` with `S_i = sum_j m_j grad
+//! W_ij + 2 rho0 grad Gamma_i` (its total gradient, [`Operator::diagonal`]
+//! stores it), is taken once per particle, so that a pair costs one
+//! gather and one product: `(G kappa)_i = kappa_i S_i + sum_j kappa_j m_j
+//! grad W_ij`, `(D u)_i = u_i . S_i - sum_j u_j . m_j grad W_ij`. The
+//! particle's own entry in its list has a zero gradient and adds nothing.
 
 use crate::executor::{CHUNK, Executor, chunk_range};
 use crate::neighbour_search::NeighbourList;
@@ -75,6 +81,9 @@ pub(crate) struct Operator<'a, T: Real, const D: usize, X> {
     /// move within a step's solves, so the kernel is evaluated once per
     /// step instead of twice per iteration.
     pub grads: &'a [Vec<SVector<T, D>>],
+    /// Each particle's total gradient `S_i = sum_j m_j grad W_ij + 2 rho0
+    /// grad Gamma_i`, from [`Operator::diagonal`].
+    pub total: &'a [SVector<T, D>],
 }
 
 /// Every pair's `m_j grad W_ij` of the density kernel (zero for the
@@ -144,21 +153,13 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
         })
     }
 
-    /// Runs `sum` over particle `i`'s neighbours `nb` (not itself) with
-    /// each pair's `m_j grad W_ij` from `grads`, `i`'s slice of its
-    /// chunk's cache.
+    /// Runs `sum` over particle `i`'s neighbours `nb` with each pair's `m_j
+    /// grad W_ij` from `grads`, `i`'s slice of its chunk's cache (the
+    /// particle's own entry is zero: [`pair_gradients`]).
     #[inline]
-    fn pairs<S: PairSum<T, D>>(
-        i: usize,
-        nb: &[u32],
-        grads: &[SVector<T, D>],
-        mut sum: S,
-    ) -> S::Output {
+    fn pairs<S: PairSum<T, D>>(nb: &[u32], grads: &[SVector<T, D>], mut sum: S) -> S::Output {
         for (&j, g) in nb.iter().zip(grads) {
-            let j = j as usize;
-            if j != i {
-                sum.pair(j, *g);
-            }
+            sum.pair(j as usize, *g);
         }
         sum.done()
     }
@@ -183,39 +184,45 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
         });
     }
 
-    /// Every particle's `A_ii / dt^2`.
-    pub fn diagonal(&self, out: &mut [T]) {
+    /// Every particle's `A_ii / dt^2` into `out` and its total gradient
+    /// `S_i` into `total` (what [`Operator::total`] then reads).
+    pub fn diagonal(&self, out: &mut [T], total: &mut [SVector<T, D>]) {
         let m = self.m;
-        self.each(out, |i, nb, grads, d| {
-            let (sum, sum2) = Self::pairs(
-                i,
-                nb,
-                grads,
-                Diagonal {
-                    m,
-                    sum: SVector::zeros(),
-                    sum2: T::zero(),
-                },
-            );
-            *d = (sum + self.wall_gradient(i)).norm_squared() + m[i] * sum2;
+        self.exec.for_chunks2(out, total, |start, out, total| {
+            let buf = &self.grads[start / CHUNK];
+            let mut at = 0;
+            for (k, (d, t)) in out.iter_mut().zip(total.iter_mut()).enumerate() {
+                let i = start + k;
+                let nb = self.neighbours.of(i);
+                let (sum, sum2) = Self::pairs(
+                    nb,
+                    &buf[at..at + nb.len()],
+                    Diagonal {
+                        m,
+                        sum: SVector::zeros(),
+                        sum2: T::zero(),
+                    },
+                );
+                at += nb.len();
+                *t = sum + self.wall_gradient(i);
+                *d = t.norm_squared() + m[i] * sum2;
+            }
         });
     }
 
     /// Every particle's pressure acceleration `-(G kappa)_i`.
     pub fn accelerations(&self, kappa: &[T], out: &mut [SVector<T, D>]) {
+        let total = self.total;
         self.each(out, |i, nb, grads, a| {
-            let ki = kappa[i];
             let sum = Self::pairs(
-                i,
                 nb,
                 grads,
                 Accelerate {
                     kappa,
-                    ki,
                     sum: SVector::zeros(),
                 },
             );
-            *a = -(sum + self.wall_gradient(i) * ki);
+            *a = -(total[i] * kappa[i] + sum);
         });
     }
 
@@ -241,18 +248,8 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
         grads: &[SVector<T, D>],
         u: &[SVector<T, D>],
     ) -> T {
-        let ui = u[i];
-        let sum = Self::pairs(
-            i,
-            nb,
-            grads,
-            Divergence {
-                u,
-                ui,
-                sum: T::zero(),
-            },
-        );
-        sum + self.wall_gradient(i).dot(&ui)
+        let sum = Self::pairs(nb, grads, Divergence { u, sum: T::zero() });
+        self.total[i].dot(&u[i]) - sum
     }
 }
 
@@ -283,10 +280,9 @@ impl<T: Real, const D: usize> PairSum<T, D> for Diagonal<'_, T, D> {
     }
 }
 
-/// `sum_j m_j (kappa_i + kappa_j) grad W_ij`.
+/// `sum_j kappa_j m_j grad W_ij`.
 struct Accelerate<'a, T, const D: usize> {
     kappa: &'a [T],
-    ki: T,
     sum: SVector<T, D>,
 }
 
@@ -294,17 +290,16 @@ impl<T: Real, const D: usize> PairSum<T, D> for Accelerate<'_, T, D> {
     type Output = SVector<T, D>;
     #[inline(always)]
     fn pair(&mut self, j: usize, g: SVector<T, D>) {
-        self.sum += g * (self.ki + self.kappa[j]);
+        self.sum += g * self.kappa[j];
     }
     fn done(self) -> Self::Output {
         self.sum
     }
 }
 
-/// `sum_j m_j (u_i - u_j) . grad W_ij`.
+/// `sum_j u_j . m_j grad W_ij`.
 struct Divergence<'a, T, const D: usize> {
     u: &'a [SVector<T, D>],
-    ui: SVector<T, D>,
     sum: T,
 }
 
@@ -312,7 +307,7 @@ impl<T: Real, const D: usize> PairSum<T, D> for Divergence<'_, T, D> {
     type Output = T;
     #[inline(always)]
     fn pair(&mut self, j: usize, g: SVector<T, D>) {
-        self.sum += (self.ui - self.u[j]).dot(&g);
+        self.sum += self.u[j].dot(&g);
     }
     fn done(self) -> Self::Output {
         self.sum
