@@ -61,6 +61,7 @@ struct DfsphBuffers {
     diag: wgpu::Buffer,
     source: wgpu::Buffer,
     kappa: wgpu::Buffer,
+    prev: wgpu::Buffer,
     residual: wgpu::Buffer,
     ap: wgpu::Buffer,
     wall_grad: wgpu::Buffer,
@@ -75,6 +76,7 @@ impl DfsphBuffers {
             diag: zeros(device, "dfsph factors", n * 4),
             source: zeros(device, "dfsph source", n * 4),
             kappa: zeros(device, "dfsph stiffnesses", n * 4),
+            prev: zeros(device, "dfsph previous stiffnesses", n * 4),
             residual: zeros(device, "dfsph residual", n * 4),
             ap: zeros(device, "dfsph pressure accelerations", n * 16),
             wall_grad: zeros(device, "dfsph wall gradients", n * 16),
@@ -292,6 +294,7 @@ impl Buffers {
             Buf::DfAp => &self.df.ap,
             Buf::DfWallGrad => &self.df.wall_grad,
             Buf::Partials => &self.df.partials,
+            Buf::DfPrev => &self.df.prev,
         }
     }
 }

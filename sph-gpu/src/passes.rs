@@ -238,11 +238,14 @@ pub enum Buf {
     DfWallGrad,
     /// Per-workgroup partial sums (vec2 per workgroup).
     Partials,
+    /// DFSPH: the stiffnesses before the latest Jacobi sweep (the
+    /// Chebyshev semi-iteration's previous iterate).
+    DfPrev,
 }
 
 impl Buf {
     /// Every buffer, in binding order.
-    pub const ALL: [Buf; 30] = [
+    pub const ALL: [Buf; 31] = [
         Buf::Params,
         Buf::Status,
         Buf::Table,
@@ -273,6 +276,7 @@ impl Buf {
         Buf::DfAp,
         Buf::DfWallGrad,
         Buf::Partials,
+        Buf::DfPrev,
     ];
 
     /// The binding number every pass declares this buffer at.

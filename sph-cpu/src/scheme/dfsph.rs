@@ -60,6 +60,48 @@ pub const RELAXATION: f64 = 1.8;
 /// any estimate.
 pub const MAX_OMEGA: f64 = RELAXATION;
 
+/// The spectral radius taken for the Chebyshev semi-iteration that
+/// accelerates the Jacobi sweeps (Wang 2015, "A Chebyshev semi-iterative
+/// approach for accelerating projective and position-based dynamics"):
+/// iterate `k` blends the projected sweep `y` with the iterate before the
+/// last, `kappa <- max(0, w_k (y - kappa_{k-1}) + kappa_{k-1})`, with `w_0
+/// = 1`, `w_1 = 2 / (2 - rho^2)`, `w_{k+1} = 4 / (4 - rho^2 w_k)`
+/// ([`chebyshev_weight`]).
+///
+/// The sweep's iteration matrix `I - omega diag(A)^-1 A` has real
+/// eigenvalues in `(-1, 1)` (`omega lambda < 2`, [`RELAXATION`]); for any
+/// of them the two-step iteration with a weight in `(0, 2)` contracts, so a
+/// `rho` off the true radius costs speed, not convergence. The smooth
+/// modes that set the sweep count lie near 1: on the 12,800-particle dam
+/// break to t = 0.3 s (rayon f64, density summed) the solves took 8,556
+/// sweeps plain, 4,692 at rho = 0.9, 4,515 at 0.95 and 4,129 at 0.98
+/// (wall 11.5, 8.6, 8.4 and 9.5 s: the larger weights need more steps
+/// where the active set changes); the 2D tank's pressure L2 stayed 0.62 %
+/// (BENCHMARKS.md).
+pub const CHEBYSHEV_RHO: f64 = 0.95;
+
+/// The Chebyshev recurrence's steps beyond which its weight is taken as
+/// settled (its error shrinks by `rho^2 w^2 / 4 = 0.52` a step at
+/// [`CHEBYSHEV_RHO`]: below 1e-17 after 64), so that the GPU's pass,
+/// which runs it from the iteration count, does a bounded loop.
+pub const CHEBYSHEV_STEPS: u32 = 64;
+
+/// The Chebyshev weight of Jacobi iteration `k` (0-based) of a solve.
+#[must_use]
+pub fn chebyshev_weight(k: u32) -> f64 {
+    let rho2 = CHEBYSHEV_RHO * CHEBYSHEV_RHO;
+    match k {
+        0 => 1.0,
+        _ => {
+            let mut w = 2.0 / (2.0 - rho2);
+            for _ in 1..k.min(CHEBYSHEV_STEPS) {
+                w = 4.0 / (4.0 - rho2 * w);
+            }
+            w
+        }
+    }
+}
+
 /// The share of the last step's stiffnesses a solve starts from, where
 /// its source compresses (`b_i > 0`; zero elsewhere), as SPlisHSPlasH's
 /// DFSPH starts both solves (Bender & Koschier's reference code).
@@ -171,6 +213,9 @@ pub(crate) struct DfsphWork<T, const D: usize> {
     pub rises: u32,
     /// The reports of the latest step: divergence, density.
     pub reports: [SolveReport; 2],
+    /// The iterate before the latest Jacobi sweep (the Chebyshev
+    /// semi-iteration's `kappa_{k-1}`).
+    pub prev: Vec<T>,
     /// The summed densities of the step where the density is transported
     /// (the continuity equation): what [`SPARSE`] is tested on.
     pub summed: Vec<T>,
@@ -293,6 +338,7 @@ fn factors<T: Real, const D: usize, X: Executor>(
         work.diag.resize(n, T::zero());
         work.source.resize(n, T::zero());
         work.kappa.resize(n, T::zero());
+        work.prev.resize(n, T::zero());
         work.ap.resize(n, SVector::zeros());
         work.r.resize(n, T::zero());
         operator::pair_gradients(
@@ -611,25 +657,49 @@ fn apply<T: Real, const D: usize, X: Executor>(s: &mut CpuSolver<T, D, X>) {
     op.affine_divergence(&s.dfsph.ap, &s.dfsph.source, dt2, &mut s.dfsph.r);
 }
 
-/// Jacobi stage: `kappa_i <- max(0, kappa_i + omega r_i / A_ii)`.
-pub(super) fn jacobi_update<T: Real, const D: usize, X: Executor>(
+/// Jacobi stage: the projected sweep `y_i = max(0, kappa_i + omega r_i /
+/// A_ii)`, accelerated by the Chebyshev semi-iteration
+/// ([`CHEBYSHEV_RHO`]) from the solve's iteration count.
+fn jacobi_update<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
+    let k = s.dfsph.reports[report_slot(s.dfsph.solve)].iterations;
+    sweep(s, chebyshev_weight(k));
+    Ok(())
+}
+
+/// One projected Jacobi sweep blended by weight `w` with the iterate
+/// before the last: `kappa_i <- max(0, w (y_i - prev_i) + prev_i)`, `prev
+/// <- kappa`; `w = 1` is the plain sweep (`kappa <- y`, exactly), which the
+/// Krylov solves finish with.
+pub(super) fn sweep<T: Real, const D: usize, X: Executor>(s: &mut CpuSolver<T, D, X>, w: f64) {
     let dt2 = s.current.dt * s.current.dt;
     let omega = T::of(s.dfsph.omega);
+    let plain = w == 1.0;
+    let w = T::of(w);
     let (diag, r) = (&s.dfsph.diag, &s.dfsph.r);
-    s.exec.for_chunks(&mut s.dfsph.kappa, |start, kappa| {
-        for (k, kappa) in kappa.iter_mut().enumerate() {
-            let i = start + k;
-            let a = diag[i] * dt2;
-            *kappa = if a > T::zero() {
-                (*kappa + omega * r[i] / a).max(T::zero())
-            } else {
-                T::zero()
-            };
-        }
-    });
-    Ok(())
+    s.exec.for_chunks2(
+        &mut s.dfsph.kappa,
+        &mut s.dfsph.prev,
+        |start, kappa, prev| {
+            for (k, (kappa, prev)) in kappa.iter_mut().zip(prev.iter_mut()).enumerate() {
+                let i = start + k;
+                let a = diag[i] * dt2;
+                let y = if a > T::zero() {
+                    (*kappa + omega * r[i] / a).max(T::zero())
+                } else {
+                    T::zero()
+                };
+                let next = if plain {
+                    y
+                } else {
+                    (w * (y - *prev) + *prev).max(T::zero())
+                };
+                *prev = *kappa;
+                *kappa = next;
+            }
+        },
+    );
 }
 
 /// Jacobi stage: the residual of the updated stiffnesses, and the solve's

@@ -26,6 +26,26 @@ const MAX_OMEGA: f32 = RELAXATION;
 // The share of the carried stiffnesses a solve starts from where its
 // source compresses (`dfsph::WARM_START`).
 const WARM_START: f32 = 0.5;
+// The Chebyshev semi-iteration's spectral radius and the recurrence steps
+// after which its weight is settled (`dfsph::CHEBYSHEV_RHO`,
+// `dfsph::CHEBYSHEV_STEPS`).
+const CHEBYSHEV_RHO: f32 = 0.95;
+const CHEBYSHEV_STEPS: u32 = 64u;
+
+// The Chebyshev weight of Jacobi iteration k (0-based) of a solve
+// (`dfsph::chebyshev_weight`).
+fn chebyshev_weight(k: u32) -> f32 {
+  if (k == 0u) {
+    return 1.0;
+  }
+  let rho2 = CHEBYSHEV_RHO * CHEBYSHEV_RHO;
+  var w = 2.0 / (2.0 - rho2);
+  for (var s = 1u; s < min(k, CHEBYSHEV_STEPS); s++) {
+    w = 4.0 / (4.0 - rho2 * w);
+  }
+  return w;
+}
+
 // Iterations in a row of a rising error after which the relaxation is
 // halved (`dfsph::RISES`).
 const RISES: u32 = 10u;

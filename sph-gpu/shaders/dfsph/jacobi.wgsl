@@ -1,12 +1,16 @@
-// The relaxed Jacobi update projected onto kappa >= 0
-// (`dfsph::jacobi_update`): kappa_i <- max(0, kappa_i + omega r_i / A_ii).
-// It does nothing once the group is done.
+// The relaxed Jacobi sweep projected onto kappa >= 0, accelerated by the
+// Chebyshev semi-iteration (`dfsph::jacobi_update`): y_i = max(0, kappa_i
+// + omega r_i / A_ii), kappa_i <- max(0, w (y_i - prev_i) + prev_i) with w
+// the weight of the group's iteration count (y itself at the first), prev
+// <- kappa. It does nothing once the group is done.
 #import sph::params::{params, thread_index}
 #import sph::status as st
+#import sph::dfsph::chebyshev_weight
 
 @group(0) @binding(23) var<storage, read> diag: array<f32>;
 @group(0) @binding(25) var<storage, read_write> kappa: array<f32>;
 @group(0) @binding(26) var<storage, read> r: array<f32>;
+@group(0) @binding(30) var<storage, read_write> prev: array<f32>;
 
 @compute @workgroup_size(#{WG})
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nw: vec3<u32>) {
@@ -16,10 +20,18 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
   }
   let dt = st::f32_word(st::S_DT);
   let omega = st::f32_word(st::S_DF_OMEGA);
+  let k = st::word(st::S_ITER_COUNT);
   let a = diag[i] * (dt * dt);
+  let old = kappa[i];
+  var y = 0.0;
   if (a > 0.0) {
-    kappa[i] = max(kappa[i] + omega * r[i] / a, 0.0);
-  } else {
-    kappa[i] = 0.0;
+    y = max(old + omega * r[i] / a, 0.0);
   }
+  var next = y;
+  if (k > 0u) {
+    let p = prev[i];
+    next = max(chebyshev_weight(k) * (y - p) + p, 0.0);
+  }
+  prev[i] = old;
+  kappa[i] = next;
 }

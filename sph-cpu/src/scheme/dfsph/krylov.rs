@@ -21,7 +21,7 @@
 
 use super::operator::Operator;
 use super::{
-    Solve, apply, check_diverged, jacobi_update, operator_of, report_slot, settings, solve_error,
+    Solve, apply, check_diverged, operator_of, report_slot, settings, solve_error, sweep,
     tolerance, watch_growth,
 };
 use crate::cpu_solver::CpuSolver;
@@ -234,7 +234,7 @@ pub(super) fn solve_stage<T: Real, const D: usize, X: Executor>(
     s.dfsph.previous = error;
     s.dfsph.rises = 0;
     while error > tol && iterations < cfg.max_iterations {
-        jacobi_update(s)?;
+        sweep(s, 1.0);
         apply(s);
         error = solve_error(s);
         watch_growth(s, error);
