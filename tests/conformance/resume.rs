@@ -25,6 +25,14 @@ const AFTER: u64 = 30;
 /// dam-break-2d 2.4e-5, hydrostatic-2d 1.5e-6).
 const GPU_TOLERANCE: f64 = 1e-3;
 
+/// GPU, DFSPH: as [`GPU_TOLERANCE`] for dam-break-2d-dfsph, whose
+/// Chebyshev-accelerated Jacobi solves carry rounding differences from
+/// step to step far more than WCSPH's steps do (serial f32 against serial
+/// f64 of the 800-particle dam break: 2.4e-6 h after 5 steps, 1.5e-4 h
+/// after 20; the GPU's sums change order from run to run): measured 3.7e-3
+/// h on lavapipe (2026-12-22; 1e-3 held with plain Jacobi).
+const GPU_DFSPH_TOLERANCE: f64 = 1e-2;
+
 /// The state through a checkpoint file's bytes.
 fn through_file<const D: usize>(state: SolverState<D>) -> SolverState<D> {
     let bytes = Checkpoint {
@@ -192,6 +200,11 @@ fn gpu_resume_agrees_within_tolerance() {
             .fold(0.0, f64::max);
         let h = scene.physics.smoothing_length;
         eprintln!("gpu {name}: resumed positions within {:.3e} h", dx / h);
-        assert!(dx < GPU_TOLERANCE * h, "gpu {name}: {:.3e} h", dx / h);
+        let tolerance = if scene.physics.pressure.is_state_equation() {
+            GPU_TOLERANCE
+        } else {
+            GPU_DFSPH_TOLERANCE
+        };
+        assert!(dx < tolerance * h, "gpu {name}: {:.3e} h", dx / h);
     }
 }

@@ -46,7 +46,8 @@ pub enum PressureSolver {
 #[serde(rename_all = "kebab-case")]
 pub enum LinearSolver {
     /// The paper's relaxed Jacobi iteration, projected onto non-negative
-    /// pressures; every backend.
+    /// pressures and accelerated by the Chebyshev semi-iteration (Wang
+    /// 2015); every backend.
     #[default]
     Jacobi,
     /// faer's preconditioned BiCGSTAB (Jacobi preconditioner) on the

@@ -15,7 +15,8 @@
 //! = p / rho^2 >= 0` (walls and neighbours push, never pull): `A kappa = b`
 //! where `kappa > 0`, `A kappa >= b` (no compression left) where `kappa =
 //! 0`. `linear_solver = "jacobi"` is the paper's relaxed Jacobi iteration,
-//! projected onto `kappa >= 0`; the Krylov solvers (`dfsph/krylov.rs`) solve the
+//! projected onto `kappa >= 0` and accelerated by the Chebyshev
+//! semi-iteration ([`CHEBYSHEV_RHO`]); the Krylov solvers (`dfsph/krylov.rs`) solve the
 //! system on an active set. Both stop on the complementarity problem's
 //! natural residual (`solve_error`: the compression left, `r = b - A
 //! kappa > 0`, and the pressure still pushing particles that expand),
