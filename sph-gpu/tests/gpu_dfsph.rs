@@ -144,10 +144,10 @@ fn the_dam_break_agrees_with_serial_f32() {
     // pressures 2.6e-2, with the same iterations in every solve (87). The
     // jump between steps 5 and 10 is the scheme's own rounding
     // sensitivity, not the device's: serial f32 against serial f64 of the
-    // same scene part by 2.4e-6 h after 5 steps, 1.1e-4 h after 10 and
-    // 1.5e-4 h after 20 (the overshooting iterates meet the projection
-    // onto kappa >= 0 near its edge; plain Jacobi's GPU stood 9.3e-6 h
-    // from serial after 20 steps).
+    // same scene part by 3.7e-6 h after 7 steps and 6.9e-5 h after 8 (one
+    // step), 1.5e-4 h after 20; with plain Jacobi f32 and f64 part sooner
+    // (2.7e-5 h after 5 steps, 2.4e-4 after 20), but its GPU stood 9.3e-6
+    // h from serial f32 after 20 steps.
     for mode in MODES {
         let (dx, drho, dp) = compare::<2>(&small_dam_break(), 5, mode);
         assert!(

@@ -26,11 +26,12 @@ const AFTER: u64 = 30;
 const GPU_TOLERANCE: f64 = 1e-3;
 
 /// GPU, DFSPH: as [`GPU_TOLERANCE`] for dam-break-2d-dfsph, whose
-/// Chebyshev-accelerated Jacobi solves carry rounding differences from
-/// step to step far more than WCSPH's steps do (serial f32 against serial
-/// f64 of the 800-particle dam break: 2.4e-6 h after 5 steps, 1.5e-4 h
-/// after 20; the GPU's sums change order from run to run): measured 3.7e-3
-/// h on lavapipe (2026-12-22; 1e-3 held with plain Jacobi).
+/// tolerance-stopped solves carry rounding differences from step to step
+/// far more than WCSPH's steps do (serial f32 against serial f64 of the
+/// 800-particle dam break: 1.5e-4 h after 20 steps with the Chebyshev
+/// acceleration, 2.4e-4 h with plain Jacobi; the GPU's sums change order
+/// from run to run): measured 3.7e-3 h on lavapipe (2026-12-22; within
+/// 1e-3 with plain Jacobi).
 const GPU_DFSPH_TOLERANCE: f64 = 1e-2;
 
 /// The state through a checkpoint file's bytes.
