@@ -1119,6 +1119,76 @@ mod tests {
     }
 
     #[test]
+    fn the_chebyshev_weights_stay_where_the_iteration_contracts() {
+        // w_0 = 1, w_1 = 2 / (2 - rho^2), then falling to the limit 2 / (1
+        // + sqrt(1 - rho^2)), all inside (1, 2), where the two-step iteration
+        // contracts for every sweep eigenvalue in (-1, 1); settled (the
+        // bounded loop the GPU runs) by CHEBYSHEV_STEPS.
+        let rho2 = CHEBYSHEV_RHO * CHEBYSHEV_RHO;
+        let limit = 2.0 / (1.0 + (1.0 - rho2).sqrt());
+        assert!(limit > 1.0 && limit < 2.0);
+        assert_eq!(chebyshev_weight(0), 1.0);
+        assert!((chebyshev_weight(1) - 2.0 / (2.0 - rho2)).abs() < 1e-15);
+        for k in 1..CHEBYSHEV_STEPS + 4 {
+            let (w, next) = (chebyshev_weight(k), chebyshev_weight(k + 1));
+            assert!(
+                w < 2.0 && w >= next && next > limit - 1e-15,
+                "{k}: {w} {next}"
+            );
+        }
+        assert!((chebyshev_weight(CHEBYSHEV_STEPS) - limit).abs() < 1e-12);
+        assert_eq!(
+            chebyshev_weight(CHEBYSHEV_STEPS),
+            chebyshev_weight(10 * CHEBYSHEV_STEPS)
+        );
+    }
+
+    #[test]
+    fn the_accelerated_sweeps_reach_the_plain_sweeps_pressures_in_fewer() {
+        // The density solve of the tank's first step, cold, to an error of
+        // 1e-9: Chebyshev's sweeps and plain projected Jacobi's find the
+        // same stiffnesses (the complementarity problem's one solution),
+        // the accelerated ones in fewer sweeps (measured: 1,653 against
+        // 5,311, the stiffnesses within 2.5e-6 of the largest).
+        let solve = |accelerated: bool| {
+            let mut s = prepared();
+            run_until(&mut s, "density source");
+            s.dfsph.kappa.fill(0.0);
+            s.dfsph.r.clone_from(&s.dfsph.source);
+            s.dfsph.reports[1].iterations = 0;
+            let mut sweeps = 0;
+            while solve_error(&s) > 1e-9 && sweeps < 20_000 {
+                if accelerated {
+                    jacobi_update(&mut s).unwrap_or_else(|e| panic!("{e}"));
+                } else {
+                    sweep(&mut s, 1.0);
+                }
+                apply_stage(&mut s).unwrap_or_else(|e| panic!("{e}"));
+                sweeps += 1;
+            }
+            (s.dfsph.kappa.clone(), sweeps, solve_error(&s))
+        };
+        let (fast, n_fast, e_fast) = solve(true);
+        let (plain, n_plain, e_plain) = solve(false);
+        assert!(e_fast <= 1e-9 && e_plain <= 1e-9, "{e_fast:e} {e_plain:e}");
+        let largest = plain.iter().fold(0.0f64, |m, k| m.max(k.abs()));
+        let worst = fast
+            .iter()
+            .zip(&plain)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            largest > 0.0 && worst <= 1e-4 * largest,
+            "{worst:e} of {largest:e}"
+        );
+        assert!(n_fast < n_plain, "{n_fast} sweeps against {n_plain}");
+        eprintln!(
+            "chebyshev {n_fast} sweeps, plain {n_plain}; stiffnesses within {:.1e}",
+            worst / largest
+        );
+    }
+
+    #[test]
     fn the_density_solve_predicts_rest_density() {
         let mut s = prepared();
         run_until(&mut s, "density finish");
