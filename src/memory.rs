@@ -10,11 +10,17 @@
 //!   solid's kernel share and its gradient, `2 D + 3`), 4-byte neighbour
 //!   indices for the neighbours of a particle at rest density, twice over
 //!   (a growing list's capacity reaches twice its length), and `64 + 8 D`
-//!   bytes of grid, ids and ordering;
+//!   bytes of grid, ids and ordering; with DFSPH's pressure solver, its
+//!   work arrays beside: each pair's cached gradient (`D` reals a
+//!   neighbour, twice over for the growing buffers' capacity), the
+//!   factors, source, stiffnesses, previous stiffnesses, residual and
+//!   summed densities (6 reals), the pressure accelerations and total
+//!   gradients (`2 D`) and the 3 carried fields: `(2 D n + 2 D + 9)` reals;
 //! - the GPU solver, on the host: the generated particles in f64 and their
 //!   f32 copies for upload (`32 D + 96` bytes); its device buffers are
-//!   estimated apart ([`MemoryEstimate::device`]) and checked against the
-//!   device's own limits when the solver is built;
+//!   estimated apart ([`MemoryEstimate::device`]; DFSPH's add 5 f32
+//!   arrays, 2 of vec4s and 3 carried fields: 64 bytes) and checked
+//!   against the device's own limits when the solver is built;
 //! - the output: one snapshot in f64 (`16 D + 20` bytes) and the text of
 //!   one frame (at most 225 bytes a particle: 24 characters for each of
 //!   the VTK file's 8 numbers, 11 for each of its 3 integers).
@@ -62,6 +68,10 @@ impl MemoryEstimate {
 /// let m = sph::memory::estimate(&scene, Backend::Serial, Precision::F64);
 /// assert_eq!(m.particles, 3200);
 /// assert!(m.host() > 3200.0 * 400.0 && m.host() < 3200.0 * 1000.0);
+/// // DFSPH keeps each pair's gradient and its solves' arrays besides.
+/// let dfsph = Scene::from_toml_str(sph::scenes::builtin("dam-break-2d-dfsph").unwrap()).unwrap();
+/// let md = sph::memory::estimate(&dfsph, Backend::Serial, Precision::F64);
+/// assert!(md.solver > m.solver + 3200.0 * 8.0 * 4.0 * md.neighbours);
 /// ```
 #[must_use]
 pub fn estimate(scene: &Scene, backend: Backend, precision: Precision) -> MemoryEstimate {
@@ -78,16 +88,29 @@ pub fn estimate(scene: &Scene, backend: Backend, precision: Precision) -> Memory
         (Backend::Gpu, _) | (_, Precision::F32) => 4.0,
         (_, Precision::F64) => 8.0,
     };
+    let dfsph = !scene.physics.pressure.is_state_equation();
     let per = match backend {
         Backend::Serial | Backend::Rayon => {
-            (7.0 * d + 12.0) * real + 4.0 * neighbours * 2.0 + 64.0 + 8.0 * d
+            let solve = if dfsph {
+                (2.0 * d * neighbours + 2.0 * d + 9.0) * real
+            } else {
+                0.0
+            };
+            (7.0 * d + 12.0) * real + 4.0 * neighbours * 2.0 + 64.0 + 8.0 * d + solve
         }
         Backend::Gpu => 32.0 * d + 96.0,
     };
     let device = match backend {
         // State, next state and sort scratch as vec4s, the hash and cell
-        // tables, and the lists.
-        Backend::Gpu => 6.0 * 16.0 + 32.0 + 4.0 * neighbours * 2.0,
+        // tables, and the lists; DFSPH's work buffers.
+        Backend::Gpu => {
+            let solve = if dfsph {
+                5.0 * 4.0 + 2.0 * 16.0 + 3.0 * 4.0
+            } else {
+                0.0
+            };
+            6.0 * 16.0 + 32.0 + 4.0 * neighbours * 2.0 + solve
+        }
         _ => 0.0,
     };
     let output = 16.0 * d + 20.0 + 225.0;

@@ -122,6 +122,7 @@ fn the_estimate_holds_measured_runs_within_twice() {
         ("dam-break-2d", 300_000, "serial", "f64"),
         ("dam-break-2d", 300_000, "rayon", "f32"),
         ("bowl-3d", 100_000, "serial", "f64"),
+        ("dam-break-2d-dfsph", 100_000, "rayon", "f64"),
     ] {
         let small = sph::scenes::resized(&builtin(name), 1000);
         let big = sph::scenes::resized(&builtin(name), n);
