@@ -173,15 +173,29 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
         f: impl Fn(usize, &[u32], &[SVector<T, D>], &mut A) + Sync + Send,
     ) {
         self.exec.for_chunks(out, |start, out| {
-            let buf = &self.grads[start / CHUNK];
-            let mut at = 0;
-            for (k, o) in out.iter_mut().enumerate() {
-                let i = start + k;
-                let nb = self.neighbours.of(i);
-                f(i, nb, &buf[at..at + nb.len()], o);
-                at += nb.len();
-            }
+            self.chunk(start, out.len(), |k, i, nb, grads| {
+                f(i, nb, grads, &mut out[k])
+            });
         });
+    }
+
+    /// Calls `f(k, i, nb_i, grads_i)` for the `len` particles of the chunk
+    /// that starts at `start`, `k` the particle's place in the chunk.
+    #[inline]
+    fn chunk(
+        &self,
+        start: usize,
+        len: usize,
+        mut f: impl FnMut(usize, usize, &[u32], &[SVector<T, D>]),
+    ) {
+        let buf = &self.grads[start / CHUNK];
+        let mut at = 0;
+        for k in 0..len {
+            let i = start + k;
+            let nb = self.neighbours.of(i);
+            f(k, i, nb, &buf[at..at + nb.len()]);
+            at += nb.len();
+        }
     }
 
     /// Every particle's `A_ii / dt^2` into `out` and its total gradient
@@ -189,24 +203,19 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
     pub fn diagonal(&self, out: &mut [T], total: &mut [SVector<T, D>]) {
         let m = self.m;
         self.exec.for_chunks2(out, total, |start, out, total| {
-            let buf = &self.grads[start / CHUNK];
-            let mut at = 0;
-            for (k, (d, t)) in out.iter_mut().zip(total.iter_mut()).enumerate() {
-                let i = start + k;
-                let nb = self.neighbours.of(i);
+            self.chunk(start, out.len(), |k, i, nb, grads| {
                 let (sum, sum2) = Self::pairs(
                     nb,
-                    &buf[at..at + nb.len()],
+                    grads,
                     Diagonal {
                         m,
                         sum: SVector::zeros(),
                         sum2: T::zero(),
                     },
                 );
-                at += nb.len();
-                *t = sum + self.wall_gradient(i);
-                *d = t.norm_squared() + m[i] * sum2;
-            }
+                total[k] = sum + self.wall_gradient(i);
+                out[k] = total[k].norm_squared() + m[i] * sum2;
+            });
         });
     }
 
