@@ -1,7 +1,8 @@
 //! DFSPH's contracts on the CPU (Bender & Koschier 2015, 2017): each solve
 //! reaches its tolerance and the state it leaves keeps it; the warm start
 //! never starts worse than zero; serial and rayon agree bitwise with every
-//! linear solver; Jacobi and the Krylov solvers find the same pressures;
+//! linear solver; Jacobi and the Krylov solvers find the same pressures,
+//! BiCGSTAB in fewer iterations on the shipped dam break;
 //! a saved state resumes bitwise. With the transported density (the
 //! continuity equation, `delta = 0`): each step's new density is the
 //! density solve's prediction, within its tolerance of rho0 where
@@ -263,4 +264,45 @@ fn the_transported_density_agrees_bitwise_on_rayon_and_resumes() {
     resumed.restore_state(&saved).unwrap();
     resumed.steps(10, None).unwrap();
     assert!(whole.save_state().unwrap() == resumed.save_state().unwrap());
+}
+
+#[test]
+fn bicgstab_reaches_the_tolerance_in_fewer_iterations_than_jacobi() {
+    // The shipped dam break (3,200 particles), its first 100 steps: each
+    // Krylov pass stops where its residual has fallen as far as the
+    // solve's error must (`krylov::pass_tolerance`), so BiCGSTAB's
+    // iterations (two operator products each) reach the same tolerances
+    // in fewer than the Chebyshev-accelerated Jacobi sweeps (measured 549
+    // against 739). With a fixed 2-norm bound and a pass that raised the
+    // error undone, the solves went beyond the tolerance or back to
+    // Jacobi: 1,022 iterations.
+    let scene_for = |ls| {
+        let mut s =
+            Scene::from_toml_str(include_str!("../../scenes/dam-break-2d-dfsph.toml")).unwrap();
+        if let PressureSolver::Dfsph { linear_solver, .. } = &mut s.physics.pressure {
+            *linear_solver = ls;
+        }
+        s
+    };
+    let iterations = |ls| {
+        let mut s = solver(&scene_for(ls), Serial);
+        let mut total = 0u64;
+        for _ in 0..100 {
+            s.step().unwrap();
+            for r in s.solve_reports() {
+                assert!(r.converged, "{ls:?}: {r:?}");
+                total += u64::from(r.iterations);
+            }
+        }
+        total
+    };
+    let (jacobi, bicgstab) = (
+        iterations(LinearSolver::Jacobi),
+        iterations(LinearSolver::Bicgstab),
+    );
+    assert!(
+        bicgstab < jacobi,
+        "BiCGSTAB {bicgstab} iterations, Jacobi {jacobi}"
+    );
+    eprintln!("first 100 steps: BiCGSTAB {bicgstab} iterations, Jacobi {jacobi}");
 }

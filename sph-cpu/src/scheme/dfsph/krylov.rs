@@ -8,7 +8,11 @@
 //! for with the others held at zero (their rows the identity, scaled to the
 //! diagonal), then stiffnesses that came out negative leave the set and
 //! particles still compressed join it, until the set holds or the
-//! iterations run out. Every system is `S kappa = M b`, `S = M A` (`M` the
+//! iterations run out. A pass whose projection raised the error is kept
+//! (the next starts from the smaller set it left), and the solve returns
+//! the passes' lowest-error stiffnesses. Each pass stops where its
+//! residual's 2-norm has fallen as far as the solve's error must
+//! ([`pass_tolerance`]). Every system is `S kappa = M b`, `S = M A` (`M` the
 //! masses: symmetric positive semi-definite, see [`operator`](super::operator)),
 //! restricted to the active set.
 //!
@@ -162,7 +166,6 @@ pub(super) fn solve_stage<T: Real, const D: usize, X: Executor>(
     let which: Solve = s.dfsph.solve;
     let tol = tolerance(&cfg, which);
     let n = s.x.len();
-    let rho0 = s.model.rest_density.as_f64();
     let dt2 = s.current.dt * s.current.dt;
     let scaled_diag: Vec<f64> = (0..n)
         .map(|i| {
@@ -177,22 +180,21 @@ pub(super) fn solve_stage<T: Real, const D: usize, X: Executor>(
                 && (s.dfsph.kappa[i] > T::zero() || s.dfsph.r[i] > T::zero())
         })
         .collect();
-    let m_min = s.m.iter().map(|m| m.as_f64()).fold(f64::INFINITY, f64::min);
-    // mean |r_i| <= |r|_2 / sqrt(n) <= |M r|_2 / (m_min sqrt(n)): half the
-    // tolerance, so that the projection's changes fit in the other half.
-    let abs_tolerance = 0.5 * tol * rho0 * (n as f64).sqrt() * m_min;
     let slot = report_slot(which);
     let mut iterations = 0u32;
     let mut error = s.current.residual;
+    // The lowest error yet and its stiffnesses (the start's, at worst).
+    let mut best = (error, s.dfsph.kappa.clone());
     for _ in 0..MAX_PASSES {
         if error <= tol || iterations >= cfg.max_iterations {
             break;
         }
-        let before = s.dfsph.kappa.clone();
         let budget = (cfg.max_iterations - iterations) as usize;
-        let x = krylov_pass(s, &cfg, &active, &scaled_diag, abs_tolerance, budget);
+        let stop = pass_tolerance(s, &active, error, tol);
+        let x = krylov_pass(s, &cfg, &active, &scaled_diag, stop, budget);
         iterations += u32::try_from(x.1.max(1)).unwrap_or(u32::MAX);
-        // Project onto kappa >= 0 and take the residual in T.
+        // Project onto kappa >= 0 (the negative leave the set) and take
+        // the residual in T.
         let mut changed = false;
         for ((a, kappa), &x) in active.iter_mut().zip(&mut s.dfsph.kappa).zip(&x.0) {
             let k = if *a { x } else { 0.0 };
@@ -209,16 +211,14 @@ pub(super) fn solve_stage<T: Real, const D: usize, X: Executor>(
             };
         }
         apply(s);
-        let projected = solve_error(s);
-        check_diverged(s, projected)?;
-        if projected >= error {
-            // The set was wrong enough that the pass made things worse:
-            // back to where it started, and Jacobi from there.
-            s.dfsph.kappa = before;
-            apply(s);
-            break;
+        error = solve_error(s);
+        check_diverged(s, error)?;
+        if error < best.0 {
+            best = (error, s.dfsph.kappa.clone());
         }
-        error = projected;
+        // The particles still compressed join the set. A projection that
+        // raised the error is not undone: the next pass starts from the
+        // smaller set, which is what the projection learned.
         for (i, a) in active.iter_mut().enumerate() {
             if !*a && s.dfsph.r[i] > T::zero() && s.dfsph.diag[i] > T::zero() {
                 *a = true;
@@ -228,6 +228,11 @@ pub(super) fn solve_stage<T: Real, const D: usize, X: Executor>(
         if !changed {
             break;
         }
+    }
+    if best.0 < error {
+        s.dfsph.kappa = best.1;
+        apply(s);
+        error = best.0;
     }
     s.current.residual = error;
     // Where the active set did not settle: projected Jacobi sweeps.
@@ -246,6 +251,36 @@ pub(super) fn solve_stage<T: Real, const D: usize, X: Executor>(
     s.dfsph.reports[slot].iterations = iterations;
     s.dfsph.reports[slot].error = error;
     Ok(())
+}
+
+/// Where a Krylov pass stops: faer's solvers stop on the 2-norm of the
+/// system's residual, `|M r|_2` over the set, and the solve on its natural
+/// residual, `error` (a mean over every particle, [`solve_error`]). The
+/// pass stops where the 2-norm has fallen by the factor the error must
+/// fall to half the tolerance, `|M r|_2 tol / (2 error)`, the other half
+/// left to the projection's changes; the passes that follow go on where
+/// the shape of the residual kept the error above the tolerance.
+///
+/// A fixed bound from the tolerance (`mean |r_i| <= |M r|_2 / (m_min
+/// sqrt(n))`, used before) is exact only where every particle is
+/// compressed alike; the dam break's compression lies in a part of its
+/// particles, and the passes went far beyond the tolerance. On the
+/// 12,800-particle dam break's first 0.1 s (rayon f64) this stop took the
+/// conjugate gradient from 41.7 iterations a step to 33.1 and BiCGSTAB
+/// from 17.2 to 9.6; keeping the passes whose projection raised the error
+/// (instead of undoing them and finishing with Jacobi sweeps) took them to
+/// 13.9 and 5.6, against Jacobi's 9.3 (BENCHMARKS.md).
+fn pass_tolerance<T: Real, const D: usize, X: Executor>(
+    s: &CpuSolver<T, D, X>,
+    active: &[bool],
+    error: f64,
+    tol: f64,
+) -> f64 {
+    let norm2: f64 = (0..active.len())
+        .filter(|&i| active[i])
+        .map(|i| (s.m[i] * s.dfsph.r[i]).as_f64().powi(2))
+        .sum();
+    norm2.sqrt() * 0.5 * tol / error
 }
 
 /// One Krylov solve of the system restricted to `active`, from the
