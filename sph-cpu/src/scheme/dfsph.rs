@@ -192,7 +192,7 @@ impl SolveReport {
 pub(crate) struct DfsphWork<T, const D: usize> {
     /// `A_ii / dt^2` per particle.
     pub diag: Vec<T>,
-    /// The step's pair gradients ([`operator::pair_gradients`]).
+    /// The step's pair gradients ([`operator::density_and_factors`]).
     pub grads: Vec<Vec<SVector<T, D>>>,
     /// Each particle's total gradient `S_i` ([`Operator::diagonal`]).
     pub total: Vec<SVector<T, D>>,
@@ -241,12 +241,9 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
     model: &Model<T, D>,
 ) -> Scheme<CpuSolver<T, D, X>> {
     let cfg = settings(model);
-    let mut nodes: Vec<Node<CpuSolver<T, D, X>>> = super::summed_density_opening();
-    if model.density.continuity.is_some() {
-        nodes.push(Node::stage("summed density", summed_density));
-    }
+    let mut nodes: Vec<Node<CpuSolver<T, D, X>>> =
+        super::opening(Node::stage("density and factors", density_and_factors));
     nodes.extend([
-        Node::stage("factors", factors),
         Node::stage("non-pressure forces", non_pressure_forces),
         Node::stage("time step", CpuSolver::time_step_stage),
     ]);
@@ -301,10 +298,8 @@ macro_rules! operator_of {
     ($s:expr) => {
         Operator {
             exec: &$s.exec,
-            walls: &$s.walls,
             m: &$s.m,
             neighbours: &$s.neighbours,
-            wall: &$s.wall,
             grads: &$s.dfsph.grads,
             total: &$s.dfsph.total,
         }
@@ -325,9 +320,13 @@ macro_rules! with_displacement {
     }};
 }
 
-/// Stage: the step's pair gradients and DFSPH's factors, `A_ii / dt^2`,
-/// once per step.
-fn factors<T: Real, const D: usize, X: Executor>(
+/// Stage: the summed density, the step's pair gradients and DFSPH's
+/// factors, `A_ii / dt^2`, in one pass over the pairs
+/// ([`operator::density_and_factors`]). With the continuity density the
+/// step's density is the transported one, and the summed densities go to
+/// `dfsph.summed`, for the divergence solve's test of particles short of
+/// neighbours ([`SPARSE`]).
+fn density_and_factors<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
     fn run<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
@@ -337,26 +336,36 @@ fn factors<T: Real, const D: usize, X: Executor>(
         let n = s.x.len();
         let work = &mut s.dfsph;
         work.diag.resize(n, T::zero());
+        work.total.resize(n, SVector::zeros());
         work.source.resize(n, T::zero());
         work.kappa.resize(n, T::zero());
         work.prev.resize(n, T::zero());
         work.ap.resize(n, SVector::zeros());
         work.r.resize(n, T::zero());
-        operator::pair_gradients(
+        let rho = if s.model.density.continuity.is_some() {
+            s.rho_new.clone_from(&s.rho);
+            s.p_new.clone_from(&s.p);
+            work.summed.resize(n, T::zero());
+            &mut work.summed
+        } else {
+            &mut s.rho_new
+        };
+        operator::density_and_factors(
             &s.exec,
             &s.model,
+            &s.walls,
             disp,
             &s.x,
             &s.m,
             &s.neighbours,
-            &mut s.dfsph.grads,
+            &s.wall,
+            operator::FactorsOut {
+                rho,
+                grads: &mut work.grads,
+                total: &mut work.total,
+                diag: &mut work.diag,
+            },
         );
-        let mut total = std::mem::take(&mut s.dfsph.total);
-        total.resize(n, SVector::zeros());
-        let mut diag = std::mem::take(&mut s.dfsph.diag);
-        operator_of!(s).diagonal(&mut diag, &mut total);
-        s.dfsph.diag = diag;
-        s.dfsph.total = total;
         Ok(())
     }
     with_displacement!(s, run)
@@ -863,31 +872,6 @@ fn density_finish<T: Real, const D: usize, X: Executor>(
     Ok(())
 }
 
-/// Stage, with the continuity density: the summed densities into
-/// `dfsph.summed`, for the divergence solve's test of particles short of
-/// neighbours ([`SPARSE`]); the step's density is the transported one.
-fn summed_density<T: Real, const D: usize, X: Executor>(
-    s: &mut CpuSolver<T, D, X>,
-) -> Result<(), SolverError> {
-    fn run<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
-        s: &mut CpuSolver<T, D, X>,
-        disp: P,
-    ) -> Result<(), SolverError> {
-        let (model, walls) = (&s.model, &s.walls);
-        let (x, m, nb, wall) = (&s.x, &s.m, &s.neighbours, &s.wall);
-        s.dfsph.summed.resize(x.len(), T::zero());
-        s.exec.for_chunks(&mut s.dfsph.summed, |start, rho| {
-            for (k, rho) in rho.iter_mut().enumerate() {
-                let i = start + k;
-                let w = wall.get(i).and_then(Option::as_ref);
-                *rho = crate::physics::density(model, disp, walls, i, nb.of(i), x, m, w);
-            }
-        });
-        Ok(())
-    }
-    with_displacement!(s, run)
-}
-
 /// Stage, with the continuity density: the density transported over the
 /// step by the pressure system's own divergence, `rho^{n+1} = rho^n + dt D
 /// v^{n+1}` (the operator at the step's positions, walls included), into
@@ -939,8 +923,11 @@ mod tests {
             CpuSolver::<f64, 2, Serial>::new(&scene, Serial).unwrap_or_else(|e| panic!("{e}"));
         s.current.number = 1;
         s.neighbour_stage();
-        s.density_stage();
-        for stage in [factors, non_pressure_forces, CpuSolver::time_step_stage] {
+        for stage in [
+            density_and_factors,
+            non_pressure_forces,
+            CpuSolver::time_step_stage,
+        ] {
             stage(&mut s).unwrap_or_else(|e| panic!("{e}"));
         }
         s

@@ -29,21 +29,29 @@ pub(crate) fn for_model<T: Real, const D: usize, X: Executor>(
     }
 }
 
-/// The stages wcsph and DFSPH open every step with: reorder, neighbours
-/// (and wall samples), density (summed, or the continuity equation's
-/// carried), and its check before anything moves.
+/// The stages wcsph opens every step with: reorder, neighbours (and wall
+/// samples), density (summed, or the continuity equation's carried), and
+/// its check before anything moves.
 pub(crate) fn summed_density_opening<T: Real, const D: usize, X: Executor>()
 -> Vec<Node<CpuSolver<T, D, X>>> {
+    opening(Node::stage("density", |s| {
+        s.density_stage();
+        Ok(())
+    }))
+}
+
+/// The opening with `density` as its density stage (DFSPH's sums the
+/// density in its pass over the pairs, with its factors).
+pub(crate) fn opening<T: Real, const D: usize, X: Executor>(
+    density: Node<CpuSolver<T, D, X>>,
+) -> Vec<Node<CpuSolver<T, D, X>>> {
     vec![
         Node::stage("reorder", CpuSolver::reorder_stage),
         Node::stage("neighbours", |s| {
             s.neighbour_stage();
             Ok(())
         }),
-        Node::stage("density", |s| {
-            s.density_stage();
-            Ok(())
-        }),
+        density,
         Node::stage("check density", CpuSolver::check_density_stage),
     ]
 }

@@ -43,19 +43,19 @@
 //! |grad W_ij|^2)`.
 //!
 //! The particles do not move within a step's solves, so each pair's
-//! `m_j grad W_ij` is evaluated once per step ([`pair_gradients`], in the
-//! factors stage) and every product with `A` reads it back in neighbour
+//! `m_j grad W_ij` is evaluated once per step ([`density_and_factors`], in the
+//! pass that sums the density) and every product with `A` reads it back in neighbour
 //! order (half the dam break's stepping time against evaluating the
 //! kernel in place; the mass inside saves a gather and a product per pair
 //! on each of the iteration's two passes). Each particle's own share of
 //! both sums, `kappa_i S_i` and `u_i . S_i` with `S_i = sum_j m_j grad
-//! W_ij + 2 rho0 grad Gamma_i` (its total gradient, [`Operator::diagonal`]
+//! W_ij + 2 rho0 grad Gamma_i` (its total gradient, [`density_and_factors`]
 //! stores it), is taken once per particle, so that a pair costs one
 //! gather and one product: `(G kappa)_i = kappa_i S_i + sum_j kappa_j m_j
 //! grad W_ij`, `(D u)_i = u_i . S_i - sum_j u_j . m_j grad W_ij`. The
 //! particle's own entry in its list has a zero gradient and adds nothing.
 
-use crate::executor::{CHUNK, Executor, chunk_range};
+use crate::executor::{CHUNK, Executor};
 use crate::neighbour_search::NeighbourList;
 use crate::physics::for_each_pair;
 use nalgebra::SVector;
@@ -72,90 +72,146 @@ pub const WALL_MIRROR: f64 = 2.0;
 /// What the operator reads of the solver, borrowed for one stage.
 pub(crate) struct Operator<'a, T: Real, const D: usize, X> {
     pub exec: &'a X,
-    pub walls: &'a Walls<T, D>,
     pub m: &'a [T],
     pub neighbours: &'a NeighbourList,
-    pub wall: &'a [Option<WallSample<T, D>>],
     /// Each pair's `m_j grad W_ij`, per chunk of [`CHUNK`] particles in
-    /// neighbour-list order ([`pair_gradients`]): the positions do not
+    /// neighbour-list order ([`density_and_factors`]): the positions do not
     /// move within a step's solves, so the kernel is evaluated once per
     /// step instead of twice per iteration.
     pub grads: &'a [Vec<SVector<T, D>>],
     /// Each particle's total gradient `S_i = sum_j m_j grad W_ij + 2 rho0
-    /// grad Gamma_i`, from [`Operator::diagonal`].
+    /// grad Gamma_i`, from [`density_and_factors`].
     pub total: &'a [SVector<T, D>],
 }
 
-/// Every pair's `m_j grad W_ij` of the density kernel (zero for the
-/// particle itself), per chunk of [`CHUNK`] particles, in neighbour-list
-/// order.
-pub(crate) fn pair_gradients<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+/// The step's pass over the pairs, before the solves: each particle's
+/// summed density into `rho` (the fluid's share and the density-map wall's
+/// once, as [`crate::physics::density`] sums it), every pair's `m_j grad
+/// W_ij` of the density kernel into `grads` (zero for the particle itself;
+/// per chunk of [`CHUNK`] particles, in neighbour-list order), each
+/// particle's total gradient `S_i = sum_j m_j grad W_ij + 2 rho0 grad
+/// Gamma_i` into `total` and its `A_ii / dt^2 = |S_i|^2 + m_i sum_j m_j
+/// |grad W_ij|^2` into `diag`.
+///
+/// One walk over each particle's neighbours serves all four: the pair's
+/// displacement, distance and square root are taken once, where the
+/// summed density, the gradient cache and the diagonal each took them
+/// (or read the cache back) in a pass of their own. The sums run in the
+/// same order as those passes did, so every value is bitwise the same.
+#[allow(clippy::too_many_arguments)] // the particle state, split by field
+pub(crate) fn density_and_factors<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
     exec: &X,
     model: &Model<T, D>,
+    walls: &Walls<T, D>,
     disp: P,
     x: &[SVector<T, D>],
     m: &[T],
     neighbours: &NeighbourList,
-    out: &mut Vec<Vec<SVector<T, D>>>,
+    wall: &[Option<WallSample<T, D>>],
+    out: FactorsOut<'_, T, D>,
 ) {
     let n = x.len();
-    out.resize_with(n.div_ceil(CHUNK), Vec::new);
-    exec.for_each(out, |c, buf| {
-        buf.clear();
-        model.density.kernel.visit(FillGradients {
+    let FactorsOut {
+        rho,
+        grads,
+        total,
+        diag,
+    } = out;
+    grads.resize_with(n.div_ceil(CHUNK), Vec::new);
+    let mut chunks: Vec<ChunkOut<'_, T, D>> = grads
+        .iter_mut()
+        .zip(rho.chunks_mut(CHUNK))
+        .zip(total.chunks_mut(CHUNK))
+        .zip(diag.chunks_mut(CHUNK))
+        .map(|(((grads, rho), total), diag)| ChunkOut {
+            grads,
+            rho,
+            total,
+            diag,
+        })
+        .collect();
+    exec.for_each(&mut chunks, |c, chunk| {
+        chunk.grads.clear();
+        model.density.kernel.visit(FillChunk {
             disp,
-            range: chunk_range(c, n),
+            start: c * CHUNK,
+            walls,
             neighbours,
+            wall,
             x,
             m,
-            buf,
+            out: chunk,
         });
     });
 }
 
-/// Fills one chunk's pair gradients, monomorphised per kernel.
-struct FillGradients<'a, T: Real, const D: usize, P> {
+/// Where [`density_and_factors`] writes: whole arrays of `n`.
+pub(crate) struct FactorsOut<'a, T, const D: usize> {
+    pub rho: &'a mut [T],
+    pub grads: &'a mut Vec<Vec<SVector<T, D>>>,
+    pub total: &'a mut [SVector<T, D>],
+    pub diag: &'a mut [T],
+}
+
+/// One chunk's share of [`FactorsOut`].
+struct ChunkOut<'a, T, const D: usize> {
+    grads: &'a mut Vec<SVector<T, D>>,
+    rho: &'a mut [T],
+    total: &'a mut [SVector<T, D>],
+    diag: &'a mut [T],
+}
+
+/// Fills one chunk, monomorphised per kernel.
+struct FillChunk<'a, 'o, T: Real, const D: usize, P> {
     disp: P,
-    range: std::ops::Range<usize>,
+    start: usize,
+    walls: &'a Walls<T, D>,
     neighbours: &'a NeighbourList,
+    wall: &'a [Option<WallSample<T, D>>],
     x: &'a [SVector<T, D>],
     m: &'a [T],
-    buf: &'a mut Vec<SVector<T, D>>,
+    out: &'o mut ChunkOut<'a, T, D>,
 }
 
 impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D>
-    for FillGradients<'_, T, D, P>
+    for FillChunk<'_, '_, T, D, P>
 {
     type Output = ();
     fn visit<K: Kernel<T, D>>(self, kernel: &K) {
-        for i in self.range {
+        let (m, out) = (self.m, self.out);
+        for k in 0..out.rho.len() {
+            let i = self.start + k;
+            let (mut rho, mut sum, mut sum2) = (T::zero(), SVector::zeros(), T::zero());
             for_each_pair(self.disp, self.x[i], self.neighbours.of(i), self.x, |p| {
-                self.buf.push(if p.j == i {
+                let d = p.d2.sqrt();
+                rho += m[p.j] * kernel.w(d);
+                let g = if p.j == i {
                     SVector::zeros()
                 } else {
-                    p.r * (kernel.grad_factor(p.d2.sqrt()) * self.m[p.j])
-                });
+                    p.r * (kernel.grad_factor(d) * m[p.j])
+                };
+                out.grads.push(g);
+                sum += g;
+                sum2 += g.norm_squared() / m[p.j];
             });
+            let w = self.wall.get(i).and_then(Option::as_ref);
+            if let Some(w) = w {
+                rho += self.walls.density(w);
+            }
+            let wall_gradient = w.map_or_else(SVector::zeros, |w| {
+                self.walls.density_gradient(w) * T::of(WALL_MIRROR)
+            });
+            out.rho[k] = rho;
+            out.total[k] = sum + wall_gradient;
+            out.diag[k] = out.total[k].norm_squared() + m[i] * sum2;
         }
     }
 }
 
 impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
-    fn wall(&self, i: usize) -> Option<&WallSample<T, D>> {
-        self.wall.get(i).and_then(Option::as_ref)
-    }
-
-    /// `2 rho0 grad Gamma_i`, the mirrored wall's (zero away from the
-    /// walls).
-    fn wall_gradient(&self, i: usize) -> SVector<T, D> {
-        self.wall(i).map_or_else(SVector::zeros, |w| {
-            self.walls.density_gradient(w) * T::of(WALL_MIRROR)
-        })
-    }
-
     /// Runs `sum` over particle `i`'s neighbours `nb` with each pair's `m_j
     /// grad W_ij` from `grads`, `i`'s slice of its chunk's cache (the
-    /// particle's own entry is zero: [`pair_gradients`]).
+    /// particle's own entry is zero: [`density_and_factors`]).
     #[inline]
     fn pairs<S: PairSum<T, D>>(nb: &[u32], grads: &[SVector<T, D>], mut sum: S) -> S::Output {
         for (&j, g) in nb.iter().zip(grads) {
@@ -196,27 +252,6 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
             f(k, i, nb, &buf[at..at + nb.len()]);
             at += nb.len();
         }
-    }
-
-    /// Every particle's `A_ii / dt^2` into `out` and its total gradient
-    /// `S_i` into `total` (what [`Operator::total`] then reads).
-    pub fn diagonal(&self, out: &mut [T], total: &mut [SVector<T, D>]) {
-        let m = self.m;
-        self.exec.for_chunks2(out, total, |start, out, total| {
-            self.chunk(start, out.len(), |k, i, nb, grads| {
-                let (sum, sum2) = Self::pairs(
-                    nb,
-                    grads,
-                    Diagonal {
-                        m,
-                        sum: SVector::zeros(),
-                        sum2: T::zero(),
-                    },
-                );
-                total[k] = sum + self.wall_gradient(i);
-                out[k] = total[k].norm_squared() + m[i] * sum2;
-            });
-        });
     }
 
     /// Every particle's pressure acceleration `-(G kappa)_i`.
@@ -267,26 +302,6 @@ trait PairSum<T: Real, const D: usize> {
     type Output;
     fn pair(&mut self, j: usize, grad_w: SVector<T, D>);
     fn done(self) -> Self::Output;
-}
-
-/// `(sum_j m_j grad W_ij, sum_j m_j |grad W_ij|^2)` from `g = m_j grad
-/// W_ij`.
-struct Diagonal<'a, T, const D: usize> {
-    m: &'a [T],
-    sum: SVector<T, D>,
-    sum2: T,
-}
-
-impl<T: Real, const D: usize> PairSum<T, D> for Diagonal<'_, T, D> {
-    type Output = (SVector<T, D>, T);
-    #[inline(always)]
-    fn pair(&mut self, j: usize, g: SVector<T, D>) {
-        self.sum += g;
-        self.sum2 += g.norm_squared() / self.m[j];
-    }
-    fn done(self) -> Self::Output {
-        (self.sum, self.sum2)
-    }
 }
 
 /// `sum_j kappa_j m_j grad W_ij`.
