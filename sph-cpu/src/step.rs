@@ -77,8 +77,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
     /// pressure formed when the density was): both are copied.
     pub fn density_stage(&mut self) {
         if self.model.density.continuity.is_some() {
-            self.rho_new.clone_from(&self.rho);
-            self.p_new.clone_from(&self.p);
+            self.carry_density();
             return;
         }
         let domain = self.model.domain;
@@ -87,6 +86,13 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         } else {
             self.summed_density(OpenAxes);
         }
+    }
+
+    /// With the continuity density: the step starts from the carried
+    /// densities and pressures.
+    pub(crate) fn carry_density(&mut self) {
+        self.rho_new.clone_from(&self.rho);
+        self.p_new.clone_from(&self.p);
     }
 
     /// The summed densities and their pressures (by the equation of

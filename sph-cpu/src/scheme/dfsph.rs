@@ -194,7 +194,7 @@ pub(crate) struct DfsphWork<T, const D: usize> {
     pub diag: Vec<T>,
     /// The step's pair gradients ([`operator::density_and_factors`]).
     pub grads: Vec<Vec<SVector<T, D>>>,
-    /// Each particle's total gradient `S_i` ([`Operator::diagonal`]).
+    /// Each particle's total gradient `S_i` ([`operator::density_and_factors`]).
     pub total: Vec<SVector<T, D>>,
     /// The solve's source `b` (density units).
     pub source: Vec<T>,
@@ -334,6 +334,10 @@ fn density_and_factors<T: Real, const D: usize, X: Executor>(
         disp: P,
     ) -> Result<(), SolverError> {
         let n = s.x.len();
+        let continuity = s.model.density.continuity.is_some();
+        if continuity {
+            s.carry_density();
+        }
         let work = &mut s.dfsph;
         work.diag.resize(n, T::zero());
         work.total.resize(n, SVector::zeros());
@@ -342,9 +346,7 @@ fn density_and_factors<T: Real, const D: usize, X: Executor>(
         work.prev.resize(n, T::zero());
         work.ap.resize(n, SVector::zeros());
         work.r.resize(n, T::zero());
-        let rho = if s.model.density.continuity.is_some() {
-            s.rho_new.clone_from(&s.rho);
-            s.p_new.clone_from(&s.p);
+        let rho = if continuity {
             work.summed.resize(n, T::zero());
             &mut work.summed
         } else {
@@ -1222,5 +1224,17 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn the_fused_pass_sums_the_density_as_the_density_stage_does() {
+        // The tank's walls take part in both sums; the pass over the pairs
+        // that also fills the factors must leave the same densities, bit
+        // for bit, as the density stage's own sum.
+        let mut s = prepared();
+        let fused = s.rho_new.clone();
+        s.density_stage();
+        assert!(s.wall.iter().any(Option::is_some), "the walls take part");
+        assert_eq!(fused, s.rho_new);
     }
 }

@@ -229,29 +229,15 @@ impl<T: Real, const D: usize, X: Executor> Operator<'_, T, D, X> {
         f: impl Fn(usize, &[u32], &[SVector<T, D>], &mut A) + Sync + Send,
     ) {
         self.exec.for_chunks(out, |start, out| {
-            self.chunk(start, out.len(), |k, i, nb, grads| {
-                f(i, nb, grads, &mut out[k])
-            });
+            let buf = &self.grads[start / CHUNK];
+            let mut at = 0;
+            for (k, o) in out.iter_mut().enumerate() {
+                let i = start + k;
+                let nb = self.neighbours.of(i);
+                f(i, nb, &buf[at..at + nb.len()], o);
+                at += nb.len();
+            }
         });
-    }
-
-    /// Calls `f(k, i, nb_i, grads_i)` for the `len` particles of the chunk
-    /// that starts at `start`, `k` the particle's place in the chunk.
-    #[inline]
-    fn chunk(
-        &self,
-        start: usize,
-        len: usize,
-        mut f: impl FnMut(usize, usize, &[u32], &[SVector<T, D>]),
-    ) {
-        let buf = &self.grads[start / CHUNK];
-        let mut at = 0;
-        for k in 0..len {
-            let i = start + k;
-            let nb = self.neighbours.of(i);
-            f(k, i, nb, &buf[at..at + nb.len()]);
-            at += nb.len();
-        }
     }
 
     /// Every particle's pressure acceleration `-(G kappa)_i`.
