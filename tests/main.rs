@@ -13,3 +13,4 @@ mod hydrostatic_tank;
 mod parallel_path_parity;
 mod particle_volume;
 mod precision_divergence;
+mod viscous_shear_wave;

@@ -12,7 +12,7 @@ mod terms;
 mod time_stepping;
 mod walls;
 
-pub use terms::{Continuity, DensityModel, PressureModel, Viscosity};
+pub use terms::{Continuity, DensityModel, MORRIS_ETA2, PressureModel, Viscosity};
 pub use time_stepping::TimeStepping;
 pub use walls::{FrictionModel, WallKind, WallsModel};
 

@@ -478,6 +478,7 @@ fn scene_with<const D: usize>() -> impl Strategy<Value = Scene> {
     let viscosity = prop_oneof![
         Just(ViscositySpec::None),
         (0.0..10.0f64).prop_map(|mu| ViscositySpec::Mueller { mu }),
+        (0.0..1e-2f64).prop_map(|nu| ViscositySpec::Morris { nu }),
         (0.0..1.0f64, 0.0..1.0f64)
             .prop_map(|(alpha, beta)| ViscositySpec::Monaghan { alpha, beta }),
     ];

@@ -44,7 +44,7 @@ pub struct Params {
     pub h_sq: f32,
     /// Rest density.
     pub rest_density: f32,
-    /// Mueller viscosity mu.
+    /// The viscosity: Mueller's dynamic mu, or Morris's kinematic nu.
     pub mu: f32,
     /// Monaghan alpha.
     pub alpha: f32,
@@ -150,6 +150,8 @@ impl Params {
                 p.mu = *mu;
                 p.kv = coefficients(kernel.kind())?;
             }
+            // The one viscosity slot: Mueller's dynamic, Morris's kinematic.
+            Some(Viscosity::Morris { nu }) => p.mu = *nu,
             Some(Viscosity::Monaghan { alpha, beta }) => {
                 p.alpha = *alpha;
                 p.beta = *beta;

@@ -170,6 +170,10 @@ impl ShaderDefs {
                 d.flag("VISCOSITY_MUELLER");
                 d.flag(&format!("VISCOSITY_{}", kernel_def(kernel.kind())));
             }
+            Some(Viscosity::Morris { .. }) => {
+                d.flag("VISCOSITY");
+                d.flag("VISCOSITY_MORRIS");
+            }
             Some(Viscosity::Monaghan { .. }) => {
                 d.flag("VISCOSITY");
                 d.flag("VISCOSITY_MONAGHAN");

@@ -26,7 +26,7 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
-mod backends;
+pub(crate) mod backends;
 mod dfsph;
 mod hard_cases;
 mod hydrostatic_settling;

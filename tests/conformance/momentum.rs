@@ -22,7 +22,7 @@ use sph::core::scene::{
 /// A 12 x 12 block, each particle its own one-particle block so that it
 /// gets its own pseudo-random velocity (the lattice, ids and masses of one
 /// 12 x 12 block).
-fn free_block(form: PressureForm, density: DensitySpec) -> Scene {
+fn free_block(form: PressureForm, density: DensitySpec, viscosity: ViscositySpec) -> Scene {
     let mut s =
         Scene::from_toml_str(include_str!("../../sph-core/tests/data/minimal_2d.toml")).unwrap();
     let spacing = 0.02;
@@ -47,7 +47,7 @@ fn free_block(form: PressureForm, density: DensitySpec) -> Scene {
     s.physics.gravity = vec![0.0, 0.0];
     s.physics.pressure_form = Some(form);
     s.physics.density = density;
-    s.physics.viscosity = ViscositySpec::Mueller { mu: 0.5 };
+    s.physics.viscosity = viscosity;
     // The geometry only bounds statistics; with model none there are no
     // wall forces at all.
     s.boundary.geometry = SdfSpec::InsideBox {
@@ -60,8 +60,13 @@ fn free_block(form: PressureForm, density: DensitySpec) -> Scene {
 }
 
 /// Relative momentum drift `max_t |P(t) - P(0)| / max_t sum m |v|`.
-fn drift(subject: &Subject, form: PressureForm, density: DensitySpec) -> f64 {
-    let scene = free_block(form, density);
+fn drift(
+    subject: &Subject,
+    form: PressureForm,
+    density: DensitySpec,
+    viscosity: ViscositySpec,
+) -> f64 {
+    let scene = free_block(form, density, viscosity);
     let masses: Vec<f64> = scene.particles::<f64, 2>().masses;
     let mut solver = subject.builder.build::<2>(&scene).unwrap();
     let p0 = solver.snapshot().unwrap().momentum(&masses);
@@ -82,19 +87,22 @@ fn drift(subject: &Subject, form: PressureForm, density: DensitySpec) -> f64 {
     assert!(scale > 0.0);
     let d = worst / scale;
     eprintln!(
-        "{}: {form:?}, {density:?}: relative drift {d:e}",
+        "{}: {form:?}, {density:?}, {viscosity:?}: relative drift {d:e}",
         subject.label
     );
     d
 }
 
-fn conserves(form: PressureForm, density: DensitySpec) {
+/// Mueller et al.'s viscosity, as every case but Morris's has.
+const MUELLER: ViscositySpec = ViscositySpec::Mueller { mu: 0.5 };
+
+fn conserves(form: PressureForm, density: DensitySpec, viscosity: ViscositySpec) {
     for subject in backends::all() {
-        let d = drift(&subject, form, density);
+        let d = drift(&subject, form, density, viscosity);
         let bound = 1e-12 * subject.epsilon_ratio();
         assert!(
             d < bound,
-            "{}: {form:?}, {density:?}: relative momentum drift {d:e} (bound {bound:e})",
+            "{}: {form:?}, {density:?}, {viscosity:?}: relative momentum drift {d:e} (bound {bound:e})",
             subject.label
         );
     }
@@ -102,12 +110,12 @@ fn conserves(form: PressureForm, density: DensitySpec) {
 
 #[test]
 fn symmetric_form_conserves_momentum_to_round_off() {
-    conserves(PressureForm::Symmetric, DensitySpec::Summation);
+    conserves(PressureForm::Symmetric, DensitySpec::Summation, MUELLER);
 }
 
 #[test]
 fn seed_form_conserves_momentum_to_round_off() {
-    conserves(PressureForm::Seed, DensitySpec::Summation);
+    conserves(PressureForm::Seed, DensitySpec::Summation, MUELLER);
 }
 
 #[test]
@@ -120,5 +128,18 @@ fn continuity_density_conserves_momentum_to_round_off() {
             delta: 0.1,
             dissipative: false,
         },
+        MUELLER,
+    );
+}
+
+#[test]
+fn morris_viscosity_conserves_momentum_to_round_off() {
+    // Morris et al.'s pair weight m_i m_j (rho_i + rho_j) / (rho_i rho_j)
+    // times (v_i - v_j) is antisymmetric: the laminar viscosity conserves
+    // momentum as Mueller's does (the same kinematic viscosity, mu / rho0).
+    conserves(
+        PressureForm::Symmetric,
+        DensitySpec::Summation,
+        ViscositySpec::Morris { nu: 5e-4 },
     );
 }

@@ -55,6 +55,8 @@ impl<T: Real, const D: usize> Model<T, D> {
                 mu: T::of(mu),
                 kernel: AnyLaplacianKernel::new(ph.kernels.viscosity, h)?,
             }),
+            ViscositySpec::Morris { nu: 0.0 } => None,
+            ViscositySpec::Morris { nu } => Some(Viscosity::Morris { nu: T::of(nu) }),
             ViscositySpec::Monaghan { alpha, beta } if alpha == 0.0 && beta == 0.0 => None,
             ViscositySpec::Monaghan { alpha, beta } => Some(Viscosity::Monaghan {
                 alpha: T::of(alpha),

@@ -48,6 +48,10 @@ pub struct PressureModel<T, const D: usize> {
     pub form: PressureForm,
 }
 
+/// Morris et al.'s (1997) regulariser over `h^2` (`h` the support
+/// radius): `eta = 0.1 h_s` with `h_s = h / 2` their smoothing length.
+pub const MORRIS_ETA2: f64 = 0.0025;
+
 /// The viscosity term.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Viscosity<T, const D: usize> {
@@ -57,6 +61,13 @@ pub enum Viscosity<T, const D: usize> {
         mu: T,
         /// The Laplacian kernel.
         kernel: AnyLaplacianKernel<T, D>,
+    },
+    /// Morris, Fox & Zhu 1997 laminar viscosity on the pressure kernel's
+    /// gradient: `nu sum m_j (rho_i + rho_j) / (rho_i rho_j) r_ij^2 gf /
+    /// (r_ij^2 + eta^2) (v_i - v_j)`, `eta^2` = [`MORRIS_ETA2`] `h^2`.
+    Morris {
+        /// Kinematic viscosity, > 0.
+        nu: T,
     },
     /// Monaghan 1992 artificial viscosity on the pressure kernel's
     /// gradient (not both coefficients zero).
@@ -74,6 +85,7 @@ impl<T: Real, const D: usize> Viscosity<T, D> {
     pub fn name(&self) -> &'static str {
         match self {
             Viscosity::Mueller { .. } => "mueller",
+            Viscosity::Morris { .. } => "morris",
             Viscosity::Monaghan { .. } => "monaghan",
         }
     }

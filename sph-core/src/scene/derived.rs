@@ -47,6 +47,7 @@ impl Scene {
         let ph = &self.physics;
         let bulk = match ph.viscosity {
             ViscositySpec::Mueller { mu } => mu / ph.rest_density,
+            ViscositySpec::Morris { nu } => nu,
             ViscositySpec::Monaghan { alpha, .. } => {
                 alpha * ph.smoothing_length * self.sound_speed()
                     / (2.0 * (self.dimension as f64 + 2.0))

@@ -256,6 +256,14 @@ pub enum ViscositySpec {
         /// Dynamic viscosity mu >= 0.
         mu: f64,
     },
+    /// The laminar viscosity of Morris, Fox & Zhu (1997): `nu sum m_j
+    /// (rho_i + rho_j) / (rho_i rho_j) (r_ij . grad W_ij) / (r_ij^2 +
+    /// eta^2) v_ij`, a Laplacian that converges to the Navier-Stokes term
+    /// `nu lap v` (on the pressure kernel; `eta^2 = 0.01 (h / 2)^2`).
+    Morris {
+        /// Kinematic viscosity nu >= 0, m^2/s (water: 1e-6).
+        nu: f64,
+    },
     /// Monaghan (1992) artificial viscosity, with `alpha` (linear) and
     /// `beta` (quadratic, default 0) terms.
     Monaghan {

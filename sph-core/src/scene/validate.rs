@@ -237,6 +237,7 @@ impl Scene {
         match ph.viscosity {
             ViscositySpec::None => {}
             ViscositySpec::Mueller { mu } => p.non_negative("physics.viscosity.mu", mu),
+            ViscositySpec::Morris { nu } => p.non_negative("physics.viscosity.nu", nu),
             ViscositySpec::Monaghan { alpha, beta } => {
                 p.non_negative("physics.viscosity.alpha", alpha);
                 p.non_negative("physics.viscosity.beta", beta);
@@ -329,7 +330,7 @@ impl Scene {
                 if matches!(ph.viscosity, ViscositySpec::Monaghan { .. }) {
                     p.push(
                         "physics.viscosity",
-                        format!("`monaghan` {unused}: its artificial viscosity needs a speed of sound, which DFSPH has none of; use {{ type = \"mueller\", mu = ... }} or \"none\""),
+                        format!("`monaghan` {unused}: its artificial viscosity needs a speed of sound, which DFSPH has none of; use {{ type = \"morris\", nu = ... }}, {{ type = \"mueller\", mu = ... }} or \"none\""),
                     );
                 }
             }

@@ -4,7 +4,7 @@
 use nalgebra::SVector;
 use sph_core::Real;
 use sph_core::kernels::KernelLaplacian;
-use sph_core::model::Viscosity;
+use sph_core::model::{MORRIS_ETA2, Viscosity};
 use sph_core::scene::PressureForm;
 
 /// Read-only particle state the force terms need.
@@ -92,7 +92,11 @@ pub fn pressure_acceleration<T: Real, const D: usize>(
 }
 
 /// Pair `(i, j)`'s share of the viscosity sum, without Mueller's `mu /
-/// rho_i`: Mueller et al. (2003) `(v_j - v_i) m_j / rho_j lap W_ij`, or
+/// rho_i` or Morris's `nu`: Mueller et al. (2003) `(v_j - v_i) m_j / rho_j
+/// lap W_ij`; Morris, Fox & Zhu (1997) `m_j (rho_i + rho_j) / (rho_i
+/// rho_j) r^2 gf / (r^2 + eta^2) (v_i - v_j)` (`r . grad W_ij = r^2 gf`,
+/// `eta^2 = MORRIS_ETA2 h^2`, a difference Laplacian that is exact for
+/// quadratic fields on a symmetric neighbourhood); or
 /// Monaghan's (1992) `-m_j Pi_ij grad W_ij` with `Pi_ij = (-alpha c mu +
 /// beta mu^2) / rho_bar`, `mu = h min(v_ij . r_ij, 0) / (r^2 + eps2)`,
 /// `eps2 = 0.01 h^2` (passed in, formed once per particle).
@@ -110,6 +114,12 @@ pub fn viscosity_pair<T: Real, const D: usize>(
     match visc {
         Viscosity::Mueller { kernel, .. } => {
             (s.v[j] - own.v) * (s.volume[j] * kernel.laplacian_w(d))
+        }
+        Viscosity::Morris { .. } => {
+            let rho_j = s.rho[j];
+            let eta2 = h * h * T::of(MORRIS_ETA2);
+            let w = s.m[j] * (own.rho + rho_j) / (own.rho * rho_j) * d2 * gf / (d2 + eta2);
+            (own.v - s.v[j]) * w
         }
         Viscosity::Monaghan { alpha, beta } => {
             // Written with one division and no branch (approaching and
@@ -133,6 +143,7 @@ pub fn viscosity_acceleration<T: Real, const D: usize>(
 ) -> SVector<T, D> {
     match visc {
         Viscosity::Mueller { mu, .. } => sum * (*mu / rho_i),
+        Viscosity::Morris { nu } => sum * *nu,
         Viscosity::Monaghan { .. } => sum,
     }
 }

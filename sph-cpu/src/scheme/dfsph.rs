@@ -34,7 +34,8 @@ use crate::physics::{Own, State, for_each_pair, viscosity_acceleration, viscosit
 use nalgebra::SVector;
 use operator::Operator;
 use sph_boundaries::WallModel;
-use sph_core::model::{Dfsph, Model, SchemeKind};
+use sph_core::kernels::Kernel;
+use sph_core::model::{Dfsph, Model, SchemeKind, Viscosity};
 use sph_core::scene::LinearSolver;
 use sph_core::{Displace, OpenAxes, Real, SolveStats, SolverError};
 
@@ -407,6 +408,7 @@ fn non_pressure_forces<T: Real, const D: usize, X: Executor>(
         let (nb, wall, latest) = (&s.neighbours, &s.wall, &s.carried[..s.x.len()]);
         let h = model.h;
         let constants = (h, T::of(0.01) * h * h, model.sound_speed);
+        let morris = matches!(model.viscosity, Some(Viscosity::Morris { .. }));
         s.exec.for_chunks(&mut s.a, |start, out| {
             for (k, a) in out.iter_mut().enumerate() {
                 let i = start + k;
@@ -417,13 +419,20 @@ fn non_pressure_forces<T: Real, const D: usize, X: Executor>(
                     for_each_pair(disp, state.x[i], nb.of(i), state.x, |p| {
                         if p.j != i {
                             let d = p.d2.sqrt();
+                            // Morris's term takes the pressure kernel's
+                            // gradient; Mueller's its own Laplacian.
+                            let gf = if morris {
+                                model.pressure.kernel.grad_factor(d)
+                            } else {
+                                T::zero()
+                            };
                             sum += viscosity_pair(
                                 visc,
                                 &own,
                                 &state,
                                 p.j,
                                 &p.r,
-                                (p.d2, d, T::zero()),
+                                (p.d2, d, gf),
                                 constants,
                             );
                         }

@@ -1,7 +1,7 @@
 // The force terms (`sph_cpu::physics`), each a function of one pair or one
 // particle; the forces pass adds each with one line. Shader defs:
-// PRESSURE_SYMMETRIC (else the seed form), VISCOSITY_MUELLER or
-// VISCOSITY_MONAGHAN.
+// PRESSURE_SYMMETRIC (else the seed form), VISCOSITY_MUELLER,
+// VISCOSITY_MORRIS or VISCOSITY_MONAGHAN.
 #define_import_path sph::terms
 
 #import sph::params::params
@@ -32,8 +32,10 @@ fn pressure_acceleration(sum: vec#{DIM}<f32>, rhoi: f32) -> vec#{DIM}<f32> {
 }
 
 // Pair (i, j)'s share of the viscosity sum: Mueller et al. (2003)
-// (v_j - v_i) m_j / rho_j lap W_ij, or Monaghan's (1992) -m_j Pi_ij
-// grad W_ij.
+// (v_j - v_i) m_j / rho_j lap W_ij; Morris, Fox & Zhu (1997) m_j (rho_i +
+// rho_j) / (rho_i rho_j) r^2 gf / (r^2 + eta^2) (v_i - v_j), eta^2 =
+// MORRIS_ETA2 h^2 (sph_core::model::MORRIS_ETA2 = 0.0025); or Monaghan's
+// (1992) -m_j Pi_ij grad W_ij.
 fn viscosity_pair(
   i: u32,
   j: u32,
@@ -47,6 +49,10 @@ fn viscosity_pair(
   let rhoj = rho[j];
 #ifdef VISCOSITY_MUELLER
   return (velocity(j) - vi) * (mass[j] / rhoj * roles::viscosity_lap(d));
+#else ifdef VISCOSITY_MORRIS
+  let eta2 = 0.0025 * params.h * params.h;
+  let w = mass[j] * (rhoi + rhoj) / (rhoi * rhoj) * dist_sq * gf / (dist_sq + eta2);
+  return (vi - velocity(j)) * w;
 #else ifdef VISCOSITY_MONAGHAN
   let vr = min(dot(vi - velocity(j), r), 0.0);
   let rho_bar = (rhoi + rhoj) * 0.5;
@@ -62,6 +68,8 @@ fn viscosity_pair(
 fn viscosity_acceleration(sum: vec#{DIM}<f32>, rhoi: f32) -> vec#{DIM}<f32> {
 #ifdef VISCOSITY_MUELLER
   return sum * (params.mu / rhoi);
+#else ifdef VISCOSITY_MORRIS
+  return sum * params.mu;
 #else
   return sum;
 #endif
