@@ -12,5 +12,6 @@ mod gpu_backend;
 mod hydrostatic_tank;
 mod parallel_path_parity;
 mod particle_volume;
+mod periodic_domain;
 mod precision_divergence;
-mod viscous_shear_wave;
+pub(crate) mod viscous_shear_wave;

@@ -21,8 +21,8 @@ use crate::conformance::backends::{self, Subject};
 use sph::core::scene::{Scene, ViscositySpec};
 
 /// Spacing, particles per side, support radius (3 dx), kinematic viscosity.
-const DX: f64 = 2.5e-3;
-const N: usize = 60;
+pub const DX: f64 = 2.5e-3;
+pub const N: usize = 60;
 const NU: f64 = 1e-4;
 /// The wave's amplitude and wavelength (two across the block).
 const U: f64 = 1e-3;
@@ -30,6 +30,21 @@ const WAVELENGTH: f64 = N as f64 * DX / 2.0;
 const DURATION: f64 = 0.3;
 
 fn scene(pressure: &str) -> Scene {
+    scene_in(pressure, "")
+}
+
+/// The block filling `[0, N dx]^2`, both axes periodic: no edge at all.
+pub fn periodic_scene(pressure: &str) -> Scene {
+    let side = N as f64 * DX;
+    scene_in(
+        pressure,
+        &format!(
+            "[domain]\nlower = [0.0, 0.0]\nupper = [{side}, {side}]\nperiodic = [true, true]\n"
+        ),
+    )
+}
+
+fn scene_in(pressure: &str, domain: &str) -> Scene {
     let side = N as f64 * DX;
     let toml = format!(
         r#"
@@ -56,6 +71,7 @@ model = {{ type = "density-map" }}
 [time]
 duration = {DURATION}
 step = {{ type = "cfl", dt_min = 1e-7, dt_max = 2.5e-3 }}
+{domain}
 "#,
         o = DX / 2.0,
         h = 3.0 * DX,
@@ -64,12 +80,14 @@ step = {{ type = "cfl", dt_min = 1e-7, dt_max = 2.5e-3 }}
     Scene::from_toml_str(&toml).unwrap_or_else(|e| panic!("{e}"))
 }
 
-const WCSPH: &str = r#"eos = { type = "tait", sound_speed = 0.5, gamma = 7.0 }"#;
-const DFSPH: &str = r#"pressure = { type = "dfsph" }"#;
+pub const WCSPH: &str = r#"eos = { type = "tait", sound_speed = 0.5, gamma = 7.0 }"#;
+pub const DFSPH: &str = r#"pressure = { type = "dfsph" }"#;
 
 /// The fitted amplitude over the exact one after `DURATION`, and the
-/// largest transverse speed over U.
-fn decay(subject: &Subject, scene: &Scene) -> (f64, f64) {
+/// largest transverse speed over U, on the particles more than 4 h from
+/// the block's edges (open block) or on all of them (`periodic`), the
+/// wave riding on a uniform stream `stream` along x.
+pub fn decay(subject: &Subject, scene: &Scene, periodic: bool, stream: f64) -> (f64, f64) {
     let mut solver = subject
         .builder
         .build::<2>(scene)
@@ -78,13 +96,17 @@ fn decay(subject: &Subject, scene: &Scene) -> (f64, f64) {
     let mut state = solver.save_state().unwrap();
     for (x, v) in state.positions.iter().zip(state.velocities.iter_mut()) {
         // Rounded to f32, which every precision's state holds exactly.
-        v.x = f64::from((U * (k * x.y).sin()) as f32);
+        v.x = f64::from((stream + U * (k * x.y).sin()) as f32);
     }
     solver.restore_state(&state).unwrap();
     solver.advance_to(DURATION).unwrap();
     let t = solver.time();
     let s = solver.snapshot().unwrap();
-    let (lo, hi) = (4.0 * 3.0 * DX, N as f64 * DX - 4.0 * 3.0 * DX);
+    let (lo, hi) = if periodic {
+        (f64::NEG_INFINITY, f64::INFINITY)
+    } else {
+        (4.0 * 3.0 * DX, N as f64 * DX - 4.0 * 3.0 * DX)
+    };
     // Least squares for (a, b) in v_x = a sin(k y) + b cos(k y).
     let (mut ss, mut sc, mut cc, mut vs, mut vc) = (0.0, 0.0, 0.0, 0.0, 0.0);
     let mut transverse: f64 = 0.0;
@@ -92,7 +114,8 @@ fn decay(subject: &Subject, scene: &Scene) -> (f64, f64) {
         if (lo..hi).contains(&x.x) && (lo..hi).contains(&x.y) {
             let (sn, cs) = (k * x.y).sin_cos();
             (ss, sc, cc) = (ss + sn * sn, sc + sn * cs, cc + cs * cs);
-            (vs, vc) = (vs + v.x * sn, vc + v.x * cs);
+            let u = v.x - stream;
+            (vs, vc) = (vs + u * sn, vc + u * cs);
             transverse = transverse.max(v.y.abs());
         }
     }
@@ -102,15 +125,21 @@ fn decay(subject: &Subject, scene: &Scene) -> (f64, f64) {
     (a.hypot(b) / exact, transverse / U)
 }
 
-#[test]
-fn morris_viscosity_decays_the_shear_wave_at_the_exact_rate() {
-    for subject in backends::all() {
+/// The contract over `subjects`, WCSPH and DFSPH: the wave of `scene_of`
+/// (its pressure line given) at most 1 % off the exact amplitude, its
+/// transverse speed at most 5e-3 U ([`decay`]'s other arguments).
+pub fn decays_exactly(
+    what: &str,
+    subjects: &[Subject],
+    scene_of: fn(&str) -> Scene,
+    periodic: bool,
+    stream: f64,
+) {
+    for subject in subjects {
         for (name, pressure) in [("wcsph", WCSPH), ("dfsph", DFSPH)] {
-            let (ratio, transverse) = decay(&subject, &scene(pressure));
-            let label = format!("{} {name}", subject.label);
-            eprintln!(
-                "shear wave, Morris, {label}: amplitude / exact {ratio:.5}, transverse {transverse:.2e} U"
-            );
+            let (ratio, transverse) = decay(subject, &scene_of(pressure), periodic, stream);
+            let label = format!("{what}, {} {name}", subject.label);
+            eprintln!("{label}: amplitude / exact {ratio:.5}, transverse {transverse:.2e} U");
             assert!(
                 (ratio - 1.0).abs() <= 0.01,
                 "{label}: amplitude / exact = {ratio}"
@@ -124,12 +153,17 @@ fn morris_viscosity_decays_the_shear_wave_at_the_exact_rate() {
 }
 
 #[test]
+fn morris_viscosity_decays_the_shear_wave_at_the_exact_rate() {
+    decays_exactly("shear wave, Morris", &backends::all(), scene, false, 0.0);
+}
+
+#[test]
 fn mueller_viscosity_on_the_shear_wave_is_reported() {
     // Mueller et al.'s Laplacian-kernel viscosity at the same kinematic
     // viscosity (mu = rho0 nu), measured, not held to the target.
     let mut s = scene(WCSPH);
     s.physics.viscosity = ViscositySpec::Mueller { mu: 1000.0 * NU };
-    let (ratio, transverse) = decay(&backends::all()[0], &s);
+    let (ratio, transverse) = decay(&backends::all()[0], &s, false, 0.0);
     eprintln!(
         "shear wave, Mueller, wcsph: amplitude / exact {ratio:.5}, transverse {transverse:.2e} U"
     );

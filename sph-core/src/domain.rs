@@ -10,9 +10,11 @@ use nalgebra::SVector;
 /// [`displacement`](Self::displacement) (on the GPU, from the WGSL function
 /// of the same name in `shaders/domain.wgsl`): with a periodic axis it is
 /// the minimum image across the wrap, without one it is `x_i - x_j`
-/// exactly. Scenes cannot ask for periodic axes yet (that needs the
-/// neighbour search and the integrator to wrap as well); solvers built from
-/// a scene get [`Domain::open`].
+/// exactly. A scene asks for one with `[domain]`
+/// ([`crate::scene::DomainSpec`]); without it solvers get
+/// [`Domain::open`]. The CPU backends wrap their neighbour search and
+/// their positions ([`wrap`](Self::wrap)); the GPU backend refuses a
+/// periodic domain.
 ///
 /// # Example
 /// ```
@@ -135,6 +137,42 @@ impl<T: Real, const D: usize> Domain<T, D> {
             }
         }
         r
+    }
+
+    /// `x` brought into `[lower, upper)` on periodic axes (a particle that
+    /// left through one face comes back through the opposite one); other
+    /// axes unchanged. The identity, bit for bit, on a point already
+    /// inside.
+    ///
+    /// ```
+    /// use nalgebra::Vector2;
+    /// use sph_core::Domain;
+    /// let channel = Domain::new(Vector2::new(0.0, 0.0), Vector2::new(1.0, 1.0), [true, false]).unwrap();
+    /// let w: Vector2<f64> = channel.wrap(&Vector2::new(1.25, -0.5));
+    /// assert!((w.x - 0.25).abs() < 1e-12 && w.y == -0.5, "{w}");
+    /// assert_eq!(channel.wrap(&Vector2::new(0.5, 0.5)), Vector2::new(0.5, 0.5));
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn wrap(&self, x: &SVector<T, D>) -> SVector<T, D> {
+        let mut w = *x;
+        if self.any_periodic {
+            for k in 0..D {
+                if self.periodic[k] {
+                    let (lo, l) = (self.lower[k], self.period[k]);
+                    if w[k] < lo || w[k] >= lo + l {
+                        let turns = ((w[k] - lo) / l).floor();
+                        w[k] -= l * turns;
+                        // Rounding can land a point just below lower on
+                        // exactly upper.
+                        if w[k] >= lo + l {
+                            w[k] = lo;
+                        }
+                    }
+                }
+            }
+        }
+        w
     }
 
     /// `x_i - x_j` where no axis wraps: what [`displacement`](Self::displacement)

@@ -112,11 +112,6 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
     /// (what [`new`](Self::new) resolves from a scene).
     pub fn from_setup(setup: Setup<T, D>, exec: X) -> Result<Self, SolverError> {
         let Setup { model, particles } = setup;
-        if model.domain.is_periodic() {
-            return Err(SolverError::Unsupported(
-                "periodic domains: the CPU neighbour search does not wrap yet".into(),
-            ));
-        }
         let walls = Walls::new(&model.walls)?;
         let scheme = Arc::new(scheme::for_model(&model));
         let rest_density = model.rest_density;

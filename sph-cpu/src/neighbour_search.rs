@@ -102,6 +102,74 @@ impl<const D: usize> Grid<D> {
     }
 }
 
+/// Cells of side at least `h`: `floor(x / h)` on open axes; on a periodic
+/// axis of length `L`, `n = floor(L / h)` cells of side `L / n` counted
+/// from the domain's lower face, and a stencil cell past either end wraps
+/// to the other (with fewer than three cells the stencil meets a cell
+/// twice, and its bucket is visited once).
+struct Cells<T, const D: usize> {
+    hash: SpatialHash<T>,
+    periodic: [bool; D],
+    lower: SVector<T, D>,
+    /// Cells per periodic axis, and cells per unit length.
+    count: [i64; D],
+    per_length: [T; D],
+}
+
+impl<T: Real, const D: usize> Cells<T, D> {
+    fn new(domain: &Domain<T, D>, h: T, n: usize) -> Self {
+        let periodic = domain.periodic();
+        let (lower, upper) = (*domain.lower(), *domain.upper());
+        let count: [i64; D] = std::array::from_fn(|k| {
+            if periodic[k] {
+                ((upper[k] - lower[k]) / h).floor().as_f64().max(1.0) as i64
+            } else {
+                0
+            }
+        });
+        Self {
+            hash: SpatialHash::new(h, n),
+            periodic,
+            lower,
+            count,
+            per_length: std::array::from_fn(|k| {
+                if periodic[k] {
+                    T::of(count[k] as f64) / (upper[k] - lower[k])
+                } else {
+                    T::zero()
+                }
+            }),
+        }
+    }
+
+    #[inline]
+    fn cell(&self, x: &SVector<T, D>) -> Cell<D> {
+        let mut c = self.hash.cell(x);
+        for k in 0..D {
+            if self.periodic[k] {
+                let v = ((x[k] - self.lower[k]) * self.per_length[k])
+                    .floor()
+                    .as_f64() as i64;
+                c[k] = v.clamp(0, self.count[k] - 1);
+            }
+        }
+        c
+    }
+
+    /// Cell `c` moved by stencil offset `o`, wrapped on periodic axes.
+    #[inline]
+    fn offset(&self, c: &Cell<D>, o: &Cell<D>) -> Cell<D> {
+        std::array::from_fn(|k| {
+            let v = c[k].wrapping_add(o[k]);
+            if self.periodic[k] {
+                v.rem_euclid(self.count[k])
+            } else {
+                v
+            }
+        })
+    }
+}
+
 /// Builds the grid (count, exclusive prefix sum, scatter) and the neighbour
 /// lists of `x` for support `h` into `list`, reusing its storage; pair
 /// distances come from `domain` ([`Domain::displacement`]).
@@ -118,15 +186,17 @@ pub fn build<T: Real, const D: usize, X: Executor>(
     list: &mut NeighbourList,
 ) {
     let n = x.len();
-    let hash = SpatialHash::new(h, n);
+    let cells = Cells::new(domain, h, n);
+    let hash = cells.hash;
     grid.cells.resize(n, [0; D]);
     grid.buckets.resize(n, 0);
+    let cell_map = &cells;
     exec.for_chunks2(
         &mut grid.cells,
         &mut grid.buckets,
         |start, cells, buckets| {
             for k in 0..cells.len() {
-                cells[k] = hash.cell(&x[start + k]);
+                cells[k] = cell_map.cell(&x[start + k]);
                 buckets[k] = hash.bucket(&cells[k]) as u32;
             }
         },
@@ -167,7 +237,7 @@ pub fn build<T: Real, const D: usize, X: Executor>(
                 chunk.candidates.clear();
                 chunk.seen.clear();
                 for o in &offsets {
-                    let c: Cell<D> = std::array::from_fn(|k| ci[k].wrapping_add(o[k]));
+                    let c = cell_map.offset(&ci, o);
                     let b = hash.bucket(&c);
                     // Two stencil cells may share a bucket; visit it once.
                     if chunk.seen.contains(&b) {

@@ -3,7 +3,8 @@
 //! double loop finds them, for random, clustered, coincident, far-flung and
 //! negative-coordinate particles and for many particles in one cell, in 2D
 //! and 3D, f32 and f64; building twice gives the same lists in the same
-//! order, on either executor. A stencil missing a cell, a hash collision
+//! order, on either executor; in periodic boxes, the minimum image's set. A
+//! stencil missing a cell (or its wrap), a hash collision
 //! visited twice or a fixed per-cell capacity fails this.
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
@@ -129,4 +130,95 @@ fn thousands_of_particles_in_one_cell() {
     let list = list_of(&Serial, &x, 1.0);
     assert!((0..x.len()).all(|i| list.of(i).len() == 5000));
     assert_eq!(list.stats().max, 5000);
+}
+
+/// Periodic boxes: the lists equal the brute-force set under the minimum
+/// image, `|Domain::displacement(x_i, x_j)|^2 < h^2`, for random points in
+/// a box whose axes wrap or not (each periodic axis from 2 h, where the
+/// stencil meets a cell twice, to 9.3 h, where the last cell is wider), and
+/// again on rayon in the same order.
+fn check_periodic<const D: usize>(
+    points: &[[f64; D]],
+    lengths: [f64; D],
+    periodic: [bool; D],
+) -> Result<(), TestCaseError> {
+    let h = 1.0;
+    let lower = SVector::<f64, D>::from_fn(|k, _| -0.5 * lengths[k]);
+    let upper = SVector::<f64, D>::from_fn(|k, _| 0.5 * lengths[k]);
+    let domain = sph_core::Domain::new(lower, upper, periodic).unwrap();
+    // Points in [0, 1) scaled to the box on every axis.
+    let x: Vec<SVector<f64, D>> = points
+        .iter()
+        .map(|p| domain.wrap(&SVector::from_fn(|k, _| lower[k] + p[k] * lengths[k])))
+        .collect();
+    let mut list = NeighbourList::default();
+    build(&Serial, &domain, &x, h, &mut Grid::default(), &mut list);
+    for i in 0..x.len() {
+        let mut got: Vec<u32> = list.of(i).to_vec();
+        got.sort_unstable();
+        let want: Vec<u32> = (0..x.len() as u32)
+            .filter(|&j| domain.displacement(&x[i], &x[j as usize]).norm_squared() < h * h)
+            .collect();
+        prop_assert_eq!(&got, &want, "particle {} of {}", i, x.len());
+    }
+    let mut again = NeighbourList::default();
+    build(
+        &Rayon::with_threads(3).unwrap(),
+        &domain,
+        &x,
+        h,
+        &mut Grid::default(),
+        &mut again,
+    );
+    prop_assert_eq!(&again, &list, "rebuild on rayon gives a different order");
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn periodic_neighbours_are_brute_force_2d(
+        points in prop::collection::vec(proptest::array::uniform::<_, 2>(0.0..1.0f64), 1..300),
+        lengths in proptest::array::uniform::<_, 2>(2.0..9.3f64),
+        periodic in proptest::array::uniform::<_, 2>(any::<bool>()),
+    ) {
+        check_periodic::<2>(&points, lengths, periodic)?;
+    }
+
+    #[test]
+    fn periodic_neighbours_are_brute_force_3d(
+        points in prop::collection::vec(proptest::array::uniform::<_, 3>(0.0..1.0f64), 1..300),
+        lengths in proptest::array::uniform::<_, 3>(2.0..6.3f64),
+        periodic in proptest::array::uniform::<_, 3>(any::<bool>()),
+    ) {
+        check_periodic::<3>(&points, lengths, periodic)?;
+    }
+}
+
+#[test]
+fn a_pair_across_the_wrap_is_found() {
+    // Two particles 0.2 apart through the wrap of a 3-long periodic axis
+    // (2.8 apart in the box), and one 1.4 from both.
+    let domain = sph_core::Domain::new(
+        SVector::from([0.0, 0.0]),
+        SVector::from([3.0, 3.0]),
+        [true, false],
+    )
+    .unwrap();
+    let x = vec![
+        SVector::from([0.1, 1.0]),
+        SVector::from([2.9, 1.0]),
+        SVector::from([1.5, 1.0]),
+    ];
+    let mut list = NeighbourList::default();
+    build(&Serial, &domain, &x, 1.0, &mut Grid::default(), &mut list);
+    let sorted = |i: usize| {
+        let mut v = list.of(i).to_vec();
+        v.sort_unstable();
+        v
+    };
+    assert_eq!(sorted(0), [0, 1]);
+    assert_eq!(sorted(1), [0, 1]);
+    assert_eq!(sorted(2), [2]);
 }

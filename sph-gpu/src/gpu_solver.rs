@@ -139,7 +139,7 @@ impl<const D: usize> GpuSolver<D> {
         let Setup { model, particles } = setup;
         if model.domain.is_periodic() {
             return Err(SolverError::Unsupported(
-                "periodic domains: the GPU neighbour search does not wrap yet".into(),
+                "[domain] with a periodic axis: the GPU backend does not wrap its neighbour grid yet; run this scene with --backend serial or rayon".into(),
             ));
         }
         // The scheme's passes first: what the device does not run (a Krylov

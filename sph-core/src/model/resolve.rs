@@ -91,7 +91,14 @@ impl<T: Real, const D: usize> Model<T, D> {
             scheme,
             h,
             rest_density: T::of(ph.rest_density),
-            domain: Domain::open(),
+            domain: match &scene.domain {
+                None => Domain::open(),
+                Some(d) => Domain::new(
+                    SVector::from_fn(|k, _| T::of(d.lower[k])),
+                    SVector::from_fn(|k, _| T::of(d.upper[k])),
+                    std::array::from_fn(|k| d.periodic[k]),
+                )?,
+            },
             density: DensityModel {
                 kernel: AnyKernel::new(ph.kernels.density, h)?,
                 continuity,

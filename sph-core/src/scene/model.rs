@@ -58,6 +58,27 @@ pub struct Scene {
     /// Numerical housekeeping.
     #[serde(default)]
     pub numerics: Numerics,
+    /// The simulation box and its periodic axes; absent: all of space,
+    /// nothing wraps.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub domain: Option<DomainSpec>,
+}
+
+/// `[domain]`: a box `[lower, upper]` with a periodic flag per axis. A
+/// particle that leaves through a periodic face comes back through the
+/// opposite one, and pairs interact across the wrap by the minimum image
+/// ([`crate::Domain::displacement`]); open axes are unbounded (the walls
+/// bound the fluid there). A periodic axis is at least two supports long,
+/// so that no pair meets twice.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    /// The lower corner, one value per dimension.
+    pub lower: Vec<f64>,
+    /// The upper corner.
+    pub upper: Vec<f64>,
+    /// Which axes wrap, one flag per dimension.
+    pub periodic: Vec<bool>,
 }
 
 /// A block of particles at rest (or moving together) on a lattice:

@@ -46,6 +46,7 @@ impl Scene {
         self.validate_physics(dim, &mut p);
         self.validate_boundary(dim, &mut p);
         self.validate_time(&mut p);
+        self.validate_domain(dim, &mut p);
         if self.output.every == 0 {
             p.push("output.every", "must be >= 1 (steps between frames), got 0");
         }
@@ -406,6 +407,82 @@ impl Scene {
         }
     }
 
+    /// `[domain]`: one value per axis, finite and ordered corners, and
+    /// each periodic axis at least `2 h` long (the minimum image counts a
+    /// pair once only if no two of its images are within the support).
+    fn validate_domain(&self, dim: usize, p: &mut Problems) {
+        let Some(d) = &self.domain else { return };
+        let mut sized = true;
+        for (name, len) in [
+            ("domain.lower", d.lower.len()),
+            ("domain.upper", d.upper.len()),
+            ("domain.periodic", d.periodic.len()),
+        ] {
+            if dim != 0 && len != dim {
+                p.push(
+                    name,
+                    format!("must have {dim} entries (one per axis), got {len}"),
+                );
+                sized = false;
+            }
+        }
+        if !sized || dim == 0 {
+            return;
+        }
+        let h = self.physics.smoothing_length;
+        for k in 0..dim {
+            let (lo, hi) = (d.lower[k], d.upper[k]);
+            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                p.push(
+                    format!("domain.upper[{k}]"),
+                    format!(
+                        "the corners must be finite with lower < upper, got lower {} and upper {}",
+                        short(lo),
+                        short(hi)
+                    ),
+                );
+            } else if d.periodic[k] && hi - lo < 2.0 * h {
+                p.push(
+                    format!("domain.periodic[{k}]"),
+                    format!(
+                        "a periodic axis must be at least two supports long (2 h = {}), got {}: \
+                         lengthen the box or shorten physics.smoothing_length",
+                        short(2.0 * h),
+                        short(hi - lo)
+                    ),
+                );
+            }
+        }
+        if !self.domain_is_periodic() {
+            return;
+        }
+        // Every particle starts inside the box on its periodic axes.
+        for (b, block) in self.fluid.iter().enumerate() {
+            let first = match dim {
+                2 => outside_periodic::<2>(block, d),
+                _ => outside_periodic::<3>(block, d),
+            };
+            if let Some((k, x)) = first {
+                p.push(
+                    format!("fluid[{b}]"),
+                    format!(
+                        "particle {k} at {x:?} starts outside the domain's periodic extent \
+                         [{:?}, {:?}); move `origin`, or shrink `counts` or `spacing`",
+                        d.lower, d.upper
+                    ),
+                );
+            }
+        }
+    }
+
+    /// Whether `[domain]` has a periodic axis.
+    #[must_use]
+    pub fn domain_is_periodic(&self) -> bool {
+        self.domain
+            .as_ref()
+            .is_some_and(|d| d.periodic.iter().any(|&p| p))
+    }
+
     /// Every particle must start strictly inside the fluid's domain.
     fn validate_fluid_inside(&self, p: &mut Problems) {
         match self.dimension {
@@ -442,4 +519,16 @@ impl Scene {
             }
         }
     }
+}
+
+/// The first particle of `block` outside `[lower, upper)` on a periodic
+/// axis of `d`, with its index and position.
+fn outside_periodic<const D: usize>(
+    block: &super::FluidBlock,
+    d: &super::DomainSpec,
+) -> Option<(usize, Vec<f64>)> {
+    block.lattice::<f64, D>().enumerate().find_map(|(k, x)| {
+        let out = (0..D).any(|a| d.periodic[a] && !(d.lower[a] <= x[a] && x[a] < d.upper[a]));
+        out.then(|| (k, x.as_slice().to_vec()))
+    })
 }

@@ -177,7 +177,7 @@ pub(crate) fn drift<T: Real, const D: usize, X: Executor>(
 ) -> Result<(), SolverError> {
     let dt = s.current.dt;
     let limit2 = s.model.speed_limit * s.model.speed_limit;
-    let (x, ids, walls) = (&s.x, &s.id, &s.walls);
+    let (x, ids, walls, domain) = (&s.x, &s.id, &s.walls, &s.model.domain);
     let results = s
         .exec
         .for_chunks2(&mut s.x_new, &mut s.v_new, |start, xs, vs| {
@@ -188,7 +188,7 @@ pub(crate) fn drift<T: Real, const D: usize, X: Executor>(
             for k in 0..xs.len() {
                 let i = start + k;
                 let mut vn = vs[k];
-                let mut xn = x[i] + vn * dt;
+                let mut xn = domain.wrap(&(x[i] + vn * dt));
                 if walls.guard(&mut xn, &mut vn) {
                     guarded += 1;
                 }
