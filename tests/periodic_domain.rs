@@ -1,4 +1,4 @@
-//! Contract: `[domain]` periodic axes on the CPU backends. A particle
+//! Contract: `[domain]` periodic axes on every backend. A particle
 //! leaving through a periodic face comes back through the opposite one,
 //! pairs interact across the wrap by the minimum image, and so a
 //! periodic box has no edge at all:
@@ -6,17 +6,20 @@
 //!   axes periodic and riding on a stream of 0.5 m/s along x (every
 //!   particle crosses the wrap once in the 0.3 s: its length is 0.15 m),
 //!   decays at the exact rate over every particle: amplitude within 1 %
-//!   of `exp(-nu k^2 t)`, WCSPH and DFSPH, serial f64 and rayon f32;
+//!   of `exp(-nu k^2 t)`, WCSPH and DFSPH, serial f64, rayon f32 and the
+//!   GPU's f32;
 //! - total momentum across the wrap is conserved to round-off (relative
-//!   to `sum m |v|`, 1e-12 in f64) and rayon is bitwise serial with 1, 2
-//!   and 7 threads;
-//! - validation rejects a periodic axis shorter than two supports and a
-//!   particle outside the periodic extent, naming the field; the GPU
-//!   backend refuses a periodic scene with a message naming `[domain]`.
+//!   to `sum m |v|`, 1e-12 times the precision's unit round-off in units
+//!   of f64's), every particle stays inside the box, and rayon is bitwise
+//!   serial with 1, 2 and 7 threads;
+//! - validation rejects a periodic axis shorter than two supports, a
+//!   particle outside the periodic extent and a flag missing, naming the
+//!   field.
 //!
 //! Measured: amplitude over exact 1.0055 (WCSPH and DFSPH, serial f64),
-//! 1.0063 (rayon f32); transverse speed at most 1.1e-4 U; momentum drift
-//! over 60 steps of a stirred stream 4.9e-15.
+//! 1.0063 (rayon f32 and the GPU on lavapipe); transverse speed at most
+//! 1.4e-4 U; momentum drift over 60 steps of a stirred stream 4.9e-15
+//! (serial f64), 3.0e-9 (rayon f32), 1.9e-9 (GPU).
 
 use crate::conformance::backends;
 use crate::viscous_shear_wave::{DX, N, WCSPH, decays_exactly, periodic_scene};
@@ -28,11 +31,13 @@ const STREAM: f64 = 0.5;
 
 #[test]
 fn the_shear_wave_decays_exactly_in_a_periodic_box() {
-    let cpu: Vec<_> = backends::all()
-        .into_iter()
-        .filter(|s| !s.label.starts_with("gpu"))
-        .collect();
-    decays_exactly("periodic shear wave", &cpu, periodic_scene, true, STREAM);
+    decays_exactly(
+        "periodic shear wave",
+        &backends::all(),
+        periodic_scene,
+        true,
+        STREAM,
+    );
 }
 
 #[test]
@@ -67,17 +72,28 @@ fn momentum_is_conserved_across_the_wrap_and_rayon_is_serial() {
         }
         (s.snapshot().unwrap(), worst)
     };
-    let (serial, drift) = run(SolverBuilder::new(Backend::Serial, Precision::F64));
-    eprintln!("periodic momentum drift over 60 steps: {drift:e}");
-    assert!(drift < 1e-12, "momentum drift {drift:e}");
     let side = N as f64 * DX;
-    assert!(
-        serial
-            .positions
-            .iter()
-            .all(|x| (0.0..side).contains(&x.x) && (0.0..side).contains(&x.y)),
-        "a particle outside the periodic box"
-    );
+    for subject in backends::all() {
+        let (end, drift) = run(subject.builder.clone());
+        let bound = 1e-12 * subject.epsilon_ratio();
+        eprintln!(
+            "{}: periodic momentum drift over 60 steps: {drift:e}",
+            subject.label
+        );
+        assert!(
+            drift < bound,
+            "{}: momentum drift {drift:e} (bound {bound:e})",
+            subject.label
+        );
+        assert!(
+            end.positions
+                .iter()
+                .all(|x| (0.0..side).contains(&x.x) && (0.0..side).contains(&x.y)),
+            "{}: a particle outside the periodic box",
+            subject.label
+        );
+    }
+    let (serial, _) = run(SolverBuilder::new(Backend::Serial, Precision::F64));
     for threads in [1, 2, 7] {
         let (rayon, _) = run(SolverBuilder::new(Backend::Rayon, Precision::F64).threads(threads));
         assert!(
@@ -88,7 +104,7 @@ fn momentum_is_conserved_across_the_wrap_and_rayon_is_serial() {
 }
 
 #[test]
-fn validation_and_the_gpu_name_what_a_periodic_scene_gets_wrong() {
+fn validation_names_what_a_periodic_scene_gets_wrong() {
     let mut short = periodic_scene(WCSPH);
     short.physics.smoothing_length = 0.1; // 2 h = 0.2 > the box's 0.15
     let text = short.validate().unwrap_err().to_string();
@@ -110,19 +126,4 @@ fn validation_and_the_gpu_name_what_a_periodic_scene_gets_wrong() {
         text.contains("domain.periodic") && text.contains("2 entries"),
         "{text}"
     );
-    if let Some(gpu) = backends::all()
-        .into_iter()
-        .find(|s| s.label.starts_with("gpu"))
-    {
-        let err = gpu
-            .builder
-            .build::<2>(&periodic_scene(WCSPH))
-            .err()
-            .map(|e| e.to_string());
-        let err = err.expect("the GPU built a periodic scene");
-        assert!(
-            err.contains("[domain]") && err.contains("serial or rayon"),
-            "{err}"
-        );
-    }
 }

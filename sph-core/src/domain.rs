@@ -12,9 +12,9 @@ use nalgebra::SVector;
 /// the minimum image across the wrap, without one it is `x_i - x_j`
 /// exactly. A scene asks for one with `[domain]`
 /// ([`crate::scene::DomainSpec`]); without it solvers get
-/// [`Domain::open`]. The CPU backends wrap their neighbour search and
-/// their positions ([`wrap`](Self::wrap)); the GPU backend refuses a
-/// periodic domain.
+/// [`Domain::open`]. Every backend wraps its neighbour search and its
+/// positions ([`wrap`](Self::wrap); on the GPU `wrap` in the same WGSL
+/// file).
 ///
 /// # Example
 /// ```

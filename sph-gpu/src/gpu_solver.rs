@@ -137,11 +137,6 @@ impl<const D: usize> GpuSolver<D> {
     ) -> Result<Self, SolverError> {
         sph_core::constants::assert_dimension::<D>();
         let Setup { model, particles } = setup;
-        if model.domain.is_periodic() {
-            return Err(SolverError::Unsupported(
-                "[domain] with a periodic axis: the GPU backend does not wrap its neighbour grid yet; run this scene with --backend serial or rayon".into(),
-            ));
-        }
         // The scheme's passes first: what the device does not run (a Krylov
         // solver) is refused before anything is allocated.
         let scheme = scheme::for_model(&model, mode)?;

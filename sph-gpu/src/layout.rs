@@ -3,9 +3,9 @@
 //! offset compared with naga's layout of the WGSL struct by a test.
 
 use bytemuck::{Pod, Zeroable};
-use sph_core::ParameterError;
 use sph_core::eos::Eos;
 use sph_core::model::{Model, SchemeKind, TimeStepping, Viscosity, WallKind};
+use sph_core::{Domain, ParameterError};
 
 /// The solver's parameters (`struct Params` in `shaders/common/params.wgsl`):
 /// every scalar of the resolved model, so that shaders depend only on the
@@ -92,11 +92,35 @@ pub struct Params {
     pub pad_b: f32,
     /// Padding.
     pub pad_c: f32,
+    /// The domain's lower corner (periodic axes; [`Params::domain`]).
+    pub dom_lower: [f32; 4],
+    /// Each axis's period, 0 where it does not wrap.
+    pub dom_period: [f32; 4],
+    /// Cells per periodic axis, `floor(L / h)` (0 where it does not wrap).
+    pub dom_cells: [i32; 4],
+    /// Cells per unit length on a periodic axis, `dom_cells / L`.
+    pub dom_per_length: [f32; 4],
 }
 
-const _: () = assert!(size_of::<Params>() == 240);
+const _: () = assert!(size_of::<Params>() == 304);
 
 impl Params {
+    /// The periodic axes of `domain`, as the CPU's neighbour search counts
+    /// their cells (`sph_cpu::neighbour_search`): `floor(L / h)` cells of
+    /// side `L / n` from the lower face.
+    fn domain<const D: usize>(&mut self, domain: &Domain<f32, D>) {
+        for (k, &wraps) in domain.periodic().iter().enumerate() {
+            if wraps {
+                let (lo, l) = (domain.lower()[k], domain.upper()[k] - domain.lower()[k]);
+                let cells = (l / self.h).floor().max(1.0);
+                self.dom_lower[k] = lo;
+                self.dom_period[k] = l;
+                self.dom_cells[k] = cells as i32;
+                self.dom_per_length[k] = cells / l;
+            }
+        }
+    }
+
     /// The parameters of `model` for `n` particles, a hash table of
     /// `mask + 1` buckets, lists of `cap` entries and a density-map table
     /// of `dm_n` intervals.
@@ -133,6 +157,7 @@ impl Params {
                 p.gravity[k] = g[k];
             }
         }
+        p.domain(&model.domain);
         p.kd = coefficients(model.density.kernel.kind())?;
         p.kp = coefficients(model.pressure.kernel.kind())?;
         p.eos = match model.pressure.eos {
@@ -261,7 +286,11 @@ impl Params {
             fr_ymin,
             pad_a,
             pad_b,
-            pad_c
+            pad_c,
+            dom_lower,
+            dom_period,
+            dom_cells,
+            dom_per_length
         )
     }
 }

@@ -183,6 +183,9 @@ impl ShaderDefs {
         if model.gravity.is_some() {
             d.flag("GRAVITY");
         }
+        if model.domain.is_periodic() {
+            d.flag("PERIODIC");
+        }
         match model.walls.kind {
             WallKind::None => {}
             WallKind::Penalty { .. } => d.flag("WALLS_PENALTY"),

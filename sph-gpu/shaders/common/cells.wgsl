@@ -14,7 +14,7 @@
 #define_import_path sph::cells
 
 #import sph::params::params
-#import sph::grid::{STENCIL, bucket_of, cell_of, stencil_offset}
+#import sph::grid::{STENCIL, bucket_of, cell_of, stencil_offset, wrap_cell}
 
 @group(0) @binding(16) var<storage, read> offsets: array<u32>;
 @group(0) @binding(18) var<storage, read> sorted: array<u32>;
@@ -39,7 +39,7 @@ fn ranges(i: u32, xi: vec#{DIM}<f32>) -> Ranges {
 // the stencil is done.
 fn next_range(r: ptr<function, Ranges>) -> bool {
   while ((*r).cell < STENCIL) {
-    let b = bucket_of((*r).ci + stencil_offset((*r).cell));
+    let b = bucket_of(wrap_cell((*r).ci + stencil_offset((*r).cell)));
     (*r).cell += 1u;
     var dup = false;
     for (var s = 0u; s < (*r).nseen; s++) {

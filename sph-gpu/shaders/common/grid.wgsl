@@ -9,8 +9,34 @@ const STENCIL: u32 = 9u;
 const STENCIL: u32 = 27u;
 #endif
 
+// floor(x / h); on a periodic axis (PERIODIC), its floor(L / h) cells
+// of side L / n from the lower face (`sph_cpu::neighbour_search::Cells`).
 fn cell_of(x: vec#{DIM}<f32>) -> vec#{DIM}<i32> {
-  return vec#{DIM}<i32>(floor(x * params.inv_h));
+  var c = vec#{DIM}<i32>(floor(x * params.inv_h));
+#ifdef PERIODIC
+  for (var k = 0u; k < #{DIM}u; k++) {
+    let n = params.dom_cells[k];
+    if (n > 0) {
+      let v = i32(floor((x[k] - params.dom_lower[k]) * params.dom_per_length[k]));
+      c[k] = clamp(v, 0, n - 1);
+    }
+  }
+#endif
+  return c;
+}
+
+// A stencil cell past either end of a periodic axis, wrapped to the other.
+fn wrap_cell(c: vec#{DIM}<i32>) -> vec#{DIM}<i32> {
+  var w = c;
+#ifdef PERIODIC
+  for (var k = 0u; k < #{DIM}u; k++) {
+    let n = params.dom_cells[k];
+    if (n > 0) {
+      w[k] = ((c[k] % n) + n) % n;
+    }
+  }
+#endif
+  return w;
 }
 
 fn bucket_of(c: vec#{DIM}<i32>) -> u32 {

@@ -27,7 +27,8 @@ struct Params {
   inv_h: f32,
   h_sq: f32,
   rest_density: f32,
-  // Viscosity: Mueller's mu; Monaghan's alpha and beta; the speed of sound.
+  // Viscosity: Mueller's mu or Morris's nu; Monaghan's alpha and beta; the
+  // speed of sound.
   mu: f32,
   alpha: f32,
   beta: f32,
@@ -57,6 +58,12 @@ struct Params {
   pad_a: f32,
   pad_b: f32,
   pad_c: f32,
+  // The domain (PERIODIC): its lower corner, each axis's period (0 where
+  // it does not wrap), cells per periodic axis and cells per unit length.
+  dom_lower: vec4<f32>,
+  dom_period: vec4<f32>,
+  dom_cells: vec4<i32>,
+  dom_per_length: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> params: Params;

@@ -11,6 +11,7 @@
 #import sph::particles::{position, velocity, acceleration, vecd, vec4_of}
 #import sph::eos::pressure
 #import sph::geometry::sdf
+#import sph::domain::wrap
 
 @group(0) @binding(4) var<storage, read_write> pos_out: array<vec4<f32>>;
 @group(0) @binding(6) var<storage, read_write> vel_out: array<vec4<f32>>;
@@ -44,7 +45,7 @@ fn main(
     }
 #endif
 #endif
-    var x = position(i) + v * dt;
+    var x = wrap(position(i) + v * dt);
     var e = sdf(x);
 #ifdef GUARD
     if (e.phi < params.margin) {
