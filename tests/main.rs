@@ -13,5 +13,6 @@ mod hydrostatic_tank;
 mod parallel_path_parity;
 mod particle_volume;
 mod periodic_domain;
+mod poiseuille_flow;
 mod precision_divergence;
 pub(crate) mod viscous_shear_wave;

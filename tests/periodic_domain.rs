@@ -16,8 +16,8 @@
 //!   particle outside the periodic extent and a flag missing, naming the
 //!   field.
 //!
-//! Measured: amplitude over exact 1.0055 (WCSPH and DFSPH, serial f64),
-//! 1.0063 (rayon f32 and the GPU on lavapipe); transverse speed at most
+//! Measured: amplitude over exact 1.0030 (WCSPH and DFSPH, serial f64),
+//! 1.0038 (rayon f32 and the GPU on lavapipe); transverse speed at most
 //! 1.4e-4 U; momentum drift over 60 steps of a stirred stream 4.9e-15
 //! (serial f64), 3.0e-9 (rayon f32), 1.9e-9 (GPU).
 

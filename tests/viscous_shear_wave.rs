@@ -3,7 +3,7 @@
 //! an exact solution of the incompressible Navier-Stokes equations (no
 //! pressure, no advection: `v . grad v = 0`) that decays as `exp(-nu k^2
 //! t)`. The test starts a 60 x 60 block of water (no gravity, no wall
-//! within reach, transported density, so no pressure either) with that
+//! forces, transported density, so no pressure either) with that
 //! velocity, two wavelengths tall, and fits `a sin(k y) + b cos(k y)` to
 //! the x velocity of the particles more than 4 h from the block's edges,
 //! where the kernel's support is full and the edges' one-sided sums have
@@ -13,7 +13,8 @@
 //! transverse velocity below 5e-3 U.
 //!
 //! Measured (serial f64, rayon f32 and the GPU on lavapipe alike): WCSPH
-//! 1.0058 and DFSPH 1.0057 of the exact amplitude, transverse 9.0e-4 and
+//! 1.0032 and DFSPH 1.0032 of the exact amplitude (1.0058 with Morris et
+//! al.'s own eta, `sph_core::model::MORRIS_ETA2`), transverse 9.1e-4 and
 //! 5.5e-4 U. Mueller et al.'s (2003) viscosity on the same case is
 //! reported beside it, not held to the target: 1.0020, 2.2e-3 U.
 
@@ -65,9 +66,9 @@ viscosity = {{ type = "morris", nu = {NU} }}
 density = {{ type = "continuity", delta = 0.0 }}
 {pressure}
 [boundary]
-# Far from the block: no wall term reaches it.
+# No wall forces: the geometry only bounds the statistics.
 geometry = {{ type = "inside-box", center = [{c}, {c}], half_extents = [1.0, 1.0] }}
-model = {{ type = "density-map" }}
+model = {{ type = "none" }}
 [time]
 duration = {DURATION}
 step = {{ type = "cfl", dt_min = 1e-7, dt_max = 2.5e-3 }}

@@ -439,7 +439,7 @@ fn gauss16(f: &impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
 
 /// `int f` over `[a, b]` in `pieces` pieces of 16-point Gauss-Legendre, with
 /// an extra break at `kink` if it lies inside (the cubic spline's q = 1/2).
-fn integrate(f: &impl Fn(f64) -> f64, a: f64, b: f64, kink: f64, pieces: usize) -> f64 {
+pub(crate) fn integrate(f: &impl Fn(f64) -> f64, a: f64, b: f64, kink: f64, pieces: usize) -> f64 {
     if a >= b {
         return 0.0;
     }
@@ -507,7 +507,7 @@ fn plane_integral<K: Kernel<f64, D>, const D: usize>(kernel: &K, t: f64) -> f64 
 /// 2D: `2 int_0^sqrt(h^2-t^2) f(x, r) dx` along the line at distance `t < h`
 /// from the particle, `r = sqrt(t^2 + x^2)` (split where r = h/2, the
 /// kernels' kink).
-fn line_integral(h: f64, t: f64, f: impl Fn(f64, f64) -> f64) -> f64 {
+pub(crate) fn line_integral(h: f64, t: f64, f: impl Fn(f64, f64) -> f64) -> f64 {
     let end = (h * h - t * t).sqrt();
     let kink = (0.25 * h * h - t * t).max(0.0).sqrt();
     2.0 * integrate(&|x| f(x, (t * t + x * x).sqrt()), 0.0, end, kink, 4)

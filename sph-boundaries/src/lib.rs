@@ -12,6 +12,7 @@
 #![deny(missing_docs)]
 
 mod koschier2017_density_map;
+mod morris1997_no_slip;
 mod non_penetration_guard;
 mod penalty;
 mod spalding1961_wall_friction;
@@ -19,10 +20,11 @@ mod wall_terms;
 mod walls;
 
 pub use koschier2017_density_map::DensityMap;
+pub use morris1997_no_slip::{MORRIS_BETA_MAX, MorrisNoSlip};
 pub use non_penetration_guard::NonPenetrationGuard;
 pub use penalty::Penalty;
 pub use spalding1961_wall_friction::{
     B, KAPPA, NEWTON_ITERATIONS, SpaldingFriction, u_plus, y_plus,
 };
-pub use wall_terms::{WallTerms, for_each_face, wall_friction, wall_terms};
+pub use wall_terms::{WallTerms, for_each_face, wall_friction, wall_no_slip, wall_terms};
 pub use walls::{WallModel, WallSample, Walls};

@@ -23,7 +23,7 @@
 //! face k's term is weighted by `prod_{l != k} (1 - Gamma_l / 2)`, which is
 //! exact where one face is far, and at an edge or in the deep of a wall.
 
-use crate::{DensityMap, SpaldingFriction};
+use crate::{DensityMap, MorrisNoSlip, SpaldingFriction};
 use nalgebra::SVector;
 use sph_core::Real;
 use sph_core::geometry::{Sdf, SdfTree};
@@ -158,4 +158,26 @@ pub fn wall_friction<T: Real, const D: usize>(
         a += friction.stress(phi, &u_t) * weight;
     });
     a
+}
+
+/// The walls' share of Morris et al.'s viscosity on a particle at `x` of
+/// density `rho` moving with `v` (`root`: the tree's distance and gradient
+/// at `x`), walls at rest: [`MorrisNoSlip::share`] summed over every face
+/// within h, then [`MorrisNoSlip::acceleration`].
+pub fn wall_no_slip<T: Real, const D: usize>(
+    no_slip: &MorrisNoSlip<T, D>,
+    h: T,
+    tree: &SdfTree<T, D>,
+    x: &SVector<T, D>,
+    root: (T, SVector<T, D>),
+    v: &SVector<T, D>,
+    rho: T,
+) -> SVector<T, D> {
+    let mut shares = T::zero();
+    faces(tree, x, Some(root), &mut |phi, _| {
+        if phi < h {
+            shares += no_slip.share(phi);
+        }
+    });
+    no_slip.acceleration(shares, v, rho)
 }

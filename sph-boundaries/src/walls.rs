@@ -1,7 +1,8 @@
 //! A scene's walls: geometry, boundary model and guard, ready per particle.
 
 use crate::{
-    DensityMap, NonPenetrationGuard, Penalty, SpaldingFriction, wall_friction, wall_terms,
+    DensityMap, MorrisNoSlip, NonPenetrationGuard, Penalty, SpaldingFriction, wall_friction,
+    wall_no_slip, wall_terms,
 };
 use nalgebra::SVector;
 use sph_core::geometry::{Sdf, SdfTree};
@@ -57,6 +58,9 @@ pub struct Walls<T: Real, const D: usize> {
     pub guard: Option<NonPenetrationGuard<T>>,
     /// The walls' shear stress, if the scene has any (density map only).
     pub friction: Option<SpaldingFriction<T>>,
+    /// The walls' share of Morris et al.'s viscosity (density map with
+    /// that viscosity only).
+    pub no_slip: Option<MorrisNoSlip<T, D>>,
     form: PressureForm,
     range: T,
     gravity: SVector<T, D>,
@@ -107,11 +111,32 @@ impl<T: Real, const D: usize> Walls<T, D> {
                 });
             }
         };
+        let no_slip = match (walls.no_slip, walls.kind) {
+            (
+                Some(n),
+                WallKind::DensityMap {
+                    resolution,
+                    h,
+                    rest_density,
+                    layer_spacing,
+                    ..
+                },
+            ) => Some(MorrisNoSlip::new(
+                n.kernel,
+                h,
+                rest_density,
+                n.kinematic_viscosity,
+                resolution,
+                layer_spacing,
+            )?),
+            _ => None,
+        };
         Ok(Self {
             sdf,
             model,
             guard,
             friction,
+            no_slip,
             form: walls.form,
             range,
             gravity: walls.gravity.map(T::of),
@@ -230,6 +255,31 @@ impl<T: Real, const D: usize> Walls<T, D> {
             (Some(f), WallModel::DensityMap(m)) => {
                 Some(wall_friction(m, f, &self.sdf, x, (s.phi, s.grad), v))
             }
+            _ => None,
+        }
+    }
+
+    /// The walls' share of Morris et al.'s viscosity on a particle at `x`
+    /// of density `rho` moving with `v`, as an acceleration
+    /// ([`wall_no_slip`]); `None` without no-slip walls.
+    #[inline]
+    pub fn no_slip(
+        &self,
+        s: &WallSample<T, D>,
+        x: &SVector<T, D>,
+        v: &SVector<T, D>,
+        rho: T,
+    ) -> Option<SVector<T, D>> {
+        match (&self.no_slip, &self.model) {
+            (Some(n), WallModel::DensityMap(m)) => Some(wall_no_slip(
+                n,
+                m.range(),
+                &self.sdf,
+                x,
+                (s.phi, s.grad),
+                v,
+                rho,
+            )),
             _ => None,
         }
     }

@@ -14,7 +14,7 @@ mod walls;
 
 pub use terms::{Continuity, DensityModel, MORRIS_ETA2, PressureModel, Viscosity};
 pub use time_stepping::TimeStepping;
-pub use walls::{FrictionModel, WallKind, WallsModel};
+pub use walls::{FrictionModel, NoSlipModel, WallKind, WallsModel};
 
 use crate::Real;
 use crate::domain::Domain;

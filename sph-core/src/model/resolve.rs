@@ -2,8 +2,8 @@
 //! interpreted.
 
 use super::{
-    Continuity, DensityModel, Dfsph, FrictionModel, Model, PressureModel, SchemeKind, TimeStepping,
-    Viscosity, WallKind, WallsModel,
+    Continuity, DensityModel, Dfsph, FrictionModel, Model, NoSlipModel, PressureModel, SchemeKind,
+    TimeStepping, Viscosity, WallKind, WallsModel,
 };
 use crate::domain::Domain;
 use crate::eos::Eos;
@@ -158,11 +158,21 @@ impl<const D: usize> WallsModel<D> {
                 "wall friction needs boundary.model = { type = \"density-map\" }",
             ));
         }
+        let no_slip = match (ph.viscosity, &kind) {
+            (ViscositySpec::Morris { nu }, WallKind::DensityMap { .. }) if nu > 0.0 => {
+                Some(NoSlipModel {
+                    kinematic_viscosity: nu,
+                    kernel: ph.kernels.pressure,
+                })
+            }
+            _ => None,
+        };
         Ok(WallsModel {
             geometry: scene.boundary.geometry.clone(),
             kind,
             guard_margin: scene.boundary.guard.map(|g| g.margin),
             friction,
+            no_slip,
             form: ph.pressure_form(),
             gravity: SVector::from_fn(|k, _| ph.gravity.get(k).copied().unwrap_or(0.0)),
             surface_pressure: scene.surface_pressure(),

@@ -48,9 +48,14 @@ pub struct PressureModel<T, const D: usize> {
     pub form: PressureForm,
 }
 
-/// Morris et al.'s (1997) regulariser over `h^2` (`h` the support
-/// radius): `eta = 0.1 h_s` with `h_s = h / 2` their smoothing length.
-pub const MORRIS_ETA2: f64 = 0.0025;
+/// The regulariser of Morris et al.'s (1997) viscosity over `h^2` (`h`
+/// the support radius): `eta = 0.01 h`. It only keeps `r^2 + eta^2` off
+/// zero; their `eta = 0.1 h_s` (`h_s = h / 2`, 0.0025 here) weights the
+/// nearest neighbours of a 3 dx support by `r^2 / (r^2 + eta^2)` = 0.978
+/// and made the operator 1 to 2 % weak: the shear wave's amplitude
+/// 1.0058 of exact instead of 1.0032, Poiseuille's steady profile 4.4 %
+/// high instead of 0.5 % (docs/validation.md).
+pub const MORRIS_ETA2: f64 = 0.0001;
 
 /// The viscosity term.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -35,6 +35,15 @@ pub enum WallKind {
     },
 }
 
+/// The walls' share of Morris et al.'s (1997) viscosity, no-slip.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NoSlipModel {
+    /// The fluid's kinematic viscosity nu (m^2/s), > 0.
+    pub kinematic_viscosity: f64,
+    /// The kernel of the viscosity's pair term (the pressure kernel).
+    pub kernel: KernelKind,
+}
+
 /// Spalding's (1961) wall friction as the backends apply it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FrictionModel {
@@ -56,6 +65,9 @@ pub struct WallsModel<const D: usize> {
     pub guard_margin: Option<f64>,
     /// The walls' shear stress (density map only), or `None`: free slip.
     pub friction: Option<FrictionModel>,
+    /// No-slip walls for Morris et al.'s viscosity (density map with
+    /// `viscosity = { type = "morris" }`), or `None`.
+    pub no_slip: Option<NoSlipModel>,
     /// The pressure form the wall's pressure force follows.
     pub form: PressureForm,
     /// Gravity (zero when none), for the hydrostatic wall pressure.

@@ -33,8 +33,9 @@ impl Scene {
     }
 
     /// Kinematic viscosity for the CFL viscous limit `dt <= lambda_nu h^2 /
-    /// nu`: `mu / rho0` (Mueller), Monaghan's equivalent `alpha h c / (2 (D
-    /// + 2))`, or 0; or, if larger, the walls' friction's equivalent
+    /// nu`: `mu / rho0` (Mueller), `4 nu` (Morris: his own bound, `0.125
+    /// h_s^2 / nu` with `h_s = h / 2`), Monaghan's equivalent `alpha h c /
+    /// (2 (D + 2))`, or 0; or, if larger, the walls' friction's equivalent
     /// `4 nu_f h / y_min`. Friction drags a particle's slip at the rate
     /// `2 |dGamma/dphi| (nu_f / y) (y+ / u+)`: in the viscous sublayer
     /// (`y+ = u+`) at most `4 nu_f / (h y_min)` (`|dGamma/dphi| <= 2 / h`
@@ -47,7 +48,12 @@ impl Scene {
         let ph = &self.physics;
         let bulk = match ph.viscosity {
             ViscositySpec::Mueller { mu } => mu / ph.rest_density,
-            ViscositySpec::Morris { nu } => nu,
+            // Morris et al. bound the step by 0.125 h_s^2 / nu with h_s = h / 2
+            // their smoothing length: lambda_nu h^2 / (4 nu) here, so that
+            // their operator (whose spectral radius is about 4 times
+            // Mueller's at the same nu) steps stably at the default
+            // lambda_nu.
+            ViscositySpec::Morris { nu } => 4.0 * nu,
             ViscositySpec::Monaghan { alpha, .. } => {
                 alpha * ph.smoothing_length * self.sound_speed()
                     / (2.0 * (self.dimension as f64 + 2.0))

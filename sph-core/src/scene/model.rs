@@ -280,7 +280,9 @@ pub enum ViscositySpec {
     /// The laminar viscosity of Morris, Fox & Zhu (1997): `nu sum m_j
     /// (rho_i + rho_j) / (rho_i rho_j) (r_ij . grad W_ij) / (r_ij^2 +
     /// eta^2) v_ij`, a Laplacian that converges to the Navier-Stokes term
-    /// `nu lap v` (on the pressure kernel; `eta^2 = 0.01 (h / 2)^2`).
+    /// `nu lap v` (on the pressure kernel; `eta = 0.01 h`,
+    /// `sph_core::model::MORRIS_ETA2`). Against density-map walls the
+    /// walls are no-slip (`sph_boundaries::MorrisNoSlip`; CPU backends).
     Morris {
         /// Kinematic viscosity nu >= 0, m^2/s (water: 1e-6).
         nu: f64,

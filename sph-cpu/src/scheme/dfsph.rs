@@ -456,6 +456,9 @@ fn non_pressure_forces<T: Real, const D: usize, X: Executor>(
                     if let Some(f) = walls.friction(w, &state.x[i], &state.v[i]) {
                         acc += f;
                     }
+                    if let Some(f) = walls.no_slip(w, &state.x[i], &state.v[i], state.rho[i]) {
+                        acc += f;
+                    }
                 }
                 *a = acc;
             }

@@ -46,6 +46,9 @@ pub(crate) fn acceleration<T: Real, const D: usize, P: Displace<T, D>>(
         if let Some(f) = walls.friction(w, &s.x[i], &s.v[i]) {
             a += f;
         }
+        if let Some(f) = walls.no_slip(w, &s.x[i], &s.v[i], rhoi) {
+            a += f;
+        }
     }
     a
 }
