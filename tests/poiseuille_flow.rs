@@ -14,14 +14,16 @@
 //! lattice sum, 1 %, light, and so is the viscous sum), the L-infinity
 //! error of the particles' velocity against the series, relative to the
 //! steady peak, at t = 0.02, 0.1, 0.2 and 1 s (the last within 5e-5 of
-//! steady): at most 1 % (issue 17's target), WCSPH and DFSPH, serial f64.
+//! steady): at most 1 % (issue 17's target), WCSPH and DFSPH, on every
+//! backend (serial f64, rayon f32, the GPU's f32).
 //!
-//! Measured, WCSPH and DFSPH alike: 0.16 / 0.19 / 0.32 / 0.50 %; the
+//! Measured, WCSPH and DFSPH on every backend alike: 0.16 / 0.19 / 0.32 /
+//! 0.50 %; the
 //! cross-stream speed at most 5.4e-7 of the peak. With Morris et al.'s
 //! own eta (0.0025 h^2) and beta_max (1.5): 0.99 / 2.15 / 2.79 / 4.36 %.
 
+use crate::conformance::backends;
 use sph::core::scene::Scene;
-use sph::{Backend, Precision, SolverBuilder};
 
 const L: f64 = 1e-3;
 const ACROSS: usize = 30;
@@ -88,8 +90,9 @@ fn exact(y: f64, t: f64) -> f64 {
 
 /// `max_i |v_x,i - v(y_i, t)| / PEAK` at each time of `times`, and the
 /// largest `|v_y|` over PEAK.
-fn errors(scene: &Scene, times: &[f64]) -> (Vec<f64>, f64) {
-    let mut solver = SolverBuilder::new(Backend::Serial, Precision::F64)
+fn errors(subject: &backends::Subject, scene: &Scene, times: &[f64]) -> (Vec<f64>, f64) {
+    let mut solver = subject
+        .builder
         .build::<2>(scene)
         .unwrap_or_else(|e| panic!("{e}"));
     let mut cross: f64 = 0.0;
@@ -114,35 +117,25 @@ fn errors(scene: &Scene, times: &[f64]) -> (Vec<f64>, f64) {
 #[test]
 fn poiseuille_start_up_and_steady_profile_within_one_percent() {
     let times = [0.02, 0.1, 0.2, 1.0];
-    for (name, pressure) in [
-        (
-            "wcsph",
-            r#"eos = { type = "tait", sound_speed = 1.25e-4, gamma = 7.0 }"#,
-        ),
-        ("dfsph", r#"pressure = { type = "dfsph" }"#),
-    ] {
-        let (e, cross) = errors(&channel(pressure), &times);
-        eprintln!("poiseuille {name}: L-inf / peak at t = {times:?}: {e:.4?}, |v_y| {cross:.2e}");
-        for (t, e) in times.iter().zip(&e) {
-            assert!(*e <= 0.01, "{name}: L-inf error {e} of the peak at t = {t}");
+    for subject in backends::all() {
+        for (name, pressure) in [
+            (
+                "wcsph",
+                r#"eos = { type = "tait", sound_speed = 1.25e-4, gamma = 7.0 }"#,
+            ),
+            ("dfsph", r#"pressure = { type = "dfsph" }"#),
+        ] {
+            let label = format!("{} {name}", subject.label);
+            let (e, cross) = errors(&subject, &channel(pressure), &times);
+            eprintln!(
+                "poiseuille {label}: L-inf / peak at t = {times:?}: {e:.4?}, |v_y| {cross:.2e}"
+            );
+            for (t, e) in times.iter().zip(&e) {
+                assert!(
+                    *e <= 0.01,
+                    "{label}: L-inf error {e} of the peak at t = {t}"
+                );
+            }
         }
-    }
-}
-
-#[test]
-fn the_gpu_refuses_no_slip_walls_by_name() {
-    // The walls' share of Morris et al.'s viscosity runs on the CPU only:
-    // the GPU says so instead of running free-slip walls.
-    if let Some(gpu) = crate::conformance::backends::all()
-        .into_iter()
-        .find(|s| s.label.starts_with("gpu"))
-    {
-        let scene = channel(r#"pressure = { type = "dfsph" }"#);
-        let err = gpu.builder.build::<2>(&scene).err().map(|e| e.to_string());
-        let err = err.expect("the GPU built a scene with no-slip walls");
-        assert!(
-            err.contains("Morris") && err.contains("serial or rayon"),
-            "{err}"
-        );
     }
 }

@@ -4,7 +4,7 @@
 use crate::koschier2017_density_map::{integrate, line_integral};
 use nalgebra::SVector;
 use sph_core::kernels::{AnyKernel, Kernel, KernelKind};
-use sph_core::model::MORRIS_ETA2;
+use sph_core::model::{MORRIS_ETA2, WallKind, WallsModel};
 use sph_core::{ParameterError, Real};
 
 /// The cap on the ghost velocity's extrapolation, Morris et al.'s
@@ -120,6 +120,40 @@ impl<T: Real, const D: usize> MorrisNoSlip<T, D> {
             nu: T::of(nu),
             share: (0..=n).map(|k| T::of(entry(k))).collect(),
         })
+    }
+
+    /// The share of a resolved model's walls: `Some` for density-map walls
+    /// with no-slip ([`WallsModel::no_slip`]), on the map's resolution and
+    /// layers.
+    pub fn for_walls(walls: &WallsModel<D>) -> Result<Option<Self>, ParameterError> {
+        match (walls.no_slip, walls.kind) {
+            (
+                Some(n),
+                WallKind::DensityMap {
+                    resolution,
+                    h,
+                    rest_density,
+                    layer_spacing,
+                    ..
+                },
+            ) => Self::new(
+                n.kernel,
+                h,
+                rest_density,
+                n.kinematic_viscosity,
+                resolution,
+                layer_spacing,
+            )
+            .map(Some),
+            _ => Ok(None),
+        }
+    }
+
+    /// Sample `k` of the table (`k` up to the resolution), `S(k h /
+    /// resolution)`, for backends that interpolate it themselves (the GPU).
+    #[must_use]
+    pub fn entry(&self, k: usize) -> T {
+        self.share[k.min(self.share.len() - 1)]
     }
 
     /// `S(phi)`: 0 for `phi >= h`, linear between samples, its value on the

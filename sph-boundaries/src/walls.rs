@@ -111,26 +111,7 @@ impl<T: Real, const D: usize> Walls<T, D> {
                 });
             }
         };
-        let no_slip = match (walls.no_slip, walls.kind) {
-            (
-                Some(n),
-                WallKind::DensityMap {
-                    resolution,
-                    h,
-                    rest_density,
-                    layer_spacing,
-                    ..
-                },
-            ) => Some(MorrisNoSlip::new(
-                n.kernel,
-                h,
-                rest_density,
-                n.kinematic_viscosity,
-                resolution,
-                layer_spacing,
-            )?),
-            _ => None,
-        };
+        let no_slip = MorrisNoSlip::for_walls(walls)?;
         Ok(Self {
             sdf,
             model,

@@ -6,7 +6,7 @@ use crate::layout::Params;
 use crate::passes::{Buf, Side};
 use crate::status;
 use nalgebra::SVector;
-use sph_boundaries::DensityMap;
+use sph_boundaries::{DensityMap, MorrisNoSlip};
 use sph_core::SolverError;
 use sph_core::model::{Model, SchemeKind};
 use sph_core::scene::Particles;
@@ -153,7 +153,7 @@ impl Buffers {
             }
         }
         let ids: Vec<u32> = (0..n as u32).collect();
-        let (table_data, table_intervals): (Vec<[f32; 4]>, u32) =
+        let (mut table_data, table_intervals): (Vec<[f32; 4]>, u32) =
             match DensityMap::<f64, D>::for_walls(&model.walls)? {
                 Some(map) => {
                     let intervals = map.intervals();
@@ -168,6 +168,13 @@ impl Buffers {
                 }
                 None => (vec![[0.0; 4]; 2], 1),
             };
+        // No-slip walls: Morris's wall share S(phi) after the map's samples,
+        // on the same resolution (`sph::density_map::no_slip_share`).
+        if let Some(no_slip) = MorrisNoSlip::<f64, D>::for_walls(&model.walls)? {
+            table_data.extend(
+                (0..=table_intervals as usize).map(|k| [no_slip.entry(k) as f32, 0.0, 0.0, 0.0]),
+            );
+        }
         // The relaxation's weights start at 1: the summed density. DFSPH's
         // stiffnesses start at zero (a cold start), its power iteration's
         // vector from the ids on the first step.

@@ -137,11 +137,6 @@ impl<const D: usize> GpuSolver<D> {
     ) -> Result<Self, SolverError> {
         sph_core::constants::assert_dimension::<D>();
         let Setup { model, particles } = setup;
-        if model.walls.no_slip.is_some() {
-            return Err(SolverError::Unsupported(
-                "Morris viscosity against density-map walls (the walls' no-slip share) runs on the CPU backends only for now; run this scene with --backend serial or rayon".into(),
-            ));
-        }
         // The scheme's passes first: what the device does not run (a Krylov
         // solver) is refused before anything is allocated.
         let scheme = scheme::for_model(&model, mode)?;

@@ -194,6 +194,9 @@ impl ShaderDefs {
         if model.walls.friction.is_some() {
             d.flag("WALL_FRICTION");
         }
+        if model.walls.no_slip.is_some() {
+            d.flag("WALL_NO_SLIP");
+        }
         if model.walls.guard_margin.is_some() {
             d.flag("GUARD");
         }

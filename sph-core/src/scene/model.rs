@@ -282,7 +282,7 @@ pub enum ViscositySpec {
     /// eta^2) v_ij`, a Laplacian that converges to the Navier-Stokes term
     /// `nu lap v` (on the pressure kernel; `eta = 0.01 h`,
     /// `sph_core::model::MORRIS_ETA2`). Against density-map walls the
-    /// walls are no-slip (`sph_boundaries::MorrisNoSlip`; CPU backends).
+    /// walls are no-slip (`sph_boundaries::MorrisNoSlip`).
     Morris {
         /// Kinematic viscosity nu >= 0, m^2/s (water: 1e-6).
         nu: f64,

@@ -57,3 +57,17 @@ fn dfraction(phi: f32) -> f32 {
   let u = x - f32(k);
   return -(table[k].y * (1.0 - u) + table[k + 1u].y * u) * params.inv_h;
 }
+
+// The walls' share of Morris et al.'s viscosity, S(phi) (no-slip walls,
+// `sph_boundaries::MorrisNoSlip::share`): the table's x after the map's
+// dm_n + 1 samples, linear, its wall value inside the wall.
+fn no_slip_share(phi: f32) -> f32 {
+  let s = max(phi * params.inv_h, 0.0);
+  if (s >= 1.0) { return 0.0; }
+  let n = params.dm_n;
+  let x = s * f32(n);
+  let k = min(u32(floor(x)), n - 1u);
+  let u = x - f32(k);
+  let base = n + 1u;
+  return table[base + k].x * (1.0 - u) + table[base + k + 1u].x * u;
+}

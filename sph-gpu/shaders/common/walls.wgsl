@@ -79,6 +79,24 @@ fn friction_face(acc: Friction, phi: f32, n: vec#{DIM}<f32>) -> Friction {
   return Friction(acc.v, acc.a + ut * (-(params.fr_nu / y) * enhancement * weight));
 }
 
+// The walls' share of Morris et al.'s viscosity on a particle moving with
+// `v` (`sph_boundaries::wall_no_slip`): S(phi) summed face by face.
+struct NoSlip {
+  v: vec#{DIM}<f32>,
+  shares: f32,
+}
+
+fn no_slip_start(v: vec#{DIM}<f32>) -> NoSlip {
+  return NoSlip(v, 0.0);
+}
+
+fn no_slip_face(acc: NoSlip, phi: f32, n: vec#{DIM}<f32>) -> NoSlip {
+  if (phi >= params.h) {
+    return acc;
+  }
+  return NoSlip(acc.v, acc.shares + density_map::no_slip_share(phi));
+}
+
 // Spalding's law (`sph_boundaries::{y_plus, u_plus}`): the same constants
 // (a test compares them with the host's), the same Newton iteration for u+
 // from the same start, count and stopping rule.

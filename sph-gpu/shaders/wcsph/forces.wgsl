@@ -10,7 +10,7 @@
 #import sph::roles::pressure_gf
 #import sph::pairs::pair
 #import sph::terms
-#import sph::geometry::{sdf, wall_terms, wall_friction}
+#import sph::geometry::{sdf, wall_terms, wall_friction, wall_no_slip}
 #ifdef NEIGHBOUR_LISTS
 #import sph::lists as nbrs
 #else
@@ -81,6 +81,10 @@ fn main(
 #endif
 #ifdef WALL_FRICTION
       a += wall_friction(xi, e, vi);
+#endif
+#ifdef WALL_NO_SLIP
+      // Morris's no-slip walls: nu (rho + rho0) / rho S v (params.mu holds nu).
+      a += wall_no_slip(xi, e, vi) * (params.mu * (rhoi + params.rest_density) / rhoi);
 #endif
     }
 #endif
