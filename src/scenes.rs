@@ -44,6 +44,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../scenes/bowl-3d-dfsph.toml"),
     ),
     ("dam-break-3d", include_str!("../scenes/dam-break-3d.toml")),
+    (
+        "poiseuille-2d",
+        include_str!("../scenes/poiseuille-2d.toml"),
+    ),
     ("seed-40k", include_str!("../scenes/seed-40k.toml")),
 ];
 

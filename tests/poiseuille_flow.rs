@@ -1,4 +1,5 @@
-//! Contract (validation): plane Poiseuille flow between no-slip walls, the
+//! Contract (validation): plane Poiseuille flow between no-slip walls
+//! (the built-in `poiseuille-2d`), the
 //! set-up of Morris, Fox & Zhu (1997): a channel L = 1 mm wide, periodic
 //! along the flow, water at rest (nu = 1e-6 m^2/s) driven from t = 0 by a
 //! body force F = 1e-4 m/s^2 along the walls, so that the steady profile
@@ -26,51 +27,20 @@ use crate::conformance::backends;
 use sph::core::scene::Scene;
 
 const L: f64 = 1e-3;
-const ACROSS: usize = 30;
-const ALONG: usize = 12;
 const NU: f64 = 1e-6;
 const F: f64 = 1e-4;
 const PEAK: f64 = F * L * L / (8.0 * NU);
 
+/// The state equation of the built-in `poiseuille-2d`, which DFSPH's
+/// variant replaces.
+const EOS: &str = r#"eos = { type = "tait", sound_speed = 1.25e-4, gamma = 7.0 }"#;
+
+/// The built-in `poiseuille-2d` with `pressure` in place of its state
+/// equation.
 fn channel(pressure: &str) -> Scene {
-    let dx = L / ACROSS as f64;
-    let length = ALONG as f64 * dx;
-    let toml = format!(
-        r#"
-name = "poiseuille-2d"
-dimension = 2
-[[fluid]]
-origin = [{o}, {o}]
-counts = [{ALONG}, {ACROSS}]
-spacing = {dx}
-volume = "cell"
-[physics]
-smoothing_length = {h}
-rest_density = 1000.0
-gravity = [{F}, 0.0]
-kernels = {{ density = "wendland-c2", pressure = "wendland-c2", viscosity = "wendland-c2" }}
-pressure_form = "symmetric"
-viscosity = {{ type = "morris", nu = {NU} }}
-density = {{ type = "continuity", delta = 0.0 }}
-{pressure}
-[boundary]
-# Walls at y = 0 and y = L; along x the box reaches far past the periodic
-# length, whose faces are no walls.
-geometry = {{ type = "inside-box", center = [0.0, {c}], half_extents = [1.0, {c}] }}
-model = {{ type = "density-map", layers = "fluid-spacing" }}
-[time]
-duration = 1.0
-step = {{ type = "cfl", dt_min = 1e-9, dt_max = 1e-3 }}
-[domain]
-lower = [0.0, 0.0]
-upper = [{length}, {L}]
-periodic = [true, false]
-"#,
-        o = dx / 2.0,
-        h = 3.0 * dx,
-        c = L / 2.0,
-    );
-    Scene::from_toml_str(&toml).unwrap_or_else(|e| panic!("{e}"))
+    let text = sph::scenes::builtin("poiseuille-2d").unwrap();
+    assert!(text.contains(EOS), "poiseuille-2d's state equation changed");
+    Scene::from_toml_str(&text.replace(EOS, pressure)).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// The series solution at height `y` and time `t`.
