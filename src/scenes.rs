@@ -48,6 +48,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "poiseuille-2d",
         include_str!("../scenes/poiseuille-2d.toml"),
     ),
+    ("couette-2d", include_str!("../scenes/couette-2d.toml")),
     ("seed-40k", include_str!("../scenes/seed-40k.toml")),
 ];
 

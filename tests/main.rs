@@ -6,6 +6,7 @@
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 mod builtin_scenes_run;
+mod channel_flows;
 mod conformance;
 mod dam_break_front;
 mod gpu_backend;
@@ -13,6 +14,5 @@ mod hydrostatic_tank;
 mod parallel_path_parity;
 mod particle_volume;
 mod periodic_domain;
-mod poiseuille_flow;
 mod precision_divergence;
 pub(crate) mod viscous_shear_wave;

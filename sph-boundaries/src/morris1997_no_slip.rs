@@ -30,7 +30,8 @@ pub const MORRIS_BETA_MAX: f64 = 4.0;
 /// `(v_i - v_w)`. Taking the solid as rest-density fluid beyond a plane (the
 /// density map's picture), the sum over the solid becomes
 ///
-/// `a_i = nu (rho_i + rho0) / rho_i S(phi) (v_i - v_w)`,
+/// `a_i = nu (rho_i + rho0) / rho_i S(phi) (v_i - v_w)`, `v_w` the face's
+/// velocity along itself (`boundary.moving`; 0 for walls at rest),
 /// `S(phi) = int_solid beta (r^2 / (r^2 + eta^2)) W'(r) / r dV`,
 ///
 /// a function of `phi / h` only (`S <= 0`: the wall drags the particle
@@ -57,6 +58,8 @@ pub struct MorrisNoSlip<T, const D: usize> {
     nu: T,
     /// `S` at `s_k = k / intervals`, `k = 0..=intervals`.
     share: Vec<T>,
+    /// The moving faces: unit normal into the fluid, velocity.
+    moving: Vec<(SVector<T, D>, SVector<T, D>)>,
 }
 
 impl<T: Real, const D: usize> MorrisNoSlip<T, D> {
@@ -119,7 +122,30 @@ impl<T: Real, const D: usize> MorrisNoSlip<T, D> {
             rest_density: T::of(rest_density),
             nu: T::of(nu),
             share: (0..=n).map(|k| T::of(entry(k))).collect(),
+            moving: Vec::new(),
         })
+    }
+
+    /// The same walls with the faces of normal `n` (unit, into the fluid)
+    /// moving at `v` along themselves.
+    #[must_use]
+    pub fn with_moving(mut self, moving: &[(SVector<f64, D>, SVector<f64, D>)]) -> Self {
+        self.moving = moving
+            .iter()
+            .map(|(n, v)| (n.map(T::of), v.map(T::of)))
+            .collect();
+        self
+    }
+
+    /// The velocity of the face whose normal is `n`: a moving face's where
+    /// `n` is its normal (within 1e-6 in the cosine), else at rest.
+    #[inline]
+    pub fn wall_velocity(&self, n: &SVector<T, D>) -> SVector<T, D> {
+        let close = T::one() - T::of(1e-6);
+        self.moving
+            .iter()
+            .find(|(m, _)| m.dot(n) > close)
+            .map_or_else(SVector::zeros, |(_, v)| *v)
     }
 
     /// The share of a resolved model's walls: `Some` for density-map walls
@@ -144,7 +170,7 @@ impl<T: Real, const D: usize> MorrisNoSlip<T, D> {
                 resolution,
                 layer_spacing,
             )
-            .map(Some),
+            .map(|n| Some(n.with_moving(&walls.moving))),
             _ => Ok(None),
         }
     }
@@ -171,12 +197,13 @@ impl<T: Real, const D: usize> MorrisNoSlip<T, D> {
         self.share[k] * (T::one() - u) + self.share[k + 1] * u
     }
 
-    /// The acceleration of a particle of density `rho` from `shares`, the
-    /// sum of [`share`](Self::share) over the faces within h, moving with
-    /// `v` against walls at rest: `nu (rho + rho0) / rho shares v`.
+    /// The acceleration of a particle of density `rho` from `sum`, the sum
+    /// over the faces within h of [`share`](Self::share) times the
+    /// particle's velocity relative to the face's: `nu (rho + rho0) / rho
+    /// sum`.
     #[inline]
-    pub fn acceleration(&self, shares: T, v: &SVector<T, D>, rho: T) -> SVector<T, D> {
-        v * (self.nu * (rho + self.rest_density) / rho * shares)
+    pub fn acceleration(&self, sum: &SVector<T, D>, rho: T) -> SVector<T, D> {
+        sum * (self.nu * (rho + self.rest_density) / rho)
     }
 }
 

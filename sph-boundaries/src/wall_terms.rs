@@ -162,8 +162,9 @@ pub fn wall_friction<T: Real, const D: usize>(
 
 /// The walls' share of Morris et al.'s viscosity on a particle at `x` of
 /// density `rho` moving with `v` (`root`: the tree's distance and gradient
-/// at `x`), walls at rest: [`MorrisNoSlip::share`] summed over every face
-/// within h, then [`MorrisNoSlip::acceleration`].
+/// at `x`): [`MorrisNoSlip::share`] times `v` less the face's velocity
+/// ([`MorrisNoSlip::wall_velocity`]), summed over every face within h,
+/// then [`MorrisNoSlip::acceleration`].
 pub fn wall_no_slip<T: Real, const D: usize>(
     no_slip: &MorrisNoSlip<T, D>,
     h: T,
@@ -173,11 +174,11 @@ pub fn wall_no_slip<T: Real, const D: usize>(
     v: &SVector<T, D>,
     rho: T,
 ) -> SVector<T, D> {
-    let mut shares = T::zero();
-    faces(tree, x, Some(root), &mut |phi, _| {
+    let mut sum = SVector::<T, D>::zeros();
+    faces(tree, x, Some(root), &mut |phi, n| {
         if phi < h {
-            shares += no_slip.share(phi);
+            sum += (v - no_slip.wall_velocity(&n)) * no_slip.share(phi);
         }
     });
-    no_slip.acceleration(shares, v, rho)
+    no_slip.acceleration(&sum, rho)
 }

@@ -71,7 +71,7 @@ pub fn module<const D: usize>(spec: &SdfSpec) -> String {
         &mut out,
         &format!("fn wall_no_slip(p: vec{D}<f32>, e: SdfEval, v: vec{D}<f32>) -> vec{D}<f32>"),
         "  var a = no_slip_start(v);\n",
-        "  return a.v * a.shares;\n",
+        "  return a.sum;\n",
     );
     out
 }

@@ -92,7 +92,7 @@ pub struct Params {
     pub pad_b: f32,
     /// Padding.
     pub pad_c: f32,
-    /// The domain's lower corner (periodic axes; [`Params::domain`]).
+    /// The domain's lower corner on its periodic axes (the CPU's cells).
     pub dom_lower: [f32; 4],
     /// Each axis's period, 0 where it does not wrap.
     pub dom_period: [f32; 4],
@@ -100,9 +100,17 @@ pub struct Params {
     pub dom_cells: [i32; 4],
     /// Cells per unit length on a periodic axis, `dom_cells / L`.
     pub dom_per_length: [f32; 4],
+    /// The first moving wall's unit normal (zero: none).
+    pub mov_na: [f32; 4],
+    /// The second's.
+    pub mov_nb: [f32; 4],
+    /// The first moving wall's velocity.
+    pub mov_va: [f32; 4],
+    /// The second's.
+    pub mov_vb: [f32; 4],
 }
 
-const _: () = assert!(size_of::<Params>() == 304);
+const _: () = assert!(size_of::<Params>() == 368);
 
 impl Params {
     /// The periodic axes of `domain`, as the CPU's neighbour search counts
@@ -158,6 +166,25 @@ impl Params {
             }
         }
         p.domain(&model.domain);
+        for (w, (n, v)) in model.walls.moving.iter().enumerate() {
+            let (pn, pv) = match w {
+                0 => (&mut p.mov_na, &mut p.mov_va),
+                1 => (&mut p.mov_nb, &mut p.mov_vb),
+                _ => {
+                    return Err(ParameterError::plain(
+                        "boundary.moving",
+                        &format!(
+                            "at most {} walls may move",
+                            sph_core::scene::MAX_MOVING_WALLS
+                        ),
+                    ));
+                }
+            };
+            for k in 0..D {
+                pn[k] = n[k] as f32;
+                pv[k] = v[k] as f32;
+            }
+        }
         p.kd = coefficients(model.density.kernel.kind())?;
         p.kp = coefficients(model.pressure.kernel.kind())?;
         p.eos = match model.pressure.eos {
@@ -290,7 +317,11 @@ impl Params {
             dom_lower,
             dom_period,
             dom_cells,
-            dom_per_length
+            dom_per_length,
+            mov_na,
+            mov_nb,
+            mov_va,
+            mov_vb
         )
     }
 }

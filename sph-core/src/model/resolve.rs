@@ -173,6 +173,19 @@ impl<const D: usize> WallsModel<D> {
             guard_margin: scene.boundary.guard.map(|g| g.margin),
             friction,
             no_slip,
+            moving: scene
+                .boundary
+                .moving
+                .iter()
+                .map(|w| {
+                    let n =
+                        SVector::<f64, D>::from_fn(|k, _| w.normal.get(k).copied().unwrap_or(0.0));
+                    let v = SVector::<f64, D>::from_fn(|k, _| {
+                        w.velocity.get(k).copied().unwrap_or(0.0)
+                    });
+                    (n.normalize(), v)
+                })
+                .collect(),
             form: ph.pressure_form(),
             gravity: SVector::from_fn(|k, _| ph.gravity.get(k).copied().unwrap_or(0.0)),
             surface_pressure: scene.surface_pressure(),

@@ -68,6 +68,9 @@ pub struct WallsModel<const D: usize> {
     /// No-slip walls for Morris et al.'s viscosity (density map with
     /// `viscosity = { type = "morris" }`), or `None`.
     pub no_slip: Option<NoSlipModel>,
+    /// The walls that move along themselves: each face's unit normal into
+    /// the fluid and its velocity (`boundary.moving`); the others rest.
+    pub moving: Vec<(SVector<f64, D>, SVector<f64, D>)>,
     /// The pressure form the wall's pressure force follows.
     pub form: PressureForm,
     /// Gravity (zero when none), for the hydrostatic wall pressure.

@@ -18,8 +18,8 @@ pub use validate::MAX_PARTICLES;
 pub use load::SceneError;
 pub use model::{
     Boundary, BoundaryModel, Damping, DensitySpec, DomainSpec, FluidBlock, Guard, Kernels,
-    Numerics, Output, ParticleVolume, Physics, PressureForm, Scene, Time, TimeStep, ViscositySpec,
-    WallFriction, WallLayers,
+    MAX_MOVING_WALLS, MovingWall, Numerics, Output, ParticleVolume, Physics, PressureForm, Scene,
+    Time, TimeStep, ViscositySpec, WallFriction, WallLayers,
 };
 pub use pressure_solver::{LinearSolver, PressureSolver};
 pub use problems::{Problem, Problems, short};

@@ -313,6 +313,27 @@ pub struct Boundary {
     /// tangential force).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction: Option<WallFriction>,
+    /// Walls that move along themselves (a belt, a lid, Couette's plate):
+    /// at most [`MAX_MOVING_WALLS`] faces of an `inside-box` container,
+    /// each named by its normal into the fluid; the others are at rest.
+    /// They act through Morris et al.'s viscosity's no-slip share.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub moving: Vec<MovingWall>,
+}
+
+/// The most walls a scene may move ([`Boundary::moving`]).
+pub const MAX_MOVING_WALLS: usize = 2;
+
+/// One face of the container moving along itself with a set velocity (its
+/// position does not change).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MovingWall {
+    /// The face's normal into the fluid (the top wall of a box: `[0, -1]`),
+    /// any length.
+    pub normal: Vec<f64>,
+    /// Its velocity, m/s, along the face (no component along the normal).
+    pub velocity: Vec<f64>,
 }
 
 /// The walls' shear stress on the fluid beside them.

@@ -1,11 +1,11 @@
 //! Scene validation: every problem at once, each with its field path.
 
 use super::{
-    BoundaryModel, DensitySpec, PressureForm, PressureSolver, Problems, Scene, TimeStep,
-    ViscositySpec, WallFriction, short,
+    BoundaryModel, DensitySpec, MAX_MOVING_WALLS, PressureForm, PressureSolver, Problems, Scene,
+    TimeStep, ViscositySpec, WallFriction, short,
 };
 use crate::eos::EosSpec;
-use crate::geometry::Sdf;
+use crate::geometry::{Sdf, SdfSpec};
 
 /// The most particles a scene may hold: ids are `u32` on the GPU.
 pub const MAX_PARTICLES: u64 = u32::MAX as u64;
@@ -372,6 +372,78 @@ impl Scene {
                     "boundary.friction",
                     "wall friction spreads the wall's stress by the density map's kernel share: \
                      set boundary.model = { type = \"density-map\" }, or remove boundary.friction",
+                );
+            }
+        }
+        self.validate_moving_walls(dim, p);
+    }
+
+    /// `boundary.moving`: at most [`MAX_MOVING_WALLS`] faces of an
+    /// `inside-box` container, named by their normals, moving along
+    /// themselves, through Morris et al.'s no-slip walls.
+    fn validate_moving_walls(&self, dim: usize, p: &mut Problems) {
+        let b = &self.boundary;
+        if b.moving.is_empty() || dim == 0 {
+            return;
+        }
+        if b.moving.len() > MAX_MOVING_WALLS {
+            p.push(
+                "boundary.moving",
+                format!(
+                    "at most {MAX_MOVING_WALLS} walls may move, got {}",
+                    b.moving.len()
+                ),
+            );
+        }
+        let morris = matches!(self.physics.viscosity, ViscositySpec::Morris { nu } if nu > 0.0);
+        if !(morris && matches!(b.model, BoundaryModel::DensityMap { .. })) {
+            p.push(
+                "boundary.moving",
+                "moving walls drag the fluid through the no-slip walls of Morris et al.'s \
+                 viscosity: set physics.viscosity = { type = \"morris\", nu = ... } and \
+                 boundary.model = { type = \"density-map\" }",
+            );
+        }
+        if !matches!(b.geometry, SdfSpec::InsideBox { .. }) {
+            p.push(
+                "boundary.moving",
+                "only the faces of an `inside-box` container can move: set boundary.geometry \
+                 to one, or remove boundary.moving",
+            );
+        }
+        for (k, w) in b.moving.iter().enumerate() {
+            let at = format!("boundary.moving[{k}]");
+            if w.normal.len() != dim || w.velocity.len() != dim {
+                p.push(&at, format!("normal and velocity need {dim} entries each"));
+                continue;
+            }
+            if !w.normal.iter().chain(&w.velocity).all(|v| v.is_finite()) {
+                p.push(&at, "normal and velocity must be finite");
+                continue;
+            }
+            let len = w.normal.iter().map(|v| v * v).sum::<f64>().sqrt();
+            // A face of the box: one axis, either sign.
+            let axes = w.normal.iter().filter(|v| **v != 0.0).count();
+            if len == 0.0 || axes != 1 {
+                p.push(
+                    format!("{at}.normal"),
+                    format!(
+                        "must be the normal of a face of the box (one nonzero entry, e.g. [0, -1] \
+                         for the top wall), got {:?}",
+                        w.normal
+                    ),
+                );
+                continue;
+            }
+            let along: f64 = w.normal.iter().zip(&w.velocity).map(|(n, v)| n * v).sum();
+            if along != 0.0 {
+                p.push(
+                    format!("{at}.velocity"),
+                    format!(
+                        "a wall moves along itself only (the geometry does not move): the \
+                         component along the normal must be 0, got {}",
+                        short(along / len)
+                    ),
                 );
             }
         }

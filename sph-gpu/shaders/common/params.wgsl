@@ -64,6 +64,12 @@ struct Params {
   dom_period: vec4<f32>,
   dom_cells: vec4<i32>,
   dom_per_length: vec4<f32>,
+  // Moving walls (`boundary.moving`, at most 2): each face's unit normal
+  // into the fluid (zero where unused) and its velocity.
+  mov_na: vec4<f32>,
+  mov_nb: vec4<f32>,
+  mov_va: vec4<f32>,
+  mov_vb: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> params: Params;

@@ -80,21 +80,42 @@ fn friction_face(acc: Friction, phi: f32, n: vec#{DIM}<f32>) -> Friction {
 }
 
 // The walls' share of Morris et al.'s viscosity on a particle moving with
-// `v` (`sph_boundaries::wall_no_slip`): S(phi) summed face by face.
+// `v` (`sph_boundaries::wall_no_slip`): S(phi) times v less the face's
+// velocity, summed face by face.
 struct NoSlip {
   v: vec#{DIM}<f32>,
-  shares: f32,
+  sum: vec#{DIM}<f32>,
 }
 
 fn no_slip_start(v: vec#{DIM}<f32>) -> NoSlip {
-  return NoSlip(v, 0.0);
+  return NoSlip(v, vec#{DIM}<f32>(0.0));
+}
+
+// The velocity of the face of normal n: a moving wall's where n is its
+// normal (`MorrisNoSlip::wall_velocity`), else at rest.
+fn wall_velocity(n: vec#{DIM}<f32>) -> vec#{DIM}<f32> {
+#if DIM == 2
+  let m0 = params.mov_na.xy;
+  let m1 = params.mov_nb.xy;
+  let v0 = params.mov_va.xy;
+  let v1 = params.mov_vb.xy;
+#else
+  let m0 = params.mov_na.xyz;
+  let m1 = params.mov_nb.xyz;
+  let v0 = params.mov_va.xyz;
+  let v1 = params.mov_vb.xyz;
+#endif
+  let close = 1.0 - 1e-6;
+  if (dot(m0, n) > close) { return v0; }
+  if (dot(m1, n) > close) { return v1; }
+  return vec#{DIM}<f32>(0.0);
 }
 
 fn no_slip_face(acc: NoSlip, phi: f32, n: vec#{DIM}<f32>) -> NoSlip {
   if (phi >= params.h) {
     return acc;
   }
-  return NoSlip(acc.v, acc.shares + density_map::no_slip_share(phi));
+  return NoSlip(acc.v, acc.sum + (acc.v - wall_velocity(n)) * density_map::no_slip_share(phi));
 }
 
 // Spalding's law (`sph_boundaries::{y_plus, u_plus}`): the same constants
