@@ -30,9 +30,11 @@ const GPU_TOLERANCE: f64 = 1e-3;
 /// far more than WCSPH's steps do (serial f32 against serial f64 of the
 /// 800-particle dam break: 1.5e-4 h after 20 steps with the Chebyshev
 /// acceleration, 2.4e-4 h with plain Jacobi; the GPU's sums change order
-/// from run to run): measured 3.7e-3 h on lavapipe (2026-12-22; within
-/// 1e-3 with plain Jacobi).
-const GPU_DFSPH_TOLERANCE: f64 = 1e-2;
+/// from run to run). On lavapipe (2026-12-22, ten runs of the same
+/// binary) 2.1e-3 to 1.36e-2 h, median 5.7e-3 h (within 1e-3 with plain
+/// Jacobi): the earlier bound of 1e-2, set on one run's 3.7e-3, failed
+/// two runs in ten. The bound is twice the largest of the ten.
+const GPU_DFSPH_TOLERANCE: f64 = 3e-2;
 
 /// The state through a checkpoint file's bytes.
 fn through_file<const D: usize>(state: SolverState<D>) -> SolverState<D> {
