@@ -49,6 +49,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../scenes/poiseuille-2d.toml"),
     ),
     ("couette-2d", include_str!("../scenes/couette-2d.toml")),
+    (
+        "taylor-green-2d",
+        include_str!("../scenes/taylor-green-2d.toml"),
+    ),
     ("seed-40k", include_str!("../scenes/seed-40k.toml")),
 ];
 

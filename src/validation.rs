@@ -8,6 +8,8 @@
 //!   experiment's Reynolds number).
 //! - [`hydrostatic_error`]: a settled tank's pressure against
 //!   `p = rho0 |g| (H - y)`.
+//! - [`taylor_green_error`]: the Taylor-Green vortex's speed against the
+//!   exact decay, as PySPH measures it.
 
 use crate::core::eos::EosSpec;
 use crate::core::geometry::SdfSpec;
@@ -531,4 +533,62 @@ mod tests {
             assert_eq!(hydrostatic_pressure(&s, weight, 0.6), 0.0);
         }
     }
+}
+
+/// The Taylor-Green vortex's errors at one time, defined as the peer codes
+/// define them (PySPH's `taylor_green.py`, Adami et al. 2013).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaylorGreenError {
+    /// The time of the snapshot.
+    pub time: f64,
+    /// `mean |(|v_i| - |v_exact(x_i)|)| / mean |v_exact(x_i)|`.
+    pub l1: f64,
+    /// `max |v_i| / (U exp(-2 k^2 nu t)) - 1`: the decay of the peak speed
+    /// against the exact one.
+    pub decay: f64,
+}
+
+/// The errors of `snap` against the vortex of built-in `taylor-green-2d`'s
+/// kind: the scene's `fluid[0].flow` with its rest density and Morris
+/// viscosity. `None` for a scene without that flow or viscosity.
+///
+/// # Example
+/// ```
+/// use sph::core::scene::Scene;
+/// use sph::core::Solver;
+/// let scene = Scene::from_toml_str(sph::scenes::builtin("taylor-green-2d").unwrap()).unwrap();
+/// let mut solver = sph::SolverBuilder::new(sph::Backend::Serial, sph::Precision::F64)
+///     .build::<2>(&scene)
+///     .unwrap();
+/// let e = sph::validation::taylor_green_error(&scene, &solver.snapshot().unwrap()).unwrap();
+/// assert!(e.l1 < 1e-12 && e.decay.abs() < 1e-3, "the start is the exact flow: {e:?}");
+/// ```
+#[must_use]
+pub fn taylor_green_error(scene: &Scene, snap: &Snapshot<2>) -> Option<TaylorGreenError> {
+    use crate::core::scene::{InitialFlow, TaylorGreen, ViscositySpec};
+    let Some(InitialFlow::TaylorGreen { speed, period }) = scene.fluid.first()?.flow else {
+        return None;
+    };
+    let ViscositySpec::Morris { nu } = scene.physics.viscosity else {
+        return None;
+    };
+    let tg = TaylorGreen {
+        speed,
+        period,
+        rest_density: scene.physics.rest_density,
+        nu,
+    };
+    let (mut err, mut exact, mut peak) = (0.0, 0.0, 0.0f64);
+    for (x, v) in snap.positions.iter().zip(&snap.velocities) {
+        let (e, _) = tg.at(x.x, x.y, snap.time);
+        let e = e[0].hypot(e[1]);
+        err += (v.norm() - e).abs();
+        exact += e;
+        peak = peak.max(v.norm());
+    }
+    Some(TaylorGreenError {
+        time: snap.time,
+        l1: err / exact,
+        decay: peak / (speed * tg.decay(snap.time)) - 1.0,
+    })
 }

@@ -138,6 +138,7 @@ builtin_scene_tests! {
         dam_break_3d => "dam-break-3d",
         poiseuille_2d => "poiseuille-2d",
         couette_2d => "couette-2d",
+        taylor_green_2d => "taylor-green-2d",
         seed_40k => "seed-40k";
     // DFSPH: fewer steps in CI (each takes several wcsph steps' time).
     dfsph:

@@ -138,11 +138,7 @@ fn couette_start_up_and_steady_profile_within_one_percent() {
 #[test]
 fn validation_names_what_a_moving_wall_gets_wrong() {
     let base = sph::scenes::builtin("couette-2d").unwrap();
-    let problems = |text: String| {
-        Scene::from_toml_str(&text)
-            .map(|_| String::new())
-            .unwrap_or_else(|e| e.to_string())
-    };
+    let problems = |text: String| backends::problems(&text);
     let into = problems(base.replace("velocity = [1.25e-5, 0.0]", "velocity = [0.0, 1.0e-5]"));
     assert!(
         into.contains("boundary.moving[0].velocity") && into.contains("along itself"),

@@ -15,4 +15,5 @@ mod parallel_path_parity;
 mod particle_volume;
 mod periodic_domain;
 mod precision_divergence;
+mod taylor_green;
 pub(crate) mod viscous_shear_wave;

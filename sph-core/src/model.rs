@@ -12,7 +12,10 @@ mod terms;
 mod time_stepping;
 mod walls;
 
-pub use terms::{Continuity, DensityModel, MORRIS_ETA2, PressureModel, Viscosity};
+pub use terms::{
+    Continuity, DensityModel, LIND_TENSILE_N, LIND_TENSILE_R, MAX_SHIFT_SPACINGS, MORRIS_ETA2,
+    PressureModel, Shifting, Viscosity,
+};
 pub use time_stepping::TimeStepping;
 pub use walls::{FrictionModel, NoSlipModel, WallKind, WallsModel};
 
@@ -119,6 +122,8 @@ pub struct Model<T: Real, const D: usize> {
     pub viscosity: Option<Viscosity<T, D>>,
     /// Gravity; `None` when it is zero.
     pub gravity: Option<SVector<T, D>>,
+    /// Particle shifting; `None` without it.
+    pub shifting: Option<Shifting<T>>,
     /// The walls: geometry, boundary model, friction and guard.
     pub walls: WallsModel<D>,
     /// How dt is chosen.

@@ -461,6 +461,7 @@ fn scene_with<const D: usize>() -> impl Strategy<Value = Scene> {
                 ParticleVolume::Cell
             },
             velocity: v.map(|v| v.to_vec()),
+            flow: None,
         });
     let eos = prop_oneof![
         (1e-3..1e3f64, any::<bool>()).prop_map(|(stiffness, clamp_negative)| EosSpec::Linear {

@@ -2,6 +2,7 @@
 
 use crate::executor::Executor;
 use crate::neighbour_search::{Grid, NeighbourList};
+use crate::physics::Shift;
 use crate::scheme::dfsph::{DfsphWork, SolveReport};
 use crate::scheme::{self, IterationReport, Scheme};
 use nalgebra::SVector;
@@ -56,6 +57,8 @@ pub struct CpuSolver<T: Real, const D: usize, X: Executor> {
     pub(crate) a: Vec<SVector<T, D>>,
     pub(crate) p_over_rho2: Vec<T>,
     pub(crate) volume: Vec<T>,
+    /// Particle shifting's shifts of the step (empty without shifting).
+    pub(crate) shift: Vec<Shift<T, D>>,
     pub(crate) wall: Vec<Option<WallSample<T, D>>>,
     pub(crate) grid: Grid<D>,
     pub(crate) neighbours: NeighbourList,
@@ -129,8 +132,9 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             x: particles.positions,
             v: particles.velocities,
             m: particles.masses,
-            // Continuity density starts at rho0; summation overwrites it.
-            rho: vec![rest_density; n],
+            // Continuity density starts at the particles' densities (rho0,
+            // or an initial flow's); summation overwrites them.
+            rho: particles.densities,
             p: vec![rest_pressure; n],
             id,
             carried: Vec::new(),
@@ -143,6 +147,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             a: vec![SVector::zeros(); n],
             p_over_rho2: vec![T::zero(); n],
             volume: vec![T::zero(); n],
+            shift: Vec::new(),
             wall: Vec::new(),
             grid: Grid::default(),
             neighbours: NeighbourList::default(),

@@ -52,6 +52,8 @@ pub struct Buffers {
     carried_tmp: wgpu::Buffer,
     /// DFSPH's work arrays (16-byte placeholders for other schemes).
     df: DfsphBuffers,
+    /// Particle shifting's shifts and corrections (a placeholder without).
+    shift: wgpu::Buffer,
     /// Intervals of the density-map table (1 without a map).
     pub table_intervals: u32,
 }
@@ -146,10 +148,11 @@ impl Buffers {
         let p0 = vec4(&particles.positions);
         let mut v0 = vec4(&particles.velocities);
         // Continuity density is state, in the velocities' w (ping-ponged
-        // and reordered with them), from rho0.
+        // and reordered with them), from the particles' densities (rho0, or
+        // an initial flow's).
         if model.density.continuity.is_some() {
-            for v in &mut v0 {
-                v[3] = model.rest_density;
+            for (v, rho) in v0.iter_mut().zip(&particles.densities) {
+                v[3] = *rho;
             }
         }
         let ids: Vec<u32> = (0..n as u32).collect();
@@ -242,6 +245,15 @@ impl Buffers {
                 (fields.max(1) as u64 * nb).max(4) * 4,
             ),
             df: DfsphBuffers::new(device, df_n),
+            shift: zeros(
+                device,
+                "shifts and their corrections",
+                if model.shifting.is_some() {
+                    nb * 32
+                } else {
+                    16
+                },
+            ),
             table_intervals,
         })
     }
@@ -302,6 +314,7 @@ impl Buffers {
             Buf::DfWallGrad => &self.df.wall_grad,
             Buf::Partials => &self.df.partials,
             Buf::DfPrev => &self.df.prev,
+            Buf::Shift => &self.shift,
         }
     }
 }

@@ -167,6 +167,13 @@ impl<const D: usize> GpuSolver<D> {
         // as wgpu's default panic.
         let oom_scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation_scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        // The first step's CFL limit and shift read the initial largest
+        // speed, as the CPU's do.
+        let initial_speed = particles
+            .velocities
+            .iter()
+            .map(|v| v.norm())
+            .fold(0.0f32, f32::max);
         let bufs = Buffers::new::<D>(&ctx, &model, &particles)?;
         let n = bufs.n;
         let scan = Scan::new(&ctx, &mut library, &bufs.counts, bufs.buckets + 1)?;
@@ -190,7 +197,7 @@ impl<const D: usize> GpuSolver<D> {
                 particles_outside: outside,
                 ..StepStats::default()
             },
-            speed_bits: 0,
+            speed_bits: initial_speed.to_bits(),
             chunks: [FIRST_CHUNK; 4],
         };
         let prepared = solver.prepare_passes();

@@ -86,12 +86,12 @@ pub struct Params {
     pub fr_nu: f32,
     /// Wall friction's least wall distance.
     pub fr_ymin: f32,
-    /// Explicit padding to a multiple of 16 bytes.
-    pub pad_a: f32,
-    /// Padding.
-    pub pad_b: f32,
-    /// Padding.
-    pub pad_c: f32,
+    /// Particle shifting's `A h` (0 without shifting).
+    pub shift_factor: f32,
+    /// Its anti-clumping reference `1 / W(dx)`.
+    pub shift_inv_wdx: f32,
+    /// Its longest shift of a step.
+    pub shift_max: f32,
     /// The domain's lower corner on its periodic axes (the CPU's cells).
     pub dom_lower: [f32; 4],
     /// Each axis's period, 0 where it does not wrap.
@@ -246,6 +246,11 @@ impl Params {
             }
         }
         p.damp_rate = model.damping.map_or(0.0, |d| d.rate as f32);
+        if let Some(s) = &model.shifting {
+            p.shift_factor = s.factor;
+            p.shift_inv_wdx = s.inv_w_dx;
+            p.shift_max = s.max_shift;
+        }
         if let Some(c) = &model.density.continuity {
             p.diffusion = c.diffusion;
             p.eta_sq = c.eta2;
@@ -311,9 +316,9 @@ impl Params {
             eta_sq,
             fr_nu,
             fr_ymin,
-            pad_a,
-            pad_b,
-            pad_c,
+            shift_factor,
+            shift_inv_wdx,
+            shift_max,
             dom_lower,
             dom_period,
             dom_cells,

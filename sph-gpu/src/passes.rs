@@ -43,6 +43,9 @@ pub enum Pass {
     Control,
     /// The continuity equation's density at the end of the step.
     Continuity,
+    /// Particle shifting: each particle's shift and the corrections of its
+    /// velocity and density.
+    Shift,
     /// Symplectic Euler, guard, stability check.
     Integrate,
     /// Books the step in the status words (one thread).
@@ -117,6 +120,7 @@ impl Pass {
             Pass::Forces => file!("wcsph/forces.wgsl"),
             Pass::Control => file!("wcsph/control.wgsl"),
             Pass::Continuity => file!("wcsph/continuity.wgsl"),
+            Pass::Shift => file!("wcsph/shift.wgsl"),
             Pass::Integrate => file!("wcsph/integrate.wgsl"),
             Pass::End => file!("grid/end.wgsl"),
             Pass::IterationBegin => file!("iteration/begin.wgsl"),
@@ -241,11 +245,15 @@ pub enum Buf {
     /// DFSPH: the stiffnesses before the latest Jacobi sweep (the
     /// Chebyshev semi-iteration's previous iterate).
     DfPrev,
+    /// Particle shifting: two vec4 per particle, the shift (w: the
+    /// density's correction) at `2 i` and the velocity's correction at `2 i
+    /// + 1`.
+    Shift,
 }
 
 impl Buf {
     /// Every buffer, in binding order.
-    pub const ALL: [Buf; 31] = [
+    pub const ALL: [Buf; 32] = [
         Buf::Params,
         Buf::Status,
         Buf::Table,
@@ -277,6 +285,7 @@ impl Buf {
         Buf::DfWallGrad,
         Buf::Partials,
         Buf::DfPrev,
+        Buf::Shift,
     ];
 
     /// The binding number every pass declares this buffer at.

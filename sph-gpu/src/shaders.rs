@@ -222,6 +222,9 @@ impl ShaderDefs {
         if matches!(model.scheme, SchemeKind::Dfsph(_)) {
             d.flag("DFSPH");
         }
+        if model.shifting.is_some() {
+            d.flag("SHIFTING");
+        }
         d
     }
 

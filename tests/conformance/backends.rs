@@ -107,3 +107,11 @@ pub fn every_precision() -> Vec<Subject> {
 pub fn builtin(name: &str) -> Scene {
     Scene::from_toml_str(sph::scenes::builtin(name).unwrap()).unwrap()
 }
+
+/// What validation says of scene `text`: its problems, or empty for a
+/// valid scene.
+pub fn problems(text: &str) -> String {
+    Scene::from_toml_str(text)
+        .map(|_| String::new())
+        .unwrap_or_else(|e| e.to_string())
+}

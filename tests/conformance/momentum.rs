@@ -40,6 +40,7 @@ fn free_block(form: PressureForm, density: DensitySpec, viscosity: ViscositySpec
                 density: None,
                 volume: Default::default(),
                 velocity: Some(vec![(k * 12.9898).sin() * 0.5, (k * 78.233).cos() * 0.5]),
+                flow: None,
             }
         })
         .collect();

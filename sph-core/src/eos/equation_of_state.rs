@@ -83,6 +83,25 @@ impl<T: Real> Eos<T> {
         }
     }
 
+    /// The density at which the unclamped law gives pressure `p`: its
+    /// inverse (`rho0 + p / k`; `rho0 (1 + p / B)^(1 / gamma)`), for
+    /// initial states with a pressure field. `None` where no density gives
+    /// `p` (Tait below `-B`).
+    #[must_use]
+    pub fn density(&self, p: T) -> Option<T> {
+        let rho = match self {
+            Eos::Linear(l) => l.rest_density + p / l.stiffness,
+            Eos::Tait(t) => {
+                let base = T::one() + p / t.b();
+                if base <= T::zero() {
+                    return None;
+                }
+                t.rest_density * base.powf(T::one() / t.gamma)
+            }
+        };
+        (rho.finite() && rho > T::zero()).then_some(rho)
+    }
+
     /// `d rho / d p = 1 / c^2` at density `rho` (the unclamped law): how
     /// much denser the fluid is per pascal.
     #[inline]

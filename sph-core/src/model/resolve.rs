@@ -2,13 +2,13 @@
 //! interpreted.
 
 use super::{
-    Continuity, DensityModel, Dfsph, FrictionModel, Model, NoSlipModel, PressureModel, SchemeKind,
-    TimeStepping, Viscosity, WallKind, WallsModel,
+    Continuity, DensityModel, Dfsph, FrictionModel, MAX_SHIFT_SPACINGS, Model, NoSlipModel,
+    PressureModel, SchemeKind, Shifting, TimeStepping, Viscosity, WallKind, WallsModel,
 };
 use crate::domain::Domain;
 use crate::eos::Eos;
-use crate::kernels::{AnyKernel, AnyLaplacianKernel};
-use crate::scene::{BoundaryModel, PressureSolver, Scene, TimeStep, ViscositySpec};
+use crate::kernels::{AnyKernel, AnyLaplacianKernel, Kernel};
+use crate::scene::{BoundaryModel, PressureSolver, Scene, ShiftingSpec, TimeStep, ViscositySpec};
 use crate::{ParameterError, Real, SolverError};
 use nalgebra::SVector;
 
@@ -71,6 +71,27 @@ impl<T: Real, const D: usize> Model<T, D> {
                 eta2: T::of(eta2),
                 dissipative: scene.dissipative_diffusion(),
             });
+        let density_kernel = AnyKernel::<T, D>::new(ph.kernels.density, h)?;
+        let shifting = match ph.shifting {
+            None => None,
+            Some(ShiftingSpec::Lind { coefficient }) => {
+                let dx = T::of(scene.min_spacing().unwrap_or(ph.smoothing_length));
+                let w_dx = density_kernel.w(dx);
+                if w_dx <= T::zero() {
+                    return Err(ParameterError::plain(
+                        "physics.shifting",
+                        "the density kernel is zero at one fluid spacing: the anti-clumping \
+                         term has no reference; use a support longer than the spacing",
+                    )
+                    .into());
+                }
+                Some(Shifting {
+                    factor: T::of(coefficient) * h,
+                    inv_w_dx: T::one() / w_dx,
+                    max_shift: T::of(MAX_SHIFT_SPACINGS) * dx,
+                })
+            }
+        };
         let time_step = match scene.time.step {
             TimeStep::Fixed { dt } => TimeStepping::Fixed { dt },
             TimeStep::Cfl {
@@ -100,7 +121,7 @@ impl<T: Real, const D: usize> Model<T, D> {
                 )?,
             },
             density: DensityModel {
-                kernel: AnyKernel::new(ph.kernels.density, h)?,
+                kernel: density_kernel,
                 continuity,
             },
             pressure: PressureModel {
@@ -110,6 +131,7 @@ impl<T: Real, const D: usize> Model<T, D> {
             },
             viscosity,
             gravity: (g.norm_squared() > T::zero()).then_some(g),
+            shifting,
             walls: WallsModel::from_scene(scene)?,
             time_step,
             damping: ph.damping,

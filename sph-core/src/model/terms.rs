@@ -4,6 +4,7 @@ use crate::Real;
 use crate::eos::Eos;
 use crate::kernels::{AnyKernel, AnyLaplacianKernel};
 use crate::scene::PressureForm;
+use nalgebra::SVector;
 
 /// How each particle's density is found.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,6 +93,59 @@ impl<T: Real, const D: usize> Viscosity<T, D> {
             Viscosity::Mueller { .. } => "mueller",
             Viscosity::Morris { .. } => "morris",
             Viscosity::Monaghan { .. } => "monaghan",
+        }
+    }
+}
+
+/// Lind et al.'s (2012) anti-clumping term's coefficient R in `1 + R
+/// (W_ij / W(dx))^n`.
+pub const LIND_TENSILE_R: f64 = 0.2;
+
+/// The term's exponent n.
+pub const LIND_TENSILE_N: i32 = 4;
+
+/// The longest shift of one step, in smallest fluid spacings. Without
+/// the bound, A = 4 shook the 100^2 Taylor-Green vortex at t = 0.1 s (its
+/// L1 error rose from 0.4 to 1.9 %, the lattice re-forming at once where
+/// the flow had stretched it) and made the 200^2 one unstable by step 247.
+pub const MAX_SHIFT_SPACINGS: f64 = 0.1;
+
+/// Particle shifting (Lind et al. 2012; [`ShiftingSpec::Lind`](crate::scene::ShiftingSpec::Lind)),
+/// resolved: `dr_i = -factor U dt grad C_i` (U the flow's largest speed; at
+/// most `max_shift` long), `grad C_i = sum_j V_j (1 +
+/// R (W_ij / W(dx))^n) grad W_ij + grad Gamma_i` on the density kernel,
+/// then `v_i += (dr_i . grad) v_i` and, with the continuity equation,
+/// `rho_i += dr_i . grad rho_i`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shifting<T> {
+    /// `A h`.
+    pub factor: T,
+    /// `1 / W(dx)`, the anti-clumping term's reference (`dx` the smallest
+    /// fluid spacing).
+    pub inv_w_dx: T,
+    /// The longest shift of a step, [`MAX_SHIFT_SPACINGS`] `dx`.
+    pub max_shift: T,
+}
+
+impl<T: Real> Shifting<T> {
+    /// The anti-clumping weight `1 + R (W / W(dx))^n` of a pair whose
+    /// kernel value is `w`.
+    #[inline(always)]
+    #[must_use]
+    pub fn weight(&self, w: T) -> T {
+        T::one() + T::of(LIND_TENSILE_R) * (w * self.inv_w_dx).powi(LIND_TENSILE_N)
+    }
+
+    /// `dr` shortened to at most [`max_shift`](Self::max_shift), its
+    /// direction kept.
+    #[inline(always)]
+    #[must_use]
+    pub fn limited<const D: usize>(&self, dr: SVector<T, D>) -> SVector<T, D> {
+        let len = dr.norm();
+        if len > self.max_shift {
+            dr * (self.max_shift / len)
+        } else {
+            dr
         }
     }
 }

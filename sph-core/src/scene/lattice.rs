@@ -2,6 +2,7 @@
 
 use super::{FluidBlock, ParticleVolume, Physics, Scene};
 use crate::Real;
+use crate::eos::Eos;
 use crate::kernels::{AnyKernel, lattice_sum};
 use nalgebra::SVector;
 
@@ -57,6 +58,10 @@ pub struct Particles<T: Real, const D: usize> {
     pub velocities: Vec<SVector<T, D>>,
     /// Masses.
     pub masses: Vec<T>,
+    /// Densities at t = 0, where the continuity equation starts: the rest
+    /// density, or a block's [`InitialFlow`](super::InitialFlow)'s (the
+    /// summation density replaces them).
+    pub densities: Vec<T>,
 }
 
 impl Scene {
@@ -75,16 +80,42 @@ impl Scene {
             positions: Vec::with_capacity(n),
             velocities: Vec::with_capacity(n),
             masses: Vec::with_capacity(n),
+            densities: Vec::with_capacity(n),
         };
+        let rho0 = self.physics.rest_density;
+        let eos = self
+            .physics
+            .eos
+            .as_ref()
+            .and_then(|spec| Eos::<f64>::new(spec, rho0).ok());
         for block in &self.fluid {
-            let m = T::of(block.particle_mass::<D>(&self.physics));
+            let mass = block.particle_mass::<D>(&self.physics);
+            let m = T::of(mass);
             let v = block.velocity.as_deref().map_or_else(SVector::zeros, |v| {
                 SVector::from_fn(|k, _| T::of(v.get(k).copied().unwrap_or(0.0)))
             });
             for x in block.lattice::<T, D>() {
                 out.positions.push(x);
-                out.velocities.push(v);
-                out.masses.push(m);
+                match &block.flow {
+                    None => {
+                        out.velocities.push(v);
+                        out.masses.push(m);
+                        out.densities.push(T::of(rho0));
+                    }
+                    Some(flow) => {
+                        let at: Vec<f64> = x.iter().map(|c| c.as_f64()).collect();
+                        let (u, p) = flow.at(&at, rho0);
+                        // Without a state equation (DFSPH solves for the
+                        // pressure) the density is the rest density.
+                        let rho = eos.and_then(|e| e.density(p)).unwrap_or(rho0);
+                        out.velocities.push(SVector::from_fn(|k, _| {
+                            T::of(u.get(k).copied().unwrap_or(0.0))
+                        }));
+                        // The block's volume holds that density.
+                        out.masses.push(T::of(mass * rho / rho0));
+                        out.densities.push(T::of(rho));
+                    }
+                }
             }
         }
         out

@@ -5,14 +5,18 @@
 //! with the path of its field (`fluid[0].spacing: must be > 0, got -0.1`).
 
 mod derived;
+mod initial_flow;
 mod lattice;
 mod load;
 mod model;
 mod pressure_solver;
 mod problems;
+mod shifting;
 mod validate;
 
+pub use initial_flow::{InitialFlow, TaylorGreen};
 pub use lattice::Particles;
+pub use shifting::ShiftingSpec;
 pub use validate::MAX_PARTICLES;
 
 pub use load::SceneError;

@@ -1,6 +1,6 @@
 //! The scene's data types.
 
-use super::PressureSolver;
+use super::{InitialFlow, PressureSolver, ShiftingSpec};
 use crate::eos::EosSpec;
 use crate::geometry::SdfSpec;
 use crate::kernels::KernelKind;
@@ -107,6 +107,11 @@ pub struct FluidBlock {
     /// Initial velocity of every particle (default zero).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity: Option<Vec<f64>>,
+    /// A flow field the block starts with instead: each particle's
+    /// velocity and, through the equation of state, its density from the
+    /// flow's pressure (not with `velocity`, `mass` or `density`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flow: Option<InitialFlow>,
 }
 
 /// The volume each particle of a block stands for.
@@ -168,6 +173,9 @@ pub struct Physics {
     /// How each particle's density is found (summation by default).
     #[serde(default, skip_serializing_if = "DensitySpec::is_summation")]
     pub density: DensitySpec,
+    /// Particle shifting; absent: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shifting: Option<ShiftingSpec>,
 }
 
 /// How each particle's density is found.

@@ -1,8 +1,8 @@
 //! Scene validation: every problem at once, each with its field path.
 
 use super::{
-    BoundaryModel, DensitySpec, MAX_MOVING_WALLS, PressureForm, PressureSolver, Problems, Scene,
-    TimeStep, ViscositySpec, WallFriction, short,
+    BoundaryModel, DensitySpec, InitialFlow, MAX_MOVING_WALLS, PressureForm, PressureSolver,
+    Problems, Scene, ShiftingSpec, TimeStep, ViscositySpec, WallFriction, short,
 };
 use crate::eos::EosSpec;
 use crate::geometry::{Sdf, SdfSpec};
@@ -115,6 +115,9 @@ impl Scene {
             if let Some(v) = &block.velocity {
                 p.vector(&format!("{path}.velocity"), v, dim);
             }
+            if let Some(flow) = &block.flow {
+                self.validate_flow(&path, block, flow, dim, p);
+            }
         }
         if dim != 0 && p.0.len() == before {
             self.validate_distinct(dim, p);
@@ -192,6 +195,45 @@ impl Scene {
         }
     }
 
+    /// A block's initial flow: alone (it sets the velocity and the
+    /// density), in its dimension, with positive parameters.
+    fn validate_flow(
+        &self,
+        path: &str,
+        block: &super::FluidBlock,
+        flow: &InitialFlow,
+        dim: usize,
+        p: &mut Problems,
+    ) {
+        for (given, field) in [
+            (block.velocity.is_some(), "velocity"),
+            (block.mass.is_some(), "mass"),
+            (block.density.is_some(), "density"),
+        ] {
+            if given {
+                p.push(
+                    format!("{path}.{field}"),
+                    format!(
+                        "cannot be given with `flow`, which sets each particle's velocity and \
+                         density: remove `{field}` or `flow`"
+                    ),
+                );
+            }
+        }
+        match *flow {
+            InitialFlow::TaylorGreen { speed, period } => {
+                if dim == 3 {
+                    p.push(
+                        format!("{path}.flow"),
+                        "`taylor-green` is a 2D flow; use it in a 2D scene",
+                    );
+                }
+                p.positive(&format!("{path}.flow.speed"), speed);
+                p.positive(&format!("{path}.flow.period"), period);
+            }
+        }
+    }
+
     fn validate_physics(&self, dim: usize, p: &mut Problems) {
         let ph = &self.physics;
         p.positive("physics.smoothing_length", ph.smoothing_length);
@@ -218,6 +260,17 @@ impl Scene {
             );
         }
         self.validate_pressure_solver(p);
+        if let Some(ShiftingSpec::Lind { coefficient }) = ph.shifting {
+            p.positive("physics.shifting.coefficient", coefficient);
+            if !matches!(ph.pressure, PressureSolver::StateEquation) {
+                p.push(
+                    "physics.shifting",
+                    "applies to the state-equation pressure only (DFSPH's density solve has no \
+                     shifted positions yet); remove `shifting` or use `pressure = { type = \
+                     \"state-equation\" }`",
+                );
+            }
+        }
         match ph.eos {
             None => {}
             Some(EosSpec::Linear { stiffness, .. }) => {

@@ -5,10 +5,12 @@
 mod density;
 mod forces;
 mod pairs;
+mod shifting;
 
 pub use density::{density, density_rate, weighted_density};
 pub use forces::{
     Own, State, pressure_acceleration, pressure_pair, viscosity_acceleration, viscosity_pair,
 };
 pub use pairs::{Pair, for_each_pair};
+pub use shifting::{Shift, ShiftState, shift};
 pub use sph_core::cfl_time_step;

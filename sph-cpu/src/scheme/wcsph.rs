@@ -10,6 +10,7 @@ use crate::cpu_solver::CpuSolver;
 use crate::executor::Executor;
 use crate::physics::{self, State};
 use crate::step::Bad;
+use nalgebra::SVector;
 use sph_core::model::{Continuity, Model};
 use sph_core::{Displace, OpenAxes, Real, SolverError};
 
@@ -29,6 +30,9 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
     ]);
     if model.density.continuity.is_some() {
         nodes.push(Node::stage("continuity", continuity));
+    }
+    if model.shifting.is_some() {
+        nodes.push(Node::stage("shifting", shifting));
     }
     nodes.push(Node::stage("drift", drift));
     nodes.push(Node::stage("commit", commit));
@@ -169,7 +173,80 @@ fn continuity_with<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
     }
 }
 
-/// Positions `x + v dt` with the kicked velocities, then the guard, the
+/// Particle shifting (Lind et al. 2012): each particle's shift from the
+/// step's positions, velocities and densities; the kicked velocity and
+/// (continuity equation) the new density carried along with it. The drift
+/// adds the shift to `v dt`.
+fn shifting<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+) -> Result<(), SolverError> {
+    let domain = s.model.domain;
+    if domain.is_periodic() {
+        shifting_with(s, &domain);
+    } else {
+        shifting_with(s, OpenAxes);
+    }
+    Ok(())
+}
+
+/// [`shifting`] with displacements by `disp`.
+fn shifting_with<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
+    s: &mut CpuSolver<T, D, X>,
+    disp: P,
+) {
+    let Some(shifting) = s.model.shifting else {
+        return;
+    };
+    let dt = s.current.dt;
+    let n = s.x.len();
+    let (model, walls, nb, wall) = (&s.model, &s.walls, &s.neighbours, &s.wall);
+    let state = physics::ShiftState {
+        x: &s.x,
+        v: &s.v,
+        rho: &s.rho_new,
+        volume: &s.volume,
+    };
+    let speed = s.max_speed(&s.v);
+    let zero = physics::Shift {
+        dr: SVector::zeros(),
+        dv: SVector::zeros(),
+        drho: T::zero(),
+    };
+    s.shift.resize(n, zero);
+    s.exec.for_chunks(&mut s.shift, |start, out| {
+        for (k, sh) in out.iter_mut().enumerate() {
+            let i = start + k;
+            *sh = physics::shift(
+                model,
+                &shifting,
+                disp,
+                walls,
+                i,
+                nb.of(i),
+                state,
+                wall.get(i).and_then(Option::as_ref),
+                dt,
+                speed,
+            );
+        }
+    });
+    let shift = &s.shift;
+    s.exec.for_chunks(&mut s.v_new, |start, vs| {
+        for (k, v) in vs.iter_mut().enumerate() {
+            *v += shift[start + k].dv;
+        }
+    });
+    if model.density.continuity.is_some() {
+        s.exec.for_chunks(&mut s.rho_next, |start, rs| {
+            for (k, r) in rs.iter_mut().enumerate() {
+                *r += shift[start + k].drho;
+            }
+        });
+    }
+}
+
+/// Positions `x + v dt` (plus the step's shift, with particle shifting)
+/// with the kicked velocities, then the guard, the
 /// stability check (finite position, speed below the limit) and the count
 /// of particles inside the solid.
 pub(crate) fn drift<T: Real, const D: usize, X: Executor>(
@@ -178,6 +255,7 @@ pub(crate) fn drift<T: Real, const D: usize, X: Executor>(
     let dt = s.current.dt;
     let limit2 = s.model.speed_limit * s.model.speed_limit;
     let (x, ids, walls, domain) = (&s.x, &s.id, &s.walls, &s.model.domain);
+    let shift = &s.shift;
     let results = s
         .exec
         .for_chunks2(&mut s.x_new, &mut s.v_new, |start, xs, vs| {
@@ -188,7 +266,11 @@ pub(crate) fn drift<T: Real, const D: usize, X: Executor>(
             for k in 0..xs.len() {
                 let i = start + k;
                 let mut vn = vs[k];
-                let mut xn = domain.wrap(&(x[i] + vn * dt));
+                let moved = match shift.get(i) {
+                    Some(sh) => x[i] + vn * dt + sh.dr,
+                    None => x[i] + vn * dt,
+                };
+                let mut xn = domain.wrap(&moved);
                 if walls.guard(&mut xn, &mut vn) {
                     guarded += 1;
                 }

@@ -55,9 +55,10 @@ struct Params {
   // Spalding wall friction: kinematic viscosity, least wall distance.
   fr_nu: f32,
   fr_ymin: f32,
-  pad_a: f32,
-  pad_b: f32,
-  pad_c: f32,
+  // Particle shifting (SHIFTING): A h, 1 / W(dx), the longest shift.
+  shift_factor: f32,
+  shift_inv_wdx: f32,
+  shift_max: f32,
   // The domain (PERIODIC): its lower corner, each axis's period (0 where
   // it does not wrap), cells per periodic axis and cells per unit length.
   dom_lower: vec4<f32>,

@@ -4,7 +4,8 @@
 // (GUARD), the stability check, the count of particles inside the solid;
 // with CONTINUITY the new density rides in the velocities' w (and, but
 // for DFSPH, its pressure by the state equation). Reduces the
-// largest speed and the guard's activations.
+// largest speed and the guard's activations. With SHIFTING the step's
+// shift is added to `v dt`, its corrections to the velocity and density.
 #import sph::params::{params, thread_index}
 #import sph::status as st
 #import sph::reduce::{wg_max, wg_sum}
@@ -15,6 +16,10 @@
 
 @group(0) @binding(4) var<storage, read_write> pos_out: array<vec4<f32>>;
 @group(0) @binding(6) var<storage, read_write> vel_out: array<vec4<f32>>;
+#ifdef SHIFTING
+// The step's shifts and their corrections (`wcsph/shift.wgsl`).
+@group(0) @binding(31) var<storage, read> shift: array<vec4<f32>>;
+#endif
 #ifdef CONTINUITY
 @group(0) @binding(11) var<storage, read_write> rho: array<f32>;
 @group(0) @binding(12) var<storage, read> rho_next: array<f32>;
@@ -45,7 +50,13 @@ fn main(
     }
 #endif
 #endif
+#ifdef SHIFTING
+    let sh = shift[2u * i];
+    v += vecd(shift[2u * i + 1u]);
+    var x = wrap(position(i) + v * dt + vecd(sh));
+#else
     var x = wrap(position(i) + v * dt);
+#endif
     var e = sdf(x);
 #ifdef GUARD
     if (e.phi < params.margin) {
@@ -79,7 +90,11 @@ fn main(
     }
     var pv = vec4_of(v);
 #ifdef CONTINUITY
+#ifdef SHIFTING
+    let rn = rho_next[i] + sh.w;
+#else
     let rn = rho_next[i];
+#endif
     pv.w = rn;
     rho[i] = rn;
 #ifndef DFSPH

@@ -16,6 +16,9 @@ pub fn scheme<const D: usize>(model: &Model<f32, D>, mode: NeighbourMode) -> Gpu
     if model.density.continuity.is_some() {
         step.push(PassNode::Pass(Pass::Continuity));
     }
+    if model.shifting.is_some() {
+        step.push(PassNode::Pass(Pass::Shift));
+    }
     step.push(PassNode::Pass(Pass::Integrate));
     step.push(PassNode::Pass(Pass::End));
     GpuScheme {
