@@ -112,12 +112,40 @@ pub struct SurgeFront {
     pub mean_error: Vec<(String, f64)>,
     /// The simulated (T, Z) at each experimental time.
     pub simulated: Vec<(f64, f64)>,
+    /// The simulated front's speed dZ/dT over [`FRONT_SPEED_WINDOW`]: the
+    /// least-squares slope of its (T, Z).
+    pub speed: f64,
+    /// Per series: the experiment's front speed over the same window
+    /// (least-squares slope of its points there) and the relative error of
+    /// the simulated speed against it.
+    pub speed_error: Vec<(String, f64, f64)>,
+}
+
+/// The window `[T0, T1]` of the front-speed comparison: past the release
+/// (before T = 1.2 Martin & Moyce's front moves at half the speed any
+/// instantaneous release gives, docs/validation.md) to the end of the
+/// data.
+pub const FRONT_SPEED_WINDOW: (f64, f64) = (1.6, 3.0);
+
+/// The least-squares slope of `points` (x, y); `NaN` for fewer than two
+/// distinct x.
+#[must_use]
+pub fn slope(points: &[(f64, f64)]) -> f64 {
+    let n = points.len() as f64;
+    let (mx, my) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / n, b + y / n));
+    let (sxy, sxx) = points.iter().fold((0.0, 0.0), |(a, b), (x, y)| {
+        (a + (x - mx) * (y - my), b + (x - mx) * (x - mx))
+    });
+    if sxx > 0.0 { sxy / sxx } else { f64::NAN }
 }
 
 /// Runs the dam break `solver` of `scene` (a column of width
 /// `fluid[0].counts[0] * spacing` from x = 0) through Martin & Moyce's times
 /// in `0.8 <= T <= 3` and compares its surge front (more than 4 neighbours
-/// within h) with theirs: with the one `series` named, or with both.
+/// within h) with theirs, position and speed: with the one `series`
+/// named, or with both.
 pub fn surge_front_error(
     solver: &mut dyn Solver<2>,
     scene: &Scene,
@@ -144,12 +172,35 @@ pub fn surge_front_error(
             None => errors.push((p.series.clone(), vec![e])),
         }
     }
+    let (t0, t1) = FRONT_SPEED_WINDOW;
+    let window = |t: f64| (t0..=t1).contains(&t);
+    let speed = slope(
+        &simulated
+            .iter()
+            .copied()
+            .filter(|(t, _)| window(*t))
+            .collect::<Vec<_>>(),
+    );
+    let speed_error = errors
+        .iter()
+        .map(|(name, _)| {
+            let data: Vec<(f64, f64)> = points
+                .iter()
+                .filter(|p| p.series == *name && window(p.t))
+                .map(|p| (p.t, p.z))
+                .collect();
+            let measured = slope(&data);
+            (name.clone(), measured, speed / measured - 1.0)
+        })
+        .collect();
     Ok(SurgeFront {
         mean_error: errors
             .into_iter()
             .map(|(s, e)| (s, e.iter().sum::<f64>() / e.len() as f64))
             .collect(),
         simulated,
+        speed,
+        speed_error,
     })
 }
 

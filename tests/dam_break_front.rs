@@ -27,6 +27,12 @@
 //! is not met, and at 40 columns it is approached only through the
 //! lattice's numerical dissipation.
 //!
+//! Issue 17 restates the target as the front's speed dZ/dT over 1.6 <= T
+//! <= 3 (the least-squares slope), within 5 % of the data's: at 40
+//! columns free slip runs 3.8 % slower than the a = 1.125 in series and
+//! 2.9 % faster than the a = 2.25 in one; converged (160 columns, the
+//! ignored study) +0.1 % and +7.1 % (docs/validation.md).
+//!
 //! The front is the largest x of a fluid particle with more than 4 other
 //! particles within h: the leading particles of the surge, not a droplet
 //! thrown ahead of it. Measured by depth instead (the largest x where the
@@ -74,6 +80,7 @@ fn surge_front_matches_martin_and_moyce() {
     assert!(scene.boundary.friction.is_none(), "the shipped scene slips");
     let free_slip = run(&scene, None);
     assert_eq!(free_slip.mean_error.len(), 2, "both series");
+    let mut speeds = Vec::new();
     for (series, column) in MARTIN_MOYCE_COLUMNS {
         let nu = reynolds_matched_viscosity(&scene, column);
         let mut s = scene.clone();
@@ -105,6 +112,27 @@ fn surge_front_matches_martin_and_moyce() {
         }
         assert!(mean < slip, "{series}: friction did not lower the error");
         assert!(mean <= 0.12, "{series}: mean relative front error {mean}");
+        for f in [&front, &free_slip] {
+            let (_, data, e) = f.speed_error.iter().find(|(n, ..)| n == series).unwrap();
+            eprintln!(
+                "  front speed dZ/dT {:.4} against {data:.4}: {:+.2} %",
+                f.speed,
+                100.0 * e
+            );
+            speeds.push((series, *e));
+        }
+        assert!(
+            front.speed <= free_slip.speed,
+            "{series}: friction sped the front up: {} > {}",
+            front.speed,
+            free_slip.speed
+        );
+    }
+    // Issue 17's restated target is the converged front's speed within 5 %
+    // (`converges_at_160_columns`); here its measured figures are held
+    // against regression.
+    for (series, e) in speeds {
+        assert!(e.abs() <= 0.07, "{series}: front speed error {e}");
     }
 }
 
@@ -113,7 +141,7 @@ fn surge_front_matches_martin_and_moyce() {
 /// least 1.5-fold (the front converges, and the refinement moves it away
 /// from the experiments); prints the errors and their Aitken
 /// extrapolation, the converged model's error.
-fn converges(columns: [u64; 3]) {
+fn converges(columns: [u64; 3], speed_target: bool) {
     let fronts = columns.map(|n| run(&dam_break(n), None));
     for (series, _) in MARTIN_MOYCE_COLUMNS {
         let e = fronts.each_ref().map(|f| {
@@ -132,9 +160,32 @@ fn converges(columns: [u64; 3]) {
         assert!(d1 > 0.0 && d2 > 0.0, "{series}: not monotone: {e:?}");
         assert!(d1 >= 1.5 * d2, "{series}: not converging: {e:?}");
     }
+    let mut speed_errors = Vec::new();
+    for (series, _) in MARTIN_MOYCE_COLUMNS {
+        let e = fronts.each_ref().map(|f| {
+            f.speed_error
+                .iter()
+                .find(|(name, ..)| name == series)
+                .unwrap()
+                .2
+        });
+        eprintln!(
+            "{series}: front speed dZ/dT {:.4} / {:.4} / {:.4}, error {:+.4} / {:+.4} / {:+.4}",
+            fronts[0].speed, fronts[1].speed, fronts[2].speed, e[0], e[1], e[2]
+        );
+        speed_errors.push((series, e[2]));
+    }
     for (i, &(t, _)) in fronts[0].simulated.iter().enumerate() {
         let z = fronts.each_ref().map(|f| f.simulated[i].1);
         eprintln!("  T = {t:.3}: Z = {:.3} / {:.3} / {:.3}", z[0], z[1], z[2]);
+    }
+    if speed_target {
+        for (series, e) in speed_errors {
+            assert!(
+                e.abs() <= 0.05,
+                "{series}: the finest front's speed dZ/dT errs by {e:+.4} (target 5 %)"
+            );
+        }
     }
 }
 
@@ -147,17 +198,21 @@ fn converges(columns: [u64; 3]) {
 /// (`converges_at_160_columns`), twice the issue's 8 %.
 #[test]
 fn surge_front_converges_away_from_the_experiments() {
-    converges([20, 40, 80]);
+    converges([20, 40, 80], false);
 }
 
 /// The same at 40, 80 and 160 columns (51 200 particles, about two
 /// minutes here): 10.0 / 12.1 / 13.3 % and 11.5 / 14.0 / 15.2 %,
-/// extrapolated 14.9 and 16.3 %. Run with `cargo test --release --test
-/// integration dam_break_front -- --ignored --nocapture`.
+/// extrapolated 14.9 and 16.3 %; and issue 17's restated target, the
+/// finest front's speed dZ/dT over 1.6 <= T <= 3 within 5 % of each
+/// series': 1.368 against 1.367 (a = 1.125 in, +0.1 %, met) and 1.278 (a =
+/// 2.25 in, +7.1 %, not met; the series differ by 7 %). Run with `cargo
+/// test --release --test integration dam_break_front -- --ignored
+/// --nocapture`.
 #[test]
 #[ignore = "two minutes: the resolution study behind docs/validation.md"]
 fn converges_at_160_columns() {
-    converges([40, 80, 160]);
+    converges([40, 80, 160], true);
 }
 
 #[test]

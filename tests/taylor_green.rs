@@ -6,20 +6,24 @@
 //! the peak speed's decay against `exp(-8 pi^2 t / Re)`
 //! (`sph::validation::taylor_green_error`).
 //!
-//! In CI, at 50^2 on rayon f64 to t = 2 (the vortex's speed then 21 % of
-//! its start): L1 at most 2 % and the peak's decay within 3 %, where
-//! without shifting L1 reaches 94 % (the particles bunch at the stagnation
-//! points and the lattice disorders); serial and rayon bitwise with
-//! shifting on; validation names what an initial flow or a shifting gets
-//! wrong. The resolution study (50^2, 100^2, 200^2) is the ignored test,
-//! held to issue 17's targets: L1 at most 1 % at 100^2 at t = 2, observed
-//! order at least 1.5.
+//! In CI: at 100^2 on rayon f64 to t = 2 (the vortex's speed then 21 % of
+//! its start), L1 at most 1 % (issue 17's target) and the peak's decay
+//! within 2 %; at 50^2 to t = 0.5 on every backend, L1 at most 2 %, where
+//! without shifting L1 reaches 86 % by t = 1 (the particles bunch at the
+//! stagnation points and the lattice disorders); serial and rayon bitwise
+//! with shifting on; validation names what an initial flow or a shifting
+//! gets wrong. The resolution study (50^2, 100^2, 200^2) is the ignored
+//! test, held to issue 17's targets: L1 at most 1 % at 100^2 at t = 2,
+//! observed order at least 1.5.
 //!
-//! Measured (2-core VM, rayon f64), L1 / peak decay error at t = 1.95:
-//! 50^2 1.33 / +0.99 %; 100^2 1.03 / +1.63 % (A = 4, the default); with
-//! A = 2 and 3 at 100^2 the lattice still disorders and L1 grows to 2.2 and
-//! 1.8 %. The error does not fall with resolution at this fixed Mach
-//! number (docs/validation.md): the targets are not met.
+//! Measured (2-core VM): 100^2 L1 0.28 / 0.34 / 0.63 % at t = 0.5 / 1 / 2,
+//! peak decay +0.04 / +0.21 / -0.21 %; 50^2 at t = 0.5 serial f64 1.33 %,
+//! rayon f32 0.76 %, GPU f32 (lavapipe) 0.80 %. The study, at t = 2: L1
+//! 4.81 / 0.63 / 0.53 %, order 2.9 from 50^2 to 100^2 and **0.27** from
+//! 100^2 to 200^2: the order target is not met. At 200^2 the error is
+//! 0.09 % at t = 0.45 and grows with the lattice's slow disorder; a cap
+//! of 0.2 dx instead of 0.1 dx leaves 0.41 % at t = 1.95
+//! (docs/validation.md).
 
 use sph::core::scene::Scene;
 use sph::validation::{TaylorGreenError, taylor_green_error};

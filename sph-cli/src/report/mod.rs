@@ -200,7 +200,20 @@ fn execute(plan: &Plan) -> Outcome {
                     .iter()
                     .map(|(series, e)| format!("{series} {:.1} %", 100.0 * e))
                     .collect();
-                (mean, parts.join(", "))
+                let speeds: Vec<String> = f
+                    .speed_error
+                    .iter()
+                    .map(|(series, _, e)| format!("{series} {:+.1} %", 100.0 * e))
+                    .collect();
+                (
+                    mean,
+                    format!(
+                        "{}; front speed dZ/dT {:.3} over T 1.6-3: {}",
+                        parts.join(", "),
+                        f.speed,
+                        speeds.join(", ")
+                    ),
+                )
             });
             finish(s.as_ref(), r)
         }
