@@ -121,6 +121,21 @@ impl<T: Real, const D: usize> Domain<T, D> {
         self.any_periodic
     }
 
+    /// The neighbour grid's cells along each periodic axis, as every
+    /// backend counts them: `floor(L / h)` (at least one) cells of side `L
+    /// / n` from the lower face, given as `(n, n / L)`; `None` on an open
+    /// axis, where cells have side `h`.
+    #[must_use]
+    pub fn periodic_cells(&self, h: T) -> [Option<(i64, T)>; D] {
+        std::array::from_fn(|k| {
+            self.periodic[k].then(|| {
+                let l = self.upper[k] - self.lower[k];
+                let n = (l / h).floor().as_f64().max(1.0);
+                (n as i64, T::of(n) / l)
+            })
+        })
+    }
+
     /// `x_i - x_j`, through the wrap on periodic axes (the minimum image:
     /// each periodic component in `[-L/2, L/2]`). Without periodic axes it
     /// is [`open_displacement`](Self::open_displacement), bit for bit.

@@ -118,27 +118,13 @@ struct Cells<T, const D: usize> {
 
 impl<T: Real, const D: usize> Cells<T, D> {
     fn new(domain: &Domain<T, D>, h: T, n: usize) -> Self {
-        let periodic = domain.periodic();
-        let (lower, upper) = (*domain.lower(), *domain.upper());
-        let count: [i64; D] = std::array::from_fn(|k| {
-            if periodic[k] {
-                ((upper[k] - lower[k]) / h).floor().as_f64().max(1.0) as i64
-            } else {
-                0
-            }
-        });
+        let cells = domain.periodic_cells(h);
         Self {
             hash: SpatialHash::new(h, n),
-            periodic,
-            lower,
-            count,
-            per_length: std::array::from_fn(|k| {
-                if periodic[k] {
-                    T::of(count[k] as f64) / (upper[k] - lower[k])
-                } else {
-                    T::zero()
-                }
-            }),
+            periodic: domain.periodic(),
+            lower: *domain.lower(),
+            count: cells.map(|c| c.map_or(0, |(n, _)| n)),
+            per_length: cells.map(|c| c.map_or(T::zero(), |(_, p)| p)),
         }
     }
 

@@ -4,7 +4,10 @@
 
 use bytemuck::{Pod, Zeroable};
 use sph_core::eos::Eos;
-use sph_core::model::{Model, SchemeKind, TimeStepping, Viscosity, WallKind};
+use sph_core::model::{
+    LIND_TENSILE_N, LIND_TENSILE_R, MORRIS_ETA2, Model, SchemeKind, TimeStepping, Viscosity,
+    WallKind,
+};
 use sph_core::{Domain, ParameterError};
 
 /// The solver's parameters (`struct Params` in `shaders/common/params.wgsl`):
@@ -108,23 +111,33 @@ pub struct Params {
     pub mov_va: [f32; 4],
     /// The second's.
     pub mov_vb: [f32; 4],
+    /// Morris et al.'s regulariser `eta^2` = [`MORRIS_ETA2`] `h^2`, formed
+    /// as the CPU forms it.
+    pub morris_eta_sq: f32,
+    /// Lind et al.'s anti-clumping coefficient [`LIND_TENSILE_R`] (its
+    /// exponent, 4, is the shader's two squarings).
+    pub lind_r: f32,
+    /// Explicit padding to a multiple of 16 bytes.
+    pub pad_a: f32,
+    /// Padding.
+    pub pad_b: f32,
 }
 
-const _: () = assert!(size_of::<Params>() == 368);
+const _: () = assert!(size_of::<Params>() == 384);
+// `wcsph/shift.wgsl` raises `W / W(dx)` to Lind et al.'s exponent by two
+// squarings.
+const _: () = assert!(LIND_TENSILE_N == 4);
 
 impl Params {
-    /// The periodic axes of `domain`, as the CPU's neighbour search counts
-    /// their cells (`sph_cpu::neighbour_search`): `floor(L / h)` cells of
-    /// side `L / n` from the lower face.
+    /// The periodic axes of `domain` and their cells, as every backend
+    /// counts them ([`Domain::periodic_cells`]).
     fn domain<const D: usize>(&mut self, domain: &Domain<f32, D>) {
-        for (k, &wraps) in domain.periodic().iter().enumerate() {
-            if wraps {
-                let (lo, l) = (domain.lower()[k], domain.upper()[k] - domain.lower()[k]);
-                let cells = (l / self.h).floor().max(1.0);
-                self.dom_lower[k] = lo;
-                self.dom_period[k] = l;
-                self.dom_cells[k] = cells as i32;
-                self.dom_per_length[k] = cells / l;
+        for (k, cells) in domain.periodic_cells(self.h).iter().enumerate() {
+            if let Some((n, per_length)) = *cells {
+                self.dom_lower[k] = domain.lower()[k];
+                self.dom_period[k] = domain.upper()[k] - domain.lower()[k];
+                self.dom_cells[k] = n as i32;
+                self.dom_per_length[k] = per_length;
             }
         }
     }
@@ -203,7 +216,10 @@ impl Params {
                 p.kv = coefficients(kernel.kind())?;
             }
             // The one viscosity slot: Mueller's dynamic, Morris's kinematic.
-            Some(Viscosity::Morris { nu }) => p.mu = *nu,
+            Some(Viscosity::Morris { nu }) => {
+                p.mu = *nu;
+                p.morris_eta_sq = model.h * model.h * MORRIS_ETA2 as f32;
+            }
             Some(Viscosity::Monaghan { alpha, beta }) => {
                 p.alpha = *alpha;
                 p.beta = *beta;
@@ -247,6 +263,7 @@ impl Params {
         }
         p.damp_rate = model.damping.map_or(0.0, |d| d.rate as f32);
         if let Some(s) = &model.shifting {
+            p.lind_r = LIND_TENSILE_R as f32;
             p.shift_factor = s.factor;
             p.shift_inv_wdx = s.inv_w_dx;
             p.shift_max = s.max_shift;
@@ -326,7 +343,11 @@ impl Params {
             mov_na,
             mov_nb,
             mov_va,
-            mov_vb
+            mov_vb,
+            morris_eta_sq,
+            lind_r,
+            pad_a,
+            pad_b
         )
     }
 }

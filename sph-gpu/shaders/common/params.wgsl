@@ -71,6 +71,12 @@ struct Params {
   mov_nb: vec4<f32>,
   mov_va: vec4<f32>,
   mov_vb: vec4<f32>,
+  // Morris et al.'s eta^2 (VISCOSITY_MORRIS), Lind et al.'s anti-clumping
+  // coefficient R (SHIFTING).
+  morris_eta_sq: f32,
+  lind_r: f32,
+  pad_a: f32,
+  pad_b: f32,
 }
 
 @group(0) @binding(0) var<uniform> params: Params;

@@ -1,8 +1,8 @@
 // Particle shifting (SHIFTING; Lind et al. 2012, `sph_cpu::physics::shift`):
 // each particle's shift `dr = -A h U dt grad C` down the gradient of the
 // particle concentration, with Lind et al.'s anti-clumping weight `1 + R
-// (W / W(dx))^n` (R = 0.2, n = 4: `sph_core::model::LIND_TENSILE_R` and
-// `LIND_TENSILE_N`) and the walls' share `grad Gamma`, U the largest speed
+// (W / W(dx))^n` (R `params.lind_r`, `sph_core::model::LIND_TENSILE_R`; n =
+// `LIND_TENSILE_N` = 4, two squarings) and the walls' share `grad Gamma`, U the largest speed
 // of the step's start, at most `shift_max` long; and the corrections that
 // carry the velocity and the density with it, `(dr . grad) v` and `dr .
 // grad rho`. The integration adds them.
@@ -69,7 +69,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
       let vj = mass[j] / rho[j];
       let q = density_w(d) * params.shift_inv_wdx;
       let q2 = q * q;
-      grad_c += grad * (vj * (1.0 + 0.2 * q2 * q2));
+      grad_c += grad * (vj * (1.0 + params.lind_r * q2 * q2));
       grad_v += outer(velocity(j) - vi, grad * vj);
       grad_rho += grad * (vj * (rho[j] - rhoi));
     }

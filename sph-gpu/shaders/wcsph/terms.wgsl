@@ -34,7 +34,7 @@ fn pressure_acceleration(sum: vec#{DIM}<f32>, rhoi: f32) -> vec#{DIM}<f32> {
 // Pair (i, j)'s share of the viscosity sum: Mueller et al. (2003)
 // (v_j - v_i) m_j / rho_j lap W_ij; Morris, Fox & Zhu (1997) m_j (rho_i +
 // rho_j) / (rho_i rho_j) r^2 gf / (r^2 + eta^2) (v_i - v_j), eta^2 =
-// MORRIS_ETA2 h^2 (sph_core::model::MORRIS_ETA2 = 0.0001); or Monaghan's
+// MORRIS_ETA2 h^2 (`params.morris_eta_sq`); or Monaghan's
 // (1992) -m_j Pi_ij grad W_ij.
 fn viscosity_pair(
   i: u32,
@@ -50,8 +50,7 @@ fn viscosity_pair(
 #ifdef VISCOSITY_MUELLER
   return (velocity(j) - vi) * (mass[j] / rhoj * roles::viscosity_lap(d));
 #else ifdef VISCOSITY_MORRIS
-  let eta2 = 0.0001 * params.h * params.h;
-  let w = mass[j] * (rhoi + rhoj) / (rhoi * rhoj) * dist_sq * gf / (dist_sq + eta2);
+  let w = mass[j] * (rhoi + rhoj) / (rhoi * rhoj) * dist_sq * gf / (dist_sq + params.morris_eta_sq);
   return (vi - velocity(j)) * w;
 #else ifdef VISCOSITY_MONAGHAN
   let vr = min(dot(vi - velocity(j), r), 0.0);
