@@ -27,9 +27,10 @@ pub enum InitialFlow {
 
 impl InitialFlow {
     /// This flow's velocity and pressure (relative to the rest pressure) at
-    /// `x`, with rest density `rest_density`.
+    /// `x`, with rest density `rest_density` (a 2D flow in a 3D scene, which
+    /// validation refuses, would be zero along z).
     #[must_use]
-    pub fn at(&self, x: &[f64], rest_density: f64) -> (Vec<f64>, f64) {
+    pub fn at<const D: usize>(&self, x: [f64; D], rest_density: f64) -> ([f64; D], f64) {
         match *self {
             InitialFlow::TaylorGreen { speed, period } => {
                 let tg = TaylorGreen {
@@ -39,7 +40,7 @@ impl InitialFlow {
                     nu: 0.0,
                 };
                 let (v, p) = tg.at(x[0], x.get(1).copied().unwrap_or(0.0), 0.0);
-                (v.to_vec(), p)
+                (std::array::from_fn(|k| v.get(k).copied().unwrap_or(0.0)), p)
             }
         }
     }

@@ -103,14 +103,11 @@ impl Scene {
                         out.densities.push(T::of(rho0));
                     }
                     Some(flow) => {
-                        let at: Vec<f64> = x.iter().map(|c| c.as_f64()).collect();
-                        let (u, p) = flow.at(&at, rho0);
+                        let (u, p) = flow.at::<D>(std::array::from_fn(|k| x[k].as_f64()), rho0);
                         // Without a state equation (DFSPH solves for the
                         // pressure) the density is the rest density.
                         let rho = eos.and_then(|e| e.density(p)).unwrap_or(rho0);
-                        out.velocities.push(SVector::from_fn(|k, _| {
-                            T::of(u.get(k).copied().unwrap_or(0.0))
-                        }));
+                        out.velocities.push(SVector::from_fn(|k, _| T::of(u[k])));
                         // The block's volume holds that density.
                         out.masses.push(T::of(mass * rho / rho0));
                         out.densities.push(T::of(rho));

@@ -8,7 +8,7 @@
 // grad rho`. The integration adds them.
 #import sph::params::{params, thread_index}
 #import sph::status as st
-#import sph::particles::{mass, rho, position, velocity}
+#import sph::particles::{mass, rho, position, velocity, vec4_of}
 #import sph::roles::{density_w, density_gf}
 #import sph::pairs::pair
 #import sph::geometry::{sdf, wall_terms}
@@ -29,16 +29,6 @@ fn outer(a: vec#{DIM}<f32>, b: vec#{DIM}<f32>) -> mat#{DIM}x#{DIM}<f32> {
 #else
   return mat3x3<f32>(a * b.x, a * b.y, a * b.z);
 #endif
-}
-
-// A vector stored as vec4 with `w` in its last component.
-fn with_w(v: vec#{DIM}<f32>, w: f32) -> vec4<f32> {
-  var o = vec4<f32>(0.0);
-  for (var k = 0u; k < #{DIM}u; k++) {
-    o[k] = v[k];
-  }
-  o.w = w;
-  return o;
 }
 
 @compute @workgroup_size(#{WG})
@@ -85,6 +75,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
   if (len > params.shift_max) {
     dr = dr * (params.shift_max / len);
   }
-  shift[2u * i] = with_w(dr, dot(grad_rho, dr));
-  shift[2u * i + 1u] = with_w(grad_v * dr, 0.0);
+  var sh = vec4_of(dr);
+  sh.w = dot(grad_rho, dr);
+  shift[2u * i] = sh;
+  shift[2u * i + 1u] = vec4_of(grad_v * dr);
 }
