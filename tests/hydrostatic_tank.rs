@@ -29,13 +29,21 @@
 //! 2D diffusion pumped energy in at 0.04 J/s (+5e-5 over the 0.5 s with the
 //! continuum walls, +1.5e-5 with the layered ones), which the dissipative
 //! diffusion rules out.
+//! Probes in the settled 2D tank read the exact pressure within 1 % of
+//! the floor's, on the floor and a side wall as in the water (measured
+//! -0.7 % at most), and the gauges the compressed column's surface within
+//! a tenth of a spacing (measured 1e-5 m).
 //! The penalty walls are measured on the same case and reported: they need
 //! not pass.
 
 #![allow(clippy::unwrap_used, clippy::print_stderr)] // a test reports
 
-use sph::core::scene::{BoundaryModel, DensitySpec, LinearSolver, PressureSolver, Scene};
-use sph::validation::{Hydrostatic, hydrostatic_error};
+use sph::core::Solver;
+use sph::core::probes::ProbeReading;
+use sph::core::scene::{
+    BoundaryModel, DensitySpec, LinearSolver, PressureSolver, ProbeSpec, Scene,
+};
+use sph::validation::{Hydrostatic, hydrostatic_error, hydrostatic_pressure};
 use sph::{Backend, Precision, SolverBuilder};
 use sph_test_support::scenes::TRANSPORTED_DENSITY;
 
@@ -44,11 +52,17 @@ fn builtin(name: &str) -> Scene {
 }
 
 fn measure<const D: usize>(scene: &Scene) -> Hydrostatic {
+    measured::<D>(scene).0
+}
+
+/// The measurement and the settled solver.
+fn measured<const D: usize>(scene: &Scene) -> (Hydrostatic, Box<dyn Solver<D>>) {
     // Rayon is bitwise equal to serial (tests/parallel_path_parity.rs).
     let mut solver = SolverBuilder::new(Backend::Rayon, Precision::F64)
         .build::<D>(scene)
         .unwrap();
-    hydrostatic_error(solver.as_mut(), scene, 0.25).unwrap()
+    let m = hydrostatic_error(solver.as_mut(), scene, 0.25).unwrap();
+    (m, solver)
 }
 
 /// Bounds on one tank.
@@ -90,11 +104,55 @@ const TARGETS: Bounds = Bounds {
 
 #[test]
 fn hydrostatic_2d_matches_the_exact_pressure() {
-    check(
-        "hydrostatic-2d",
-        &measure::<2>(&builtin("hydrostatic-2d")),
-        &TARGETS,
-    );
+    let mut scene = builtin("hydrostatic-2d");
+    // Probes read the settled tank (tests/probes.rs holds them to their
+    // definition): sensors on the floor, on a side wall, in the water and
+    // near the surface, and gauges away from the walls.
+    let sensors = [[0.5, 0.0], [0.0, 0.1], [0.5, 0.25], [0.3, 0.45]];
+    for (k, x) in sensors.iter().enumerate() {
+        scene.probes.push(ProbeSpec::Pressure {
+            name: format!("p{k}"),
+            position: x.to_vec(),
+        });
+    }
+    for (k, x) in [0.5, 0.1].iter().enumerate() {
+        scene.probes.push(ProbeSpec::Height {
+            name: format!("h{k}"),
+            position: vec![*x, 0.0],
+            length: 0.75,
+        });
+    }
+    let (m, mut solver) = measured::<2>(&scene);
+    check("hydrostatic-2d", &m, &TARGETS);
+    // The exact pressure of the weakly compressible column under the
+    // weight of depth H = 0.5 m at rest density, and its surface, where
+    // that pressure falls to zero (1.2 spacings below H, compressed).
+    let (weight, dx) = (1000.0 * 9.81 * 0.5, 0.01);
+    let exact = |y: f64| hydrostatic_pressure(&scene, weight, y);
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if exact(mid) > 0.0 { lo = mid } else { hi = mid }
+    }
+    let surface = lo;
+    let readings = solver.probe().unwrap();
+    eprintln!("hydrostatic-2d probes (surface {surface:.5} m): {readings:?}");
+    for (k, r) in readings.iter().enumerate() {
+        match *r {
+            ProbeReading::Pressure { pressure, .. } => {
+                let want = exact(sensors[k][1]);
+                assert!(
+                    (pressure - want).abs() <= 0.01 * weight,
+                    "sensor {k} at {:?}: {pressure:.1} Pa, hydrostatic {want:.1} Pa",
+                    sensors[k]
+                );
+            }
+            ProbeReading::Height { height } => assert!(
+                (height - surface).abs() <= 0.1 * dx,
+                "gauge {k}: {height} m, the surface at {surface} m"
+            ),
+        }
+    }
 }
 
 #[test]

@@ -15,5 +15,6 @@ mod parallel_path_parity;
 mod particle_volume;
 mod periodic_domain;
 mod precision_divergence;
+mod probes;
 mod taylor_green;
 pub(crate) mod viscous_shear_wave;

@@ -10,6 +10,8 @@
 //! - [`model`]: the scene interpreted once into the terms a solver computes
 //!   ([`model::Model`]), which every backend builds from; [`Domain`], the
 //!   simulation box and the one place pair displacements are formed.
+//! - [`probes`]: pressure sensors and height gauges, as every backend
+//!   samples them.
 //! - [`Solver`], [`Snapshot`], [`StepStats`], [`SolverError`]: the contract
 //!   every backend implements; [`SolverState`] and [`checkpoint`], the
 //!   state a run resumes from and its file.
@@ -25,6 +27,7 @@ pub mod geometry;
 pub mod kernels;
 mod landing;
 pub mod model;
+pub mod probes;
 mod real;
 pub mod scene;
 mod snapshot;

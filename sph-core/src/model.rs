@@ -139,6 +139,8 @@ pub struct Model<T: Real, const D: usize> {
     pub kinematic_viscosity: T,
     /// Reorder the particle arrays every this many steps.
     pub reorder_every: u64,
+    /// The scene's probes, which [`crate::Solver::probe`] samples.
+    pub probes: crate::probes::Probes<D>,
 }
 
 /// A solver's starting point: the model and the initial particles, both

@@ -1,5 +1,6 @@
 //! The trait every backend implements.
 
+use crate::probes::ProbeReading;
 use crate::{Snapshot, SolverError, SolverState, StepStats};
 
 /// An SPH solver for one scene, in dimension `D`. Object safe: a
@@ -110,6 +111,18 @@ pub trait Solver<const D: usize>: Send {
 
     /// The backend's name: `"serial"`, `"rayon"`, `"gpu"`.
     fn backend(&self) -> &'static str;
+
+    /// Samples the scene's probes (`[[probe]]`, [`crate::probes`]) in the
+    /// current state: one reading per probe, in the scene's order; empty for
+    /// a scene without any. The GPU evaluates them on the device and reads
+    /// back only their sums. The default, for backends without probes, is
+    /// `Unsupported`.
+    fn probe(&mut self) -> Result<Vec<ProbeReading>, SolverError> {
+        Err(SolverError::Unsupported(format!(
+            "probes on the {} backend",
+            self.backend()
+        )))
+    }
 
     /// The state to resume from ([`SolverState`]), between two steps. The
     /// default, for backends that cannot resume, is `Unsupported`.

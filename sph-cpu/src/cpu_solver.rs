@@ -8,6 +8,7 @@ use crate::scheme::{self, IterationReport, Scheme};
 use nalgebra::SVector;
 use sph_boundaries::{WallSample, Walls};
 use sph_core::model::{Model, SchemeKind, Setup};
+use sph_core::probes::ProbeReading;
 use sph_core::scene::Scene;
 use sph_core::{Real, Snapshot, Solver, SolverError, SolverState, StepStats, has_landed};
 use std::sync::Arc;
@@ -61,6 +62,9 @@ pub struct CpuSolver<T: Real, const D: usize, X: Executor> {
     pub(crate) shift: Vec<Shift<T, D>>,
     pub(crate) wall: Vec<Option<WallSample<T, D>>>,
     pub(crate) grid: Grid<D>,
+    /// The grid of the latest probe sample's positions (apart from the
+    /// step's, so that sampling leaves the steps as they were).
+    pub(crate) probe_grid: Grid<D>,
     pub(crate) neighbours: NeighbourList,
     /// DFSPH's work arrays and solve reports (empty for other schemes).
     pub(crate) dfsph: DfsphWork<T, D>,
@@ -150,6 +154,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             shift: Vec::new(),
             wall: Vec::new(),
             grid: Grid::default(),
+            probe_grid: Grid::default(),
             neighbours: NeighbourList::default(),
             dfsph: DfsphWork::default(),
             current: StepInProgress::default(),
@@ -333,6 +338,11 @@ impl<T: Real, const D: usize, X: Executor> Solver<D> for CpuSolver<T, D, X> {
 
     fn backend(&self) -> &'static str {
         self.exec.name()
+    }
+
+    fn probe(&mut self) -> Result<Vec<ProbeReading>, SolverError> {
+        let sums = self.probe_sums();
+        Ok(self.model.probes.readings(&sums))
     }
 
     fn save_state(&self) -> Result<SolverState<D>, SolverError> {

@@ -11,6 +11,7 @@ mod cpu_solver;
 pub mod executor;
 pub mod neighbour_search;
 pub mod physics;
+mod probes;
 pub mod reorder;
 mod resume;
 pub mod scheme;

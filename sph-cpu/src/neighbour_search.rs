@@ -107,6 +107,7 @@ impl<const D: usize> Grid<D> {
 /// from the domain's lower face, and a stencil cell past either end wraps
 /// to the other (with fewer than three cells the stencil meets a cell
 /// twice, and its bucket is visited once).
+#[derive(Debug)]
 struct Cells<T, const D: usize> {
     hash: SpatialHash<T>,
     periodic: [bool; D],
@@ -172,38 +173,9 @@ pub fn build<T: Real, const D: usize, X: Executor>(
     list: &mut NeighbourList,
 ) {
     let n = x.len();
-    let cells = Cells::new(domain, h, n);
+    let cells = sort(exec, domain, x, h, grid);
     let hash = cells.hash;
-    grid.cells.resize(n, [0; D]);
-    grid.buckets.resize(n, 0);
     let cell_map = &cells;
-    exec.for_chunks2(
-        &mut grid.cells,
-        &mut grid.buckets,
-        |start, cells, buckets| {
-            for k in 0..cells.len() {
-                cells[k] = cell_map.cell(&x[start + k]);
-                buckets[k] = hash.bucket(&cells[k]) as u32;
-            }
-        },
-    );
-    // Counting sort by bucket. Serial: O(n) integer work, and a stable
-    // scatter keeps indices ascending within a bucket.
-    grid.start.clear();
-    grid.start.resize(hash.buckets() + 1, 0);
-    for &b in &grid.buckets {
-        grid.start[b as usize + 1] += 1;
-    }
-    for b in 0..hash.buckets() {
-        grid.start[b + 1] += grid.start[b];
-    }
-    grid.sorted.resize(n, 0);
-    grid.fill.clear();
-    grid.fill.extend_from_slice(&grid.start);
-    for (i, &b) in grid.buckets.iter().enumerate() {
-        grid.sorted[grid.fill[b as usize] as usize] = i as u32;
-        grid.fill[b as usize] += 1;
-    }
     let offsets = stencil::<D>();
     let h2 = h * h;
     let grid_ref = &*grid;
@@ -266,6 +238,95 @@ pub fn build<T: Real, const D: usize, X: Executor>(
         }
     });
     list.chunks.truncate(n.div_ceil(CHUNK));
+}
+
+/// Sorts `x` into `grid`'s cells of side at least `h` (count, exclusive
+/// prefix sum, stable scatter), and returns the cell map it used.
+fn sort<T: Real, const D: usize, X: Executor>(
+    exec: &X,
+    domain: &Domain<T, D>,
+    x: &[SVector<T, D>],
+    h: T,
+    grid: &mut Grid<D>,
+) -> Cells<T, D> {
+    let n = x.len();
+    let cells = Cells::new(domain, h, n);
+    let hash = cells.hash;
+    grid.cells.resize(n, [0; D]);
+    grid.buckets.resize(n, 0);
+    let cell_map = &cells;
+    exec.for_chunks2(
+        &mut grid.cells,
+        &mut grid.buckets,
+        |start, cells, buckets| {
+            for k in 0..cells.len() {
+                cells[k] = cell_map.cell(&x[start + k]);
+                buckets[k] = hash.bucket(&cells[k]) as u32;
+            }
+        },
+    );
+    // Counting sort by bucket. Serial: O(n) integer work, and a stable
+    // scatter keeps indices ascending within a bucket.
+    grid.start.clear();
+    grid.start.resize(hash.buckets() + 1, 0);
+    for &b in &grid.buckets {
+        grid.start[b as usize + 1] += 1;
+    }
+    for b in 0..hash.buckets() {
+        grid.start[b + 1] += grid.start[b];
+    }
+    grid.sorted.resize(n, 0);
+    grid.fill.clear();
+    grid.fill.extend_from_slice(&grid.start);
+    for (i, &b) in grid.buckets.iter().enumerate() {
+        grid.sorted[grid.fill[b as usize] as usize] = i as u32;
+        grid.fill[b as usize] += 1;
+    }
+    cells
+}
+
+/// Points queried against particles sorted into a grid: for each point,
+/// the particles of the `3^D` cells around it (each bucket once), in the
+/// order the neighbour lists use.
+#[derive(Debug)]
+pub struct PointQuery<'a, T, const D: usize> {
+    cells: Cells<T, D>,
+    grid: &'a Grid<D>,
+    offsets: Vec<Cell<D>>,
+}
+
+impl<'a, T: Real, const D: usize> PointQuery<'a, T, D> {
+    /// Sorts `x` into `grid` for support `h` and returns the query over it.
+    pub fn new<X: Executor>(
+        exec: &X,
+        domain: &Domain<T, D>,
+        x: &[SVector<T, D>],
+        h: T,
+        grid: &'a mut Grid<D>,
+    ) -> Self {
+        let cells = sort(exec, domain, x, h, grid);
+        Self {
+            cells,
+            grid,
+            offsets: stencil::<D>(),
+        }
+    }
+
+    /// Calls `f(j)` for every particle `j` in the cells around `point`
+    /// (those within `h` of it among them); `seen` is scratch.
+    pub fn candidates(&self, point: &SVector<T, D>, seen: &mut Vec<usize>, mut f: impl FnMut(u32)) {
+        let c = self.cells.cell(point);
+        seen.clear();
+        for o in &self.offsets {
+            let b = self.cells.hash.bucket(&self.cells.offset(&c, o));
+            if seen.contains(&b) {
+                continue;
+            }
+            seen.push(b);
+            let (lo, hi) = (self.grid.start[b] as usize, self.grid.start[b + 1] as usize);
+            self.grid.sorted[lo..hi].iter().for_each(|&j| f(j));
+        }
+    }
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@ use crate::context::GpuContext;
 use crate::layout::Params;
 use crate::passes::{Buf, NeighbourMode, Pass};
 use crate::pipelines::{Compiled, dispatch_size};
+use crate::probes::GpuProbes;
 use crate::scan::Scan;
 use crate::scheme::{self, GpuScheme, PassNode};
 use crate::shaders::{ShaderDefs, ShaderLibrary};
@@ -13,6 +14,7 @@ use crate::{WORKGROUP_SIZE, readback};
 use nalgebra::SVector;
 use sph_core::geometry::Sdf;
 use sph_core::model::{Model, SchemeKind, Setup};
+use sph_core::probes::ProbeReading;
 use sph_core::scene::Scene;
 use sph_core::{
     NeighbourStats, Snapshot, SolveStats, Solver, SolverError, SolverState, StepStats, has_landed,
@@ -77,6 +79,8 @@ pub struct GpuSolver<const D: usize> {
     /// them, and follow the most a step of the latest batch took (the
     /// power of two at or above it), within the group's most.
     chunks: [u32; 4],
+    /// The probes' pipeline and buffers; `None` without probes.
+    pub(crate) probes: Option<GpuProbes>,
 }
 
 /// Iterations of an iterated group first recorded per submission.
@@ -199,8 +203,10 @@ impl<const D: usize> GpuSolver<D> {
             },
             speed_bits: initial_speed.to_bits(),
             chunks: [FIRST_CHUNK; 4],
+            probes: None,
         };
         let prepared = solver.prepare_passes();
+        let probes = GpuProbes::new(&solver.ctx, &mut solver.library, &solver.model, mode);
         solver.write_params();
         solver.bind();
         if let Some(e) = pollster::block_on(validation_scope.pop()) {
@@ -214,6 +220,7 @@ impl<const D: usize> GpuSolver<D> {
             )));
         }
         prepared?;
+        solver.probes = probes?;
         // Densities (and the neighbour lists' size) of the initial state, so
         // that snapshot 0 has them.
         loop {
@@ -353,6 +360,14 @@ impl<const D: usize> GpuSolver<D> {
             let (x, y) = dispatch_size(self.n.div_ceil(WORKGROUP_SIZE));
             cpass.dispatch_workgroups(x, y, 1);
         }
+    }
+
+    /// Records the grid of the state at parity `c` (hash, scan, scatter),
+    /// for a probe sample between steps.
+    pub(crate) fn record_grid(&self, cpass: &mut wgpu::ComputePass<'_>, c: usize) {
+        self.record(cpass, Pass::Hash, c);
+        self.scan.record(cpass);
+        self.record(cpass, Pass::Scatter, c);
     }
 
     /// Records `nodes` from parity `c`; `reorder` records the reorder
@@ -873,6 +888,11 @@ impl<const D: usize> Solver<D> for GpuSolver<D> {
 
     fn backend(&self) -> &'static str {
         "gpu"
+    }
+
+    fn probe(&mut self) -> Result<Vec<ProbeReading>, SolverError> {
+        let sums = self.probe_sums()?;
+        Ok(self.model.probes.readings(&sums))
     }
 
     fn save_state(&self) -> Result<SolverState<D>, SolverError> {

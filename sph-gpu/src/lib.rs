@@ -29,6 +29,7 @@ mod gpu_solver;
 pub mod layout;
 pub mod passes;
 pub mod pipelines;
+mod probes;
 mod readback;
 mod resume;
 mod scan;

@@ -77,6 +77,11 @@ fn subject(backend: Backend, precision: Precision) -> Option<Subject> {
     Some(Subject { builder, label })
 }
 
+/// The GPU (f32), where present.
+pub fn gpu_subject() -> Option<Subject> {
+    subject(Backend::Gpu, Precision::F32)
+}
+
 /// Serial f64 (the reference), rayon f32 and the GPU (f32, where present).
 pub fn all() -> Vec<Subject> {
     [

@@ -8,6 +8,7 @@ use super::{
 use crate::domain::Domain;
 use crate::eos::Eos;
 use crate::kernels::{AnyKernel, AnyLaplacianKernel, Kernel};
+use crate::probes::Probes;
 use crate::scene::{BoundaryModel, PressureSolver, Scene, ShiftingSpec, TimeStep, ViscositySpec};
 use crate::{ParameterError, Real, SolverError};
 use nalgebra::SVector;
@@ -139,6 +140,11 @@ impl<T: Real, const D: usize> Model<T, D> {
             sound_speed: eos.map_or(T::zero(), |e| e.sound_speed()),
             kinematic_viscosity: T::of(scene.kinematic_viscosity()),
             reorder_every: scene.numerics.reorder_every,
+            probes: Probes::new(
+                &scene.probes,
+                ph.smoothing_length,
+                &SVector::from_fn(|k, _| ph.gravity[k]),
+            ),
         })
     }
 }

@@ -10,12 +10,14 @@ mod lattice;
 mod load;
 mod model;
 mod pressure_solver;
+mod probe;
 mod problems;
 mod shifting;
 mod validate;
 
 pub use initial_flow::{InitialFlow, TaylorGreen};
 pub use lattice::Particles;
+pub use probe::{MAX_PROBES, ProbeSpec, valid_probe_name};
 pub use shifting::ShiftingSpec;
 pub use validate::MAX_PARTICLES;
 

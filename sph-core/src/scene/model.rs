@@ -62,6 +62,10 @@ pub struct Scene {
     /// nothing wraps.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub domain: Option<DomainSpec>,
+    /// Pressure sensors and height gauges (`[[probe]]`), written to the
+    /// run's `probes.csv`.
+    #[serde(default, rename = "probe", skip_serializing_if = "Vec::is_empty")]
+    pub probes: Vec<super::ProbeSpec>,
 }
 
 /// `[domain]`: a box `[lower, upper]` with a periodic flag per axis. A
@@ -494,11 +498,18 @@ pub struct Output {
     /// Write a frame every this many steps (>= 1); step 0 and the last step
     /// are always written.
     pub every: u64,
+    /// Sample the probes every this many seconds of simulated time (the
+    /// steps land on each sample's time); absent: after every step.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub probe_interval: Option<f64>,
 }
 
 impl Default for Output {
     fn default() -> Self {
-        Self { every: 10 }
+        Self {
+            every: 10,
+            probe_interval: None,
+        }
     }
 }
 

@@ -4,8 +4,10 @@ use super::{
     BoundaryModel, DensitySpec, InitialFlow, MAX_MOVING_WALLS, PressureForm, PressureSolver,
     Problems, Scene, ShiftingSpec, TimeStep, ViscositySpec, WallFriction, short,
 };
+use super::{MAX_PROBES, ProbeSpec, valid_probe_name};
 use crate::eos::EosSpec;
 use crate::geometry::{Sdf, SdfSpec};
+use crate::probes::{GAUGE_SPACING, MAX_GAUGE_POINTS};
 
 /// The most particles a scene may hold: ids are `u32` on the GPU.
 pub const MAX_PARTICLES: u64 = u32::MAX as u64;
@@ -47,6 +49,7 @@ impl Scene {
         self.validate_boundary(dim, &mut p);
         self.validate_time(&mut p);
         self.validate_domain(dim, &mut p);
+        self.validate_probes(dim, &mut p);
         if self.output.every == 0 {
             p.push("output.every", "must be >= 1 (steps between frames), got 0");
         }
@@ -498,6 +501,93 @@ impl Scene {
                         short(along / len)
                     ),
                 );
+            }
+        }
+    }
+
+    /// `[[probe]]` and `output.probe_interval`: names that are distinct CSV
+    /// columns, positions of the scene's dimension (inside the box on a
+    /// periodic axis), gauges with a length and gravity to point against.
+    fn validate_probes(&self, dim: usize, p: &mut Problems) {
+        if self.probes.len() > MAX_PROBES {
+            p.push(
+                "probe",
+                format!(
+                    "at most {MAX_PROBES} probes, got {}: merge gauges or sample fewer points",
+                    self.probes.len()
+                ),
+            );
+        }
+        if let Some(dt) = self.output.probe_interval {
+            p.positive("output.probe_interval", dt);
+            if self.probes.is_empty() {
+                p.push(
+                    "output.probe_interval",
+                    "the scene has no [[probe]] to sample: add one, or remove probe_interval",
+                );
+            }
+        }
+        let h = self.physics.smoothing_length;
+        let gravity = self.physics.gravity.iter().any(|&g| g != 0.0);
+        for (k, probe) in self.probes.iter().enumerate() {
+            let at = format!("probe[{k}]");
+            let name = probe.name();
+            if !valid_probe_name(name) {
+                p.push(
+                    format!("{at}.name"),
+                    format!(
+                        "must be 1 to 64 letters, digits, '_', '-' or '.' (it names a column of \
+                         probes.csv), got {name:?}"
+                    ),
+                );
+            } else if let Some(j) = self.probes[..k].iter().position(|q| q.name() == name) {
+                p.push(
+                    format!("{at}.name"),
+                    format!("{name:?} already names probe[{j}]: give each probe its own name"),
+                );
+            }
+            let position = probe.position();
+            p.vector(&format!("{at}.position"), position, dim);
+            if let (Some(d), true) = (&self.domain, position.len() == dim) {
+                let axes = d.periodic.iter().zip(d.lower.iter().zip(&d.upper));
+                for (a, (&x, (&periodic, (&lo, &hi)))) in position.iter().zip(axes).enumerate() {
+                    if periodic && x.is_finite() && !(lo <= x && x < hi) {
+                        p.push(
+                            format!("{at}.position[{a}]"),
+                            format!(
+                                "must lie inside the periodic domain [{}, {}) on axis {a}, got {}",
+                                short(lo),
+                                short(hi),
+                                short(x)
+                            ),
+                        );
+                    }
+                }
+            }
+            if let ProbeSpec::Height { length, .. } = *probe {
+                p.positive(&format!("{at}.length"), length);
+                if !gravity {
+                    p.push(
+                        &at,
+                        "a height gauge points up, against gravity, and physics.gravity is zero: \
+                         use a pressure probe, or give the scene gravity",
+                    );
+                }
+                if length.is_finite() && length > 0.0 && h.is_finite() && h > 0.0 {
+                    let points = (length / (GAUGE_SPACING * h)).ceil() + 1.0;
+                    if points > MAX_GAUGE_POINTS as f64 {
+                        p.push(
+                            format!("{at}.length"),
+                            format!(
+                                "a gauge samples a point every {GAUGE_SPACING} supports, at most \
+                                 {MAX_GAUGE_POINTS} points: {} with support {} is {points}; \
+                                 shorten it",
+                                short(length),
+                                short(h)
+                            ),
+                        );
+                    }
+                }
             }
         }
     }
