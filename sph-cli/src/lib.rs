@@ -18,6 +18,7 @@ mod locate;
 mod memory_check;
 mod output;
 mod overrides;
+mod probe_log;
 mod progress;
 mod render;
 mod report;

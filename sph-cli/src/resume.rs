@@ -10,6 +10,7 @@
 use crate::error::{CliError, input};
 use crate::guard_watch::GuardWatch;
 use crate::output::write_atomic;
+use crate::probe_log::ProbeRecord;
 use serde::{Deserialize, Serialize};
 use sph::core::Solver;
 use sph::core::checkpoint::{self, AnyState, Checkpoint};
@@ -52,6 +53,9 @@ pub struct RunRecord {
     pub guard: GuardWatch,
     /// The steps at which the run was resumed.
     pub resumed_at: Vec<u64>,
+    /// The probe log up to this state (none before probes existed).
+    #[serde(default)]
+    pub probes: ProbeRecord,
 }
 
 /// Writes `solver`'s state and `record` to `out/checkpoint.sph`, atomically.

@@ -7,6 +7,7 @@ use crate::error::{CliError, input};
 use crate::guard_watch::GuardWatch;
 use crate::memory_check;
 use crate::output::{pvd, write_atomic};
+use crate::probe_log::{ProbeLog, ProbeRecord};
 use crate::resume::{self, Resumed, RunRecord, Target};
 use crate::run_dir::{RunDir, safe_name};
 use crate::run_loop::{self, Context, Stop, precision_name};
@@ -113,6 +114,7 @@ fn plan_new(args: &RunArgs) -> Result<Plan, CliError> {
         steps: 0,
         guard: GuardWatch::new(),
         resumed_at: Vec::new(),
+        probes: ProbeRecord::default(),
     };
     Ok(Plan {
         resolved: scene.to_toml_string().map_err(input)?,
@@ -336,6 +338,14 @@ fn execute(args: &RunArgs, plan: Plan) -> Result<(), CliError> {
             }
         }
     }
+    // A new run's log starts with its header; a resumed one's is cut back
+    // to the checkpoint's rows.
+    let probes = ProbeLog::open(
+        &out,
+        &scene,
+        (backend.name(), precision_name(precision)),
+        record.probes,
+    )?;
     let formats = record
         .formats
         .iter()
@@ -355,8 +365,8 @@ fn execute(args: &RunArgs, plan: Plan) -> Result<(), CliError> {
         checkpoint_every: args.checkpoint_every,
     };
     match solver {
-        AnySolver::D2(s) => run_loop::drive(s, &ctx, record),
-        AnySolver::D3(s) => run_loop::drive(s, &ctx, record),
+        AnySolver::D2(s) => run_loop::drive(s, &ctx, record, probes),
+        AnySolver::D3(s) => run_loop::drive(s, &ctx, record, probes),
     }
 }
 

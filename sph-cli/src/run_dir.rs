@@ -12,7 +12,13 @@ use std::path::{Path, PathBuf};
 pub const LOCK_FILE: &str = ".sph-lock";
 
 /// Files of a run that mark a directory as holding one.
-const RUN_FILES: [&str; 4] = ["summary.json", "scene.toml", "frames.pvd", "checkpoint.sph"];
+const RUN_FILES: [&str; 5] = [
+    "summary.json",
+    "scene.toml",
+    "frames.pvd",
+    "checkpoint.sph",
+    "probes.csv",
+];
 
 /// A run directory held, by an advisory lock, for as long as this value
 /// lives (the operating system releases it when the process ends, however

@@ -4,6 +4,7 @@
 use crate::cli::FormatArg;
 use crate::error::{CliError, input};
 use crate::output::{PressureSolves, Summary, csv, pvd, vtp, write_atomic};
+use crate::probe_log::ProbeLog;
 use crate::progress::Progress;
 use crate::resume::{self, RunRecord};
 use crate::run::{chain, is_input_error};
@@ -95,8 +96,16 @@ impl Frames<'_> {
         Ok(())
     }
 
-    /// Writes the checkpoint of `solver`'s state with the record so far.
-    fn checkpoint<const D: usize>(&self, solver: &dyn Solver<D>) -> Result<u64, CliError> {
+    /// Writes the checkpoint of `solver`'s state with the record so far
+    /// (the probe log's once its rows are on disk).
+    fn checkpoint<const D: usize>(
+        &mut self,
+        solver: &dyn Solver<D>,
+        probes: Option<&ProbeLog>,
+    ) -> Result<u64, CliError> {
+        if let Some(log) = probes {
+            self.record.probes = log.record()?;
+        }
         let ctx = self.ctx;
         resume::write(
             &ctx.out,
@@ -137,6 +146,7 @@ pub fn drive<const D: usize>(
     mut solver: Box<dyn Solver<D>>,
     ctx: &Context,
     record: RunRecord,
+    mut probes: Option<ProbeLog>,
 ) -> Result<(), CliError> {
     let start = Instant::now();
     let (base_stepping, base_steps) = (record.stepping_s, record.steps);
@@ -153,6 +163,12 @@ pub fn drive<const D: usize>(
     if let Err(e) = frames.write(solver.as_ref()) {
         failure = Some(e);
     }
+    // A new run's step 0 (a resumed run's state was sampled before).
+    if let Some(log) = probes.as_mut()
+        && let Err(e) = log.sample(solver.as_mut())
+    {
+        failure.get_or_insert(e);
+    }
     let book = |frames: &mut Frames<'_>, stepping: Duration, steps: u64| {
         frames.record.stepping_s = base_stepping + stepping.as_secs_f64();
         frames.record.steps = base_steps + steps;
@@ -164,7 +180,10 @@ pub fn drive<const D: usize>(
         }
         // Steps up to the next frame (at most BATCH, so that progress and
         // signals are seen), in one call: the GPU runs them as one batch.
-        let batch = (every - last_step % every).min(BATCH);
+        let mut batch = (every - last_step % every).min(BATCH);
+        if let Some(log) = &probes {
+            batch = batch.min(log.steps_until_due(solver.time(), solver.stats().dt));
+        }
         let t0 = Instant::now();
         let result = match ctx.stop {
             Stop::Time(t) => solver.steps(batch, Some(t)),
@@ -180,6 +199,12 @@ pub fn drive<const D: usize>(
                 }
                 steps += stats.step - last_step;
                 last_step = stats.step;
+                if let Some(log) = probes.as_mut()
+                    && let Err(e) = log.sample(solver.as_mut())
+                {
+                    failure = Some(e);
+                    break;
+                }
                 if stats.step.is_multiple_of(every) {
                     frames
                         .record
@@ -191,7 +216,7 @@ pub fn drive<const D: usize>(
                     }
                     if frames.record.frames.is_multiple_of(ctx.checkpoint_every) {
                         book(&mut frames, stepping, steps);
-                        match frames.checkpoint(solver.as_ref()) {
+                        match frames.checkpoint(solver.as_ref(), probes.as_ref()) {
                             Ok(step) => checkpoint_step = Some(step),
                             Err(e) => {
                                 failure = Some(e);
@@ -241,7 +266,7 @@ pub fn drive<const D: usize>(
         .guard
         .interval(&stats, solver.len(), &ctx.scene);
     book(&mut frames, stepping, steps);
-    match frames.checkpoint(solver.as_ref()) {
+    match frames.checkpoint(solver.as_ref(), probes.as_ref()) {
         Ok(step) => checkpoint_step = Some(step),
         Err(e) => {
             failure = Some(match failure {

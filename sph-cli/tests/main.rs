@@ -12,6 +12,7 @@ mod instability_is_reported;
 mod interrupt_leaves_readable_run;
 mod invalid_scene_files;
 mod memory_limits;
+mod probes_csv;
 mod render_draws_runs;
 mod report_quick;
 mod resume_a_run;
