@@ -2,6 +2,8 @@
 //! increasing in rho (non-decreasing once clamped), and with clamping never
 //! returns a negative pressure while leaving positive pressures unchanged.
 //! A sign error (`k (rho0 - rho)`) or a Tait B off by gamma fails these.
+//! The density diffusion's hydrostatic factor keeps its rest value in
+//! tension.
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
@@ -81,6 +83,22 @@ proptest! {
         let held = Eos::<f64>::new(&clamped, rho0).unwrap().pressure(a * rho0);
         prop_assert_eq!(held, free.max(0.0));
         prop_assert_eq!(free < 0.0, a < 1.0);
+    }
+
+    #[test]
+    fn the_hydrostatic_factor_is_bounded_by_its_rest_value_in_tension(spec in specs(), rho0 in 1e-2..1e4f64, a in 1e-3..2.0f64) {
+        // q = rho drho/dp at max(rho, rho0): its rest value rho0 / c0^2 in
+        // tension, where Tait's q ~ rho^(2 - gamma) would grow without
+        // bound as a splash thins out; the law's own above rest density.
+        let eos = Eos::<f64>::new(&spec, rho0).unwrap();
+        let q = eos.hydrostatic_q(a * rho0);
+        let rest = rho0 / (eos.sound_speed() * eos.sound_speed());
+        if a <= 1.0 {
+            prop_assert!((q - rest).abs() <= 1e-12 * rest, "{spec:?}: q({a} rho0) = {q}, rest {rest}");
+        } else {
+            let own = a * rho0 * eos.drho_dp(a * rho0);
+            prop_assert!((q - own).abs() <= 1e-12 * own);
+        }
     }
 
     #[test]

@@ -112,6 +112,21 @@ impl<T: Real> Eos<T> {
         }
     }
 
+    /// `q = rho d rho / d p` at `max(rho, rho0)`: the factor of the
+    /// hydrostatic density difference `q g . x_ji` that the density
+    /// diffusion leaves alone (`DensitySpec::Continuity`). Below rest
+    /// density the fluid is in tension, where a clamped law has no
+    /// pressure and no hydrostatic profile holds; there q keeps its rest
+    /// value, `rho0 / c0^2`. At the density itself, Tait's `q ~ rho^(2 -
+    /// gamma)` grows without bound as a splash thins out, and the diffusion
+    /// it scales drove an isolated pair's density from 170 to -142 kg/m^3
+    /// in 30 steps (the Lobovsky dam break at H/80).
+    #[inline]
+    pub fn hydrostatic_q(&self, rho: T) -> T {
+        let r = rho.max(self.rest_density());
+        r * self.drho_dp(r)
+    }
+
     /// Speed of sound at rest density, for the CFL condition.
     pub fn sound_speed(&self) -> T {
         match self {

@@ -198,7 +198,8 @@ pub enum DensitySpec {
     /// rho^H_ji) x_ji / (r^2 + 0.01 h_s^2)` with the hydrostatic part
     /// removed (Fourtakas et al. 2019, who take `rho^H_ji = rho0 g . x_ji /
     /// c0^2`; here `(q_i + q_j) / 2 g . x_ji` with `q = rho drho/dp`, exact
-    /// to second order for any law), `h_s = h / 2` the smoothing length of
+    /// to second order for any law, taken at rest density below it,
+    /// `Eos::hydrostatic_q`), `h_s = h / 2` the smoothing length of
     /// a support `h`. A free surface
     /// keeps rho0, and the pressure there falls to zero. With
     /// `[physics.pressure] type = "dfsph"` (CPU backends, `delta = 0`

@@ -150,8 +150,7 @@ fn continuity_with<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
     let rho = &s.rho;
     s.exec.for_chunks(&mut s.drho_q, |start, out| {
         for (k, q) in out.iter_mut().enumerate() {
-            let r = rho[start + k];
-            *q = r * eos.drho_dp(r);
+            *q = eos.hydrostatic_q(rho[start + k]);
         }
     });
     let (x, m, nb, wall, vn, q) = (&s.x, &s.m, &s.neighbours, &s.wall, &s.v_new, &s.drho_q);

@@ -29,3 +29,10 @@ fn drho_dp(rho: f32) -> f32 {
   return params.eos.y;
 #endif
 }
+
+// rho d rho / d p at max(rho, rho0) (`Eos::hydrostatic_q`): the
+// hydrostatic factor of the density diffusion, its rest value in tension.
+fn hydrostatic_q(rho: f32) -> f32 {
+  let r = max(rho, params.rest_density);
+  return r * drho_dp(r);
+}

@@ -8,7 +8,7 @@
 #import sph::particles::{mass, rho, position, velocity, acceleration}
 #import sph::roles::density_gf
 #import sph::pairs::pair
-#import sph::eos::drho_dp
+#import sph::eos::hydrostatic_q
 #import sph::geometry::{sdf, wall_terms}
 #ifdef NEIGHBOUR_LISTS
 #import sph::lists as nbrs
@@ -39,7 +39,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
   let xi = position(i);
   let vi = kicked(i, dt, relax);
   let rhoi = rho[i];
-  let qi = rhoi * drho_dp(rhoi);
+  let qi = hydrostatic_q(rhoi);
   let g = gravity();
   var flux = 0.0;
   var diffusion = 0.0;
@@ -56,7 +56,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
       flux += mass[j] * dot(vi - kicked(j, dt, relax), r) * gf;
       let rhoj = rho[j];
       let raw = rhoj - rhoi;
-      let ex = raw + (qi + rhoj * drho_dp(rhoj)) * 0.5 * dot(g, r);
+      let ex = raw + (qi + hydrostatic_q(rhoj)) * 0.5 * dot(g, r);
 #ifdef DISSIPATIVE
       let excess = select(0.0, select(raw, ex, abs(ex) < abs(raw)), ex * raw > 0.0);
 #else
