@@ -53,6 +53,14 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "taylor-green-2d",
         include_str!("../scenes/taylor-green-2d.toml"),
     ),
+    (
+        "dam-break-lobovsky",
+        include_str!("../scenes/dam-break-lobovsky.toml"),
+    ),
+    (
+        "dam-break-lobovsky-dfsph",
+        include_str!("../scenes/dam-break-lobovsky-dfsph.toml"),
+    ),
     ("seed-40k", include_str!("../scenes/seed-40k.toml")),
 ];
 

@@ -10,6 +10,8 @@
 //!   `p = rho0 |g| (H - y)`.
 //! - [`taylor_green_error`]: the Taylor-Green vortex's speed against the
 //!   exact decay, as PySPH measures it.
+//! - [`lobovsky`]: the Lobovsky et al. (2014) dam break's front and wall
+//!   pressures against the experiments' median and band.
 
 use crate::core::eos::EosSpec;
 use crate::core::geometry::SdfSpec;
@@ -17,6 +19,8 @@ use crate::core::scene::Scene;
 use crate::core::{Snapshot, Solver, SolverError};
 use nalgebra::SVector;
 use std::collections::HashMap;
+
+pub mod lobovsky;
 
 /// Martin, J.C. & Moyce, W.J. (1952), "An experimental study of the collapse
 /// of liquid columns on a rigid horizontal plane", Phil. Trans. R. Soc. A

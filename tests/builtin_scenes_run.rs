@@ -139,12 +139,14 @@ builtin_scene_tests! {
         poiseuille_2d => "poiseuille-2d",
         couette_2d => "couette-2d",
         taylor_green_2d => "taylor-green-2d",
+        dam_break_lobovsky => "dam-break-lobovsky",
         seed_40k => "seed-40k";
     // DFSPH: fewer steps in CI (each takes several wcsph steps' time).
     dfsph:
         dam_break_2d_dfsph => "dam-break-2d-dfsph",
         hydrostatic_2d_dfsph => "hydrostatic-2d-dfsph",
         bowl_3d_dfsph => "bowl-3d-dfsph",
+        dam_break_lobovsky_dfsph => "dam-break-lobovsky-dfsph",
 }
 
 /// The GPU backend refuses a DFSPH scene switched to a Krylov solver

@@ -31,8 +31,9 @@
 //! diffusion rules out.
 //! Probes in the settled 2D tank read the exact pressure within 1 % of
 //! the floor's, on the floor and a side wall as in the water (measured
-//! -0.7 % at most), and the gauges the compressed column's surface within
-//! a tenth of a spacing (measured 1e-5 m).
+//! -0.68 % on the floor, within 0.1 % elsewhere), and the gauges the
+//! compressed column's surface within a tenth of a spacing (measured
+//! 3e-5 m).
 //! The penalty walls are measured on the same case and reported: they need
 //! not pass.
 

@@ -11,6 +11,7 @@ mod conformance;
 mod dam_break_front;
 mod gpu_backend;
 mod hydrostatic_tank;
+mod lobovsky;
 mod parallel_path_parity;
 mod particle_volume;
 mod periodic_domain;
