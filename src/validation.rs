@@ -10,6 +10,7 @@
 //!   `p = rho0 |g| (H - y)`.
 //! - [`taylor_green_error`]: the Taylor-Green vortex's speed against the
 //!   exact decay, as PySPH measures it.
+//! - [`channel`]: the series solutions of Poiseuille and Couette flow.
 //! - [`lobovsky`]: the Lobovsky et al. (2014) dam break's front and wall
 //!   pressures against the experiments' median and band.
 
@@ -20,6 +21,7 @@ use crate::core::{Snapshot, Solver, SolverError};
 use nalgebra::SVector;
 use std::collections::HashMap;
 
+pub mod channel;
 pub mod lobovsky;
 
 /// Martin, J.C. & Moyce, W.J. (1952), "An experimental study of the collapse

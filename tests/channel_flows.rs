@@ -35,7 +35,6 @@ const NU: f64 = 1e-6;
 const F: f64 = 1e-4;
 /// The steady peak of both flows.
 const U: f64 = 1.25e-5;
-const PI: f64 = std::f64::consts::PI;
 
 /// The state equation of the built-in channels, which DFSPH's variants
 /// replace.
@@ -50,29 +49,12 @@ fn channel(name: &str, pressure: &str) -> Scene {
 
 /// Poiseuille's series at height `y` and time `t`.
 fn poiseuille(y: f64, t: f64) -> f64 {
-    let transient: f64 = (0..200)
-        .map(|n| {
-            let m = f64::from(2 * n + 1);
-            4.0 * F * L * L / (NU * PI.powi(3) * m.powi(3))
-                * (m * PI * y / L).sin()
-                * (-(m * m) * PI * PI * NU * t / (L * L)).exp()
-        })
-        .sum();
-    F / (2.0 * NU) * y * (L - y) - transient
+    sph::validation::channel::poiseuille(F, NU, L, y, t)
 }
 
 /// Couette's series at height `y` and time `t`.
 fn couette(y: f64, t: f64) -> f64 {
-    let transient: f64 = (1..2000)
-        .map(|n| {
-            let m = f64::from(n);
-            let sign = if n % 2 == 0 { 1.0 } else { -1.0 };
-            2.0 * U * sign / (m * PI)
-                * (m * PI * y / L).sin()
-                * (-(m * m) * PI * PI * NU * t / (L * L)).exp()
-        })
-        .sum();
-    U * y / L + transient
+    sph::validation::channel::couette(U, NU, L, y, t)
 }
 
 /// `max_i |v_x,i - exact(y_i, t)| / U` at each time of `times`, and the

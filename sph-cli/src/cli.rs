@@ -48,11 +48,13 @@ pub struct ReportArgs {
     #[arg(long)]
     pub quick: bool,
     /// The scenes measured, comma separated: dam-break-2d (surge front
-    /// against Martin & Moyce), hydrostatic-2d (the exact pressure).
+    /// against Martin & Moyce), hydrostatic-2d (the exact pressure),
+    /// taylor-green-2d and poiseuille-2d (their exact solutions),
+    /// dam-break-lobovsky (wall pressures against the experiments).
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "dam-break-2d,hydrostatic-2d"
+        default_value = "dam-break-2d,hydrostatic-2d,taylor-green-2d,poiseuille-2d,dam-break-lobovsky"
     )]
     pub scene: Vec<String>,
     /// Output directory.

@@ -75,6 +75,46 @@ fn quick_report_writes_every_output() {
 }
 
 #[test]
+fn quick_report_draws_the_poiseuille_profiles() {
+    // One of the exact-flow cases end to end: its error, its rows and its
+    // own plot, the profiles against the series.
+    let out = std::env::temp_dir().join(format!("sph-report-pois-{}", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args([
+            "report",
+            "--quick",
+            "--scene",
+            "poiseuille-2d",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for needle in [
+        "**poiseuille-2d**",
+        "L-inf of the velocity over U",
+        "poiseuille_profiles.svg",
+        "CFL factors x0.5",
+    ] {
+        assert!(md.contains(needle), "report.md lacks {needle}:\n{md}");
+    }
+    let svg = std::fs::read_to_string(out.join("poiseuille_profiles.svg")).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.contains("series at t"),
+        "{svg}"
+    );
+    // The baseline (360 particles) within the 1 % the channel test holds.
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let baseline = csv.lines().find(|l| l.contains(",baseline,")).unwrap();
+    let error: f64 = baseline.split(',').nth(14).unwrap().parse().unwrap();
+    assert!(error <= 0.01, "{baseline}");
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
 fn a_scene_the_report_cannot_measure_is_an_input_error() {
     let out = std::env::temp_dir().join(format!("sph-report-bad-{}", std::process::id()));
     let o = Command::new(env!("CARGO_BIN_EXE_sph"))

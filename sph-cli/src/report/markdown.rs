@@ -80,14 +80,22 @@ pub fn report(outcomes: &[Outcome], ctx: &Context) -> String {
     md.push_str(&conclusions(outcomes));
     let _ = write!(
         md,
-        "\n## Where\n\n- machine: {}\n- GPU: {}\n- commit: {}\n- mode: {} ({:.0} s in all)\n- errors: dam-break-2d, the mean relative error of the surge front against Martin & Moyce (1952) over 0.8 <= T <= 3, averaged over their two series; hydrostatic-2d, the relative L2 error of the time-averaged pressure over the whole column against the exact pressure of the weakly compressible column (`sph::validation::hydrostatic_pressure`). Wall times include building the solver and measuring.\n\n",
+        "\n## Where\n\n- machine: {}\n- GPU: {}\n- commit: {}\n- mode: {} ({:.0} s in all)\n- errors: dam-break-2d, the mean relative error of the surge front against Martin & Moyce (1952) over 0.8 <= T <= 3, averaged over their two series; hydrostatic-2d, the relative L2 error of the time-averaged pressure over the whole column against the exact pressure of the weakly compressible column (`sph::validation::hydrostatic_pressure`); taylor-green-2d, the L1 error of the speed at the scene's end (`sph::validation::taylor_green_error`); poiseuille-2d, the largest L-infinity error of the velocity over the steady peak at a tenth of the duration and at its end (`sph::validation::channel`); dam-break-lobovsky, the share of the four wall sensors' experimental samples at which the simulated pressure (2 ms moving average) lies outside the experiments' 2.5-97.5 % band (`sph::validation::lobovsky`). Wall times include building the solver and measuring.\n\n",
         ctx.machine,
         ctx.gpu.as_deref().unwrap_or("none (gpu runs left out)"),
         ctx.commit,
         if ctx.quick { "--quick" } else { "full" },
         ctx.total_s
     );
-    md.push_str("Plots: `error_vs_wall.svg` (Pareto front marked), `error_vs_resolution.svg` (fitted order), `throughput_vs_particles.svg`. Every figure: `results.csv`.\n\n## Runs\n\n");
+    md.push_str("Plots: `error_vs_wall.svg` (Pareto front marked), `error_vs_resolution.svg` (fitted order; the Taylor-Green vortex's convergence is its line), `throughput_vs_particles.svg`");
+    let cases: Vec<&str> = outcomes
+        .iter()
+        .flat_map(|o| o.plots.iter().map(|(name, _)| name.as_str()))
+        .collect();
+    if !cases.is_empty() {
+        let _ = write!(md, ", and the cases' own: `{}`", cases.join("`, `"));
+    }
+    md.push_str(". Every figure: `results.csv`.\n\n## Runs\n\n");
     md.push_str("| scene | factor | setting | backend | precision | kernel | time step | particles | steps | wall (s) | particle-steps/s | sim s / wall s | error | detail |\n|---|---|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---|\n");
     for o in outcomes {
         let _ = writeln!(

@@ -3,7 +3,10 @@
 //! particle counts), backend, precision, time step (CFL factors, fixed dt),
 //! kernel, density model, wall layering and diffusion limiter, the
 //! implicit pressure solver (DFSPH, with each linear solver), and for the
-//! dam break wall friction and the smoothing length.
+//! dam break wall friction and the smoothing length. The Taylor-Green
+//! vortex, Poiseuille flow and the Lobovsky dam break vary the resolution,
+//! backend, precision and time step (and the Lobovsky dam break its
+//! scheme).
 
 use crate::error::{CliError, input};
 use crate::scene_source::load;
@@ -22,6 +25,26 @@ pub enum Measure {
     Front,
     /// Hydrostatic pressure (L2 over the column).
     Hydrostatic,
+    /// The Taylor-Green vortex's L1 error of the speed.
+    TaylorGreen,
+    /// Poiseuille flow's L-infinity error against the series.
+    Poiseuille,
+    /// The Lobovsky dam break's sensors: the share of samples outside the
+    /// experiments' band.
+    Lobovsky,
+}
+
+impl Measure {
+    /// Whether the report plans only the resolution, backend, precision
+    /// and time step around the baseline (the cases whose other factors
+    /// the scene fixes: the vortex's shifting and state equation, the
+    /// channels' walls).
+    fn few_factors(self) -> bool {
+        matches!(
+            self,
+            Measure::TaylorGreen | Measure::Poiseuille | Measure::Lobovsky
+        )
+    }
 }
 
 /// One planned run.
@@ -46,13 +69,22 @@ fn sizes(measure: Measure, quick: bool) -> ([u64; 3], u64) {
         (Measure::Front, false) => ([800, 3200, 12800], 3200),
         (Measure::Hydrostatic, true) => ([1250, 2450, 5000], 2450),
         (Measure::Hydrostatic, false) => ([1250, 5000, 20000], 5000),
+        (Measure::TaylorGreen, true) => ([400, 900, 2500], 900),
+        (Measure::TaylorGreen, false) => ([2500, 10000, 40000], 10000),
+        (Measure::Poiseuille, true) => ([90, 360, 1440], 360),
+        (Measure::Poiseuille, false) => ([90, 360, 1440], 360),
+        (Measure::Lobovsky, true) => ([800, 1800, 3200], 1800),
+        (Measure::Lobovsky, false) => ([800, 3200, 12800], 3200),
     }
 }
 
 /// The scenes a report can measure, and by which error.
-pub const SCENES: [(&str, Measure); 2] = [
+pub const SCENES: [(&str, Measure); 5] = [
     ("dam-break-2d", Measure::Front),
     ("hydrostatic-2d", Measure::Hydrostatic),
+    ("taylor-green-2d", Measure::TaylorGreen),
+    ("poiseuille-2d", Measure::Poiseuille),
+    ("dam-break-lobovsky", Measure::Lobovsky),
 ];
 
 /// The entries of [`SCENES`] named in `scenes`, in [`SCENES`]' order; a
@@ -62,7 +94,7 @@ pub fn chosen(scenes: &[String]) -> Result<Vec<(&'static str, Measure)>, CliErro
     if let Some(bad) = scenes.iter().find(|n| !known.contains(&n.as_str())) {
         return Err(input(format!(
             "--scene: the report measures {}, not {bad:?}",
-            known.join(" and ")
+            known.join(", ")
         )));
     }
     if scenes.is_empty() {
@@ -150,6 +182,19 @@ pub fn plans(quick: bool, gpu: bool, scenes: &[String]) -> Result<Vec<Plan>, Cli
                 "CFL factors x0.5".into(),
                 rayon64.clone(),
             ));
+        }
+        if measure.few_factors() {
+            if measure == Measure::Lobovsky {
+                // The other scheme: the built-in DFSPH twin.
+                let twin = load(&format!("{name}-dfsph"), &[])?.scene;
+                out.push(plan(
+                    sph::scenes::resized(&twin, base_n),
+                    "pressure solver",
+                    "DFSPH (jacobi)".into(),
+                    rayon64.clone(),
+                ));
+            }
+            continue;
         }
         let other = if base.physics.kernels.density == KernelKind::CubicSpline {
             KernelKind::WendlandC2
@@ -338,6 +383,34 @@ mod tests {
     fn scenes_are_chosen_in_order_and_others_refused() {
         let only = labels(true, false, &["hydrostatic-2d"]);
         assert!(only.iter().all(|(s, _)| s.starts_with("hydrostatic-2d")));
+        let cases = labels(
+            true,
+            true,
+            &["taylor-green-2d", "poiseuille-2d", "dam-break-lobovsky"],
+        );
+        for scene in ["taylor-green-2d", "poiseuille-2d", "dam-break-lobovsky"] {
+            let of: Vec<&str> = cases
+                .iter()
+                .filter(|(s, _)| s.starts_with(scene))
+                .map(|(_, l)| l.as_str())
+                .collect();
+            for label in [
+                "rayon f64",
+                "serial f64",
+                "gpu f32",
+                "rayon f32",
+                "CFL factors x0.5",
+            ] {
+                assert!(of.contains(&label), "{scene} lacks {label}: {of:?}");
+            }
+            assert_eq!(of.iter().filter(|l| l.ends_with(" particles")).count(), 2);
+            assert!(!of.contains(&"cubic-spline"), "{scene}: {of:?}");
+        }
+        assert!(
+            cases
+                .iter()
+                .any(|(s, l)| s == "dam-break-lobovsky-dfsph" && l == "DFSPH (jacobi)")
+        );
         let both = labels(true, false, &["hydrostatic-2d", "dam-break-2d"]);
         assert!(both[0].0 == SCENES[0].0, "{both:?}");
         let e = plans(true, false, &["seed-1".to_owned()])

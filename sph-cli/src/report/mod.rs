@@ -1,8 +1,15 @@
 //! `sph report`: every choice measured as speed against error, on the dam
-//! break (surge front against Martin & Moyce) and the hydrostatic tank
-//! (pressure against the exact profile). Writes report.md (conclusions,
-//! machine, commit, tables), results.csv and three SVG plots.
+//! break (surge front against Martin & Moyce), the hydrostatic tank
+//! (pressure against the exact profile), the Taylor-Green vortex and
+//! Poiseuille flow (against their exact solutions) and the Lobovsky dam
+//! break (wall pressures against the experiments' band). Writes report.md
+//! (conclusions, machine, commit, tables), results.csv, three SVG plots
+//! over every case, and the cases' own: the Poiseuille profiles against
+//! the series and each Lobovsky sensor over the experiments' median and
+//! band (the Taylor-Green convergence is the vortex's line in
+//! `error_vs_resolution.svg`).
 
+mod cases;
 mod markdown;
 mod matrix;
 mod plots;
@@ -48,6 +55,8 @@ pub struct Outcome {
     pub error: Option<f64>,
     /// The error's parts, or why the run failed.
     pub detail: String,
+    /// The case's own plots (file name, SVG), from its baseline run.
+    pub plots: Vec<(String, String)>,
 }
 
 impl Outcome {
@@ -149,6 +158,9 @@ pub fn report(args: &ReportArgs) -> Result<(), CliError> {
         "throughput_vs_particles.svg",
         plots::throughput_vs_particles(&outcomes).as_bytes(),
     )?;
+    for (name, svg) in outcomes.iter().flat_map(|o| &o.plots) {
+        write(name, svg.as_bytes())?;
+    }
     let md = markdown::report(&outcomes, &context);
     write("report.md", md.as_bytes())?;
     if !args.quiet {
@@ -181,6 +193,7 @@ fn execute(plan: &Plan) -> Outcome {
         sim_s: 0.0,
         error: None,
         detail: String::new(),
+        plots: Vec::new(),
     };
     let t0 = Instant::now();
     let solver = match plan.builder.build_any(scene) {
@@ -229,6 +242,22 @@ fn execute(plan: &Plan) -> Outcome {
                         100.0 * m.scatter
                     ),
                 )
+            });
+            finish(s.as_ref(), r)
+        }
+        (AnySolver::D2(mut s), measure) => {
+            let plot = plan.factor == "baseline";
+            let r = match measure {
+                Measure::TaylorGreen => cases::taylor_green(s.as_mut(), scene),
+                Measure::Poiseuille => cases::poiseuille(s.as_mut(), scene, plot),
+                Measure::Lobovsky => cases::lobovsky(s.as_mut(), scene, plot),
+                Measure::Front | Measure::Hydrostatic => Err(sph::core::SolverError::Unsupported(
+                    "measured by the arms above".into(),
+                )),
+            };
+            let r = r.map(|m| {
+                outcome.plots = m.plots;
+                (m.error, m.detail)
             });
             finish(s.as_ref(), r)
         }

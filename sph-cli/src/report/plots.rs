@@ -147,6 +147,7 @@ mod tests {
             sim_s: 1.0,
             error,
             detail: String::new(),
+            plots: Vec::new(),
         }
     }
 
