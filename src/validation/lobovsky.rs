@@ -24,7 +24,7 @@
 use super::surge_front;
 use crate::core::probes::ProbeReading;
 use crate::core::scene::Scene;
-use crate::core::{Solver, SolverError};
+use crate::core::{Solver, SolverError, has_landed};
 
 /// The column's height H (m).
 pub const H: f64 = 0.3;
@@ -138,7 +138,7 @@ pub fn record(
             let x = surge_front(&solver.snapshot()?.positions, h, 4);
             out.front.push((t, (x - GATE) / H));
         }
-        if t >= t_end {
+        if has_landed(solver.time(), t_end / scale, solver.stats().dt) {
             return Ok(out);
         }
         solver.step_at_most(t_end / scale - solver.time())?;
