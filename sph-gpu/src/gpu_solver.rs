@@ -513,13 +513,19 @@ impl<const D: usize> GpuSolver<D> {
         self.record_nodes(&mut cpass, nodes, c, flags);
     }
 
-    /// Runs the grid and density of the current state (no step).
-    fn submit_initial(&self) -> Result<Batch, SolverError> {
+    /// Clears the status words for a submission that takes no step (the
+    /// passes skip a halted state).
+    pub(crate) fn clear_status(&self) {
         self.ctx.queue.write_buffer(
             &self.bufs.status,
             0,
             bytemuck::cast_slice(&st::initial(f32::INFINITY, 0, 0.0)),
         );
+    }
+
+    /// Runs the grid and density of the current state (no step).
+    fn submit_initial(&self) -> Result<Batch, SolverError> {
+        self.clear_status();
         let mut enc = self.encoder();
         self.record_step(&mut enc, self.parity, true, (false, false));
         self.finish(enc)
@@ -563,7 +569,7 @@ impl<const D: usize> GpuSolver<D> {
         self.finish(enc)
     }
 
-    fn encoder(&self) -> wgpu::CommandEncoder {
+    pub(crate) fn encoder(&self) -> wgpu::CommandEncoder {
         self.ctx
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {

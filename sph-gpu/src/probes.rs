@@ -8,7 +8,6 @@ use crate::gpu_solver::GpuSolver;
 use crate::passes::NeighbourMode;
 use crate::pipelines::Compiled;
 use crate::shaders::{ShaderDefs, ShaderLibrary};
-use crate::status as st;
 use crate::{WORKGROUP_SIZE, readback};
 use sph_core::SolverError;
 use sph_core::model::Model;
@@ -112,17 +111,8 @@ impl<const D: usize> GpuSolver<D> {
                 entries: &entries,
             });
         // The grid passes skip a halted state: start from clear status words.
-        self.ctx.queue.write_buffer(
-            &self.bufs.status,
-            0,
-            bytemuck::cast_slice(&st::initial(f32::INFINITY, 0, 0.0)),
-        );
-        let mut enc = self
-            .ctx
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("probes"),
-            });
+        self.clear_status();
+        let mut enc = self.encoder();
         enc.clear_buffer(&self.bufs.counts, 0, None);
         enc.clear_buffer(&self.bufs.cursor, 0, None);
         {
