@@ -160,8 +160,11 @@ pub fn drive<const D: usize>(
     let mut failure: Option<CliError> = None;
     let mut signal: Option<i32> = None;
     let mut checkpoint_step = None;
+    // Whether writing a frame is what failed (then no last frame is tried).
+    let mut frame_failed = false;
     if let Err(e) = frames.write(solver.as_ref()) {
         failure = Some(e);
+        frame_failed = true;
     }
     // A new run's step 0 (a resumed run's state was sampled before).
     if let Some(log) = probes.as_mut()
@@ -212,6 +215,7 @@ pub fn drive<const D: usize>(
                         .interval(&stats, solver.len(), &ctx.scene);
                     if let Err(e) = frames.write(solver.as_ref()) {
                         failure = Some(e);
+                        frame_failed = true;
                         break;
                     }
                     if frames.record.frames.is_multiple_of(ctx.checkpoint_every) {
@@ -254,11 +258,13 @@ pub fn drive<const D: usize>(
         }
     }
     // The last (good) state is always a frame and a checkpoint, unless
-    // writing is what failed.
-    if failure.is_none()
-        && let Err(e) = frames.write(solver.as_ref())
-    {
-        failure = Some(e);
+    // writing a frame is what failed: a solver's failure leaves its last
+    // good state, which the failure's message names as a frame.
+    if !frame_failed && let Err(e) = frames.write(solver.as_ref()) {
+        failure = Some(match failure {
+            Some(f) => CliError::Run(format!("{f}\nand the last frame: {e}")),
+            None => e,
+        });
     }
     let stats = solver.stats();
     frames

@@ -240,10 +240,11 @@ fn failed_run_exits_1_with_summary_and_last_good_frame() {
         "--quiet",
         "--backend",
         "serial",
-        // seed-1's collapse reaches speeds of ~25: a limit of 1 trips the
-        // stability guard within the first steps.
+        // seed-1's collapse reaches speeds of ~25: a limit of 8 trips the
+        // stability guard a few steps in, between two frames (step 0 and
+        // 1000), so the last good state is a frame only the failure writes.
         "--set",
-        "numerics.speed_limit=1.0",
+        "numerics.speed_limit=8.0",
     ]);
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{e}");
@@ -254,6 +255,7 @@ fn failed_run_exits_1_with_summary_and_last_good_frame() {
     let s = summary(&dir);
     assert_eq!(s["status"], "failed");
     let last = s["steps"].as_u64().unwrap();
+    assert!(last > 0, "failed at the first step: {s}");
     assert!(
         dir.join(format!("frames/frame_{last:06}.vtp")).is_file(),
         "last good frame missing"
