@@ -10,14 +10,15 @@
 //! each first peak inside it.
 //!
 //! In CI (H/40, rayon f64, bitwise serial) the front's target holds
-//! (measured 3.3 % WCSPH, 4.6 % DFSPH) and the water reaches sensors 1-3
+//! (measured 3.1 % WCSPH, 4.6 % DFSPH) and the water reaches sensors 1-3
 //! within 0.1 of the experiments' arrival T (measured within 0.04), sensor
 //! 4 within 0.25 (DFSPH's run-up reaches it 0.19 early); the sensors'
-//! targets are not met (docs/validation.md: 15-32 % in the band, most
+//! targets are not met (docs/validation.md: 15-35 % in the band, most
 //! first peaks 1.5 to 3 times the band's top), and CI holds them against
 //! regression: at least 15 % in the band, peaks below 4 times the band's
 //! top. The ignored study
-//! runs H/40 and H/80 on both schemes and asserts the targets.
+//! runs H/40 and H/80 on both schemes, and H/160 on WCSPH, and asserts the
+//! issue's targets.
 
 #![allow(clippy::unwrap_used, clippy::print_stderr)] // a test reports
 
@@ -122,11 +123,15 @@ fn dfsph_against_the_experiments() {
 }
 
 #[test]
-#[ignore = "minutes: both schemes at H/40 and H/80, against the issue's targets (docs/validation.md)"]
+#[ignore = "minutes: both schemes at H/40 and H/80 and WCSPH at H/160, against the issue's targets (docs/validation.md)"]
 fn resolution_study_meets_the_targets() {
     let mut unmet = Vec::new();
-    for name in ["dam-break-lobovsky", "dam-break-lobovsky-dfsph"] {
-        for across in [40u64, 80] {
+    // WCSPH also at H/160 (51,200 particles, about 7 minutes here).
+    for (name, resolutions) in [
+        ("dam-break-lobovsky", &[40u64, 80, 160][..]),
+        ("dam-break-lobovsky-dfsph", &[40, 80][..]),
+    ] {
+        for &across in resolutions {
             let scene = sph::scenes::resized(&builtin(name), 2 * across * across);
             let label = format!("{name} (H/{across})");
             let c = measure(&scene, &label);

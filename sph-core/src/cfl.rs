@@ -36,6 +36,37 @@ pub fn cfl_time_step<T: Real>(
     dt
 }
 
+/// The continuity density's diffusion limit on the step, `l_delta /
+/// k_max`, or `None` where `k_max` is zero (no diffusion).
+///
+/// The diffusion term of Molteni & Colagrossi (2009) is, per particle,
+/// `d rho_i / dt = D sum_j V_j |gf_ij| r^2 / (r^2 + eta^2) (rho_j - rho_i)`
+/// (`D = 2 delta h_s c0`, `V_j = m_j / rho_j`, `grad W_ij = r gf_ij`, the
+/// hydrostatic part aside), so its Jacobian has the diagonal `-k_i`,
+/// `k_i = D sum_j V_j |gf_ij| r^2 / (r^2 + eta^2)`, and off-diagonal row
+/// sums of `k_i`. By Gershgorin's theorem every eigenvalue lies within
+/// the disc of centre `-k_max` and radius `k_max`, and the forward Euler
+/// update is stable for `dt <= 1 / k_max`: each new density is then a
+/// convex combination of the old ones. The backends sum `k_i = D sum_j
+/// V_j |gf_ij|` (without the factor `r^2 / (r^2 + eta^2) <= 1`, an upper
+/// bound), and `l_delta` = 1 is the bound. In a full neighbourhood at rest
+/// density `k dt` is about 0.3 at the sound speed's `l_v` = 0.4, so the
+/// limit does not bind there; it binds where particles pack closer than
+/// their masses' volumes `m / rho` (a dam break's jet driven into the
+/// tank's corner, where the diffusion without it diverged:
+/// docs/validation.md).
+///
+/// # Example
+/// ```
+/// let dt = sph_core::diffusion_time_step(0.5_f64, 2.0e4).unwrap();
+/// assert!((dt - 2.5e-5).abs() < 1e-18);
+/// assert!(sph_core::diffusion_time_step(0.5_f64, 0.0).is_none());
+/// ```
+#[must_use]
+pub fn diffusion_time_step<T: Real>(lambda_delta: T, k_max: T) -> Option<T> {
+    (k_max > T::zero()).then(|| lambda_delta / k_max)
+}
+
 /// The CFL step as a run takes it: `cfl` (or `dt_max` where nothing limits
 /// the step) capped at `dt_max`; `Err(dt)` when that is below `dt_min`, which
 /// every backend reports as `Unstable` (a step collapsing is a blow-up).

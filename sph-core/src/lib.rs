@@ -35,7 +35,7 @@ mod solver;
 mod state;
 mod stats;
 
-pub use cfl::{bounded_cfl_step, cfl_time_step, landing_step};
+pub use cfl::{bounded_cfl_step, cfl_time_step, diffusion_time_step, landing_step};
 pub use domain::{Displace, Domain, OpenAxes};
 pub use error::{ParameterError, SolverError};
 pub use landing::{LANDING_TOLERANCE, has_landed};

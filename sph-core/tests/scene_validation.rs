@@ -503,14 +503,16 @@ fn scene_with<const D: usize>() -> impl Strategy<Value = Scene> {
             0.01..1.0f64,
             0.01..1.0f64,
             0.01..1.0f64,
+            0.01..1.0f64,
             1e-8..1e-4f64,
             1e-4..1.0f64
         )
             .prop_map(
-                |(lambda_v, lambda_f, lambda_nu, dt_min, dt_max)| TimeStep::Cfl {
+                |(lambda_v, lambda_f, lambda_nu, lambda_delta, dt_min, dt_max)| TimeStep::Cfl {
                     lambda_v,
                     lambda_f,
                     lambda_nu,
+                    lambda_delta,
                     dt_min,
                     dt_max
                 }

@@ -8,6 +8,7 @@ use crate::neighbour_search;
 use crate::physics::{self, cfl_time_step};
 use crate::reorder::{permute, z_order};
 use nalgebra::SVector;
+use sph_core::diffusion_time_step;
 use sph_core::eos::Eos;
 use sph_core::model::TimeStepping;
 use sph_core::{Displace, OpenAxes, Real, SolveStats, SolverError, StepStats};
@@ -216,6 +217,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
                 lambda_v,
                 lambda_f,
                 lambda_nu,
+                lambda_delta,
                 dt_min,
                 dt_max,
             } => {
@@ -233,6 +235,10 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
                     amax,
                     m.kinematic_viscosity,
                 );
+                let cfl = match diffusion_time_step(lambda_delta, self.diffusion_k) {
+                    Some(d) => Some(cfl.map_or(d, |c| c.min(d))),
+                    None => cfl,
+                };
                 match sph_core::bounded_cfl_step(cfl.map(Real::as_f64), dt_min, dt_max) {
                     Ok(dt) => T::of(dt),
                     Err(dt) => {

@@ -117,9 +117,10 @@ pub struct Params {
     /// Lind et al.'s anti-clumping coefficient [`LIND_TENSILE_R`] (its
     /// exponent, 4, is the shader's two squarings).
     pub lind_r: f32,
+    /// The density-diffusion factor of the CFL step (`l_delta`,
+    /// [`sph_core::diffusion_time_step`]).
+    pub lambda_delta: f32,
     /// Explicit padding to a multiple of 16 bytes.
-    pub pad_a: f32,
-    /// Padding.
     pub pad_b: f32,
 }
 
@@ -250,6 +251,7 @@ impl Params {
                 lambda_v,
                 lambda_f,
                 lambda_nu,
+                lambda_delta,
                 dt_min,
                 dt_max,
             } => {
@@ -257,6 +259,7 @@ impl Params {
                 p.lambda_v = lambda_v;
                 p.lambda_f = lambda_f;
                 p.lambda_nu = lambda_nu;
+                p.lambda_delta = lambda_delta;
                 p.dt_min = dt_min as f32;
                 p.dt_max = dt_max as f32;
             }
@@ -346,7 +349,7 @@ impl Params {
             mov_vb,
             morris_eta_sq,
             lind_r,
-            pad_a,
+            lambda_delta,
             pad_b
         )
     }

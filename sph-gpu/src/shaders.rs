@@ -213,6 +213,10 @@ impl ShaderDefs {
             if c.dissipative {
                 d.flag("DISSIPATIVE");
             }
+            // The CFL step's diffusion limit (`sph_core::diffusion_time_step`).
+            if c.diffusion > T::zero() && matches!(model.time_step, TimeStepping::Cfl { .. }) {
+                d.flag("DIFFUSION_LIMIT");
+            }
         }
         let fields = model.scheme.carried_fields();
         if fields > 0 {

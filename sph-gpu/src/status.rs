@@ -96,8 +96,11 @@ pub const ITER_GROUP: usize = 43;
 /// Batch: the most iterations group `k` took in one step, at word
 /// `GROUP_MOST + k` (four groups).
 pub const GROUP_MOST: usize = 44;
+/// Per step: the largest density-diffusion stiffness (f32 bits), for the
+/// CFL step's limit ([`sph_core::diffusion_time_step`]).
+pub const MAX_DIFFUSION: usize = 48;
 /// Words before the dt log.
-pub const WORDS: usize = 48;
+pub const WORDS: usize = 52;
 /// Most steps in one batch; the dt of completed step `k` is word
 /// `WORDS + k`.
 pub const MAX_BATCH: usize = 64;
@@ -165,6 +168,7 @@ pub fn named() -> Vec<(&'static str, u64)> {
         ("S_BATCH_UNCONVERGED", BATCH_UNCONVERGED as u64),
         ("S_ITER_GROUP", ITER_GROUP as u64),
         ("S_GROUP_MOST", GROUP_MOST as u64),
+        ("S_MAX_DIFFUSION", MAX_DIFFUSION as u64),
         ("S_WORDS", WORDS as u64),
         ("NO_FAILURE", u64::from(NO_FAILURE)),
         ("HALT_FAILED", u64::from(HALT_FAILED)),

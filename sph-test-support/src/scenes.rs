@@ -200,6 +200,7 @@ pub fn scenes<const D: usize>(space: SceneSpace) -> impl Strategy<Value = Scene>
                 lambda_v: 0.4,
                 lambda_f: 0.25,
                 lambda_nu: 0.125,
+                lambda_delta: 0.5,
                 dt_min: 1e-9,
                 dt_max: 1e-3
             }),

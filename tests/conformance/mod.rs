@@ -21,6 +21,8 @@
 //! - [`dfsph`]: DFSPH's solves reach their tolerances on every backend,
 //!   and its hard cases (a fast impact, one cell, a thin film, CFL 0.6)
 //!   end finite and in their containers.
+//! - [`diffusion_limit`]: the continuity density's diffusion steps stably
+//!   (the CFL step's diffusion limit) where the densities have expanded.
 //! - [`resume`]: a run resumed from a checkpoint takes the steps the run
 //!   that wrote it would have taken (bitwise on the CPU).
 
@@ -28,6 +30,7 @@
 
 pub(crate) mod backends;
 mod dfsph;
+mod diffusion_limit;
 mod hard_cases;
 mod hydrostatic_settling;
 mod momentum;

@@ -87,6 +87,7 @@ fn cfl_below_its_floor_is_unstable_not_a_crawl() {
         lambda_v: 0.4,
         lambda_f: 0.25,
         lambda_nu: 0.125,
+        lambda_delta: 0.5,
         dt_min: 1.0,
         dt_max: 2.0,
     };

@@ -164,6 +164,7 @@ pub fn plans(quick: bool, gpu: bool, scenes: &[String]) -> Result<Vec<Plan>, Cli
             lambda_v,
             lambda_f,
             lambda_nu,
+            lambda_delta,
             dt_min,
             dt_max,
         } = base.time.step
@@ -173,6 +174,7 @@ pub fn plans(quick: bool, gpu: bool, scenes: &[String]) -> Result<Vec<Plan>, Cli
                 lambda_v: 0.5 * lambda_v,
                 lambda_f: 0.5 * lambda_f,
                 lambda_nu: 0.5 * lambda_nu,
+                lambda_delta: 0.5 * lambda_delta,
                 dt_min,
                 dt_max,
             };

@@ -53,6 +53,19 @@ pub enum Eos<T> {
 }
 
 impl<T: Real> Eos<T> {
+    /// The lowest density the law gives a pressure for: the rest density
+    /// where it clamps negative pressures to zero (every density below
+    /// stands for the same state, a liquid at rest density that has no
+    /// tension), none otherwise. The continuity equation keeps its
+    /// densities at or above it.
+    #[must_use]
+    pub fn density_floor(&self) -> Option<T> {
+        match self {
+            Eos::Linear(l) => l.clamp_negative.then_some(l.rest_density),
+            Eos::Tait(t) => t.clamp_negative.then_some(t.rest_density),
+        }
+    }
+
     /// Builds the law of `spec` for rest density `rest_density`.
     pub fn new(spec: &EosSpec, rest_density: f64) -> Result<Self, ParameterError> {
         let rho0 = T::of(rest_density);

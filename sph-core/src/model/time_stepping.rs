@@ -17,6 +17,9 @@ pub enum TimeStepping<T> {
         lambda_f: T,
         /// Viscous factor l_nu.
         lambda_nu: T,
+        /// Density-diffusion factor l_delta
+        /// ([`diffusion_time_step`](crate::diffusion_time_step)).
+        lambda_delta: T,
         /// Lower bound: a step below it stops the run as unstable.
         dt_min: f64,
         /// Upper bound.

@@ -463,8 +463,11 @@ pub enum TimeStep {
         /// dt > 0.
         dt: f64,
     },
-    /// `dt = min(l_v h/(c + v_max), l_f sqrt(h/a_max), l_nu h^2/nu)`,
-    /// clamped to `[dt_min, dt_max]`.
+    /// `dt = min(l_v h/(c + v_max), l_f sqrt(h/a_max), l_nu h^2/nu,
+    /// l_delta / k_max)`, clamped to `[dt_min, dt_max]`; `k_max` is the
+    /// continuity density's diffusion stiffness
+    /// ([`diffusion_time_step`](crate::diffusion_time_step)), with no
+    /// limit where the scene has no density diffusion.
     Cfl {
         /// Advection/sound factor l_v in (0, 1].
         #[serde(default = "default_lambda_v")]
@@ -475,6 +478,10 @@ pub enum TimeStep {
         /// Viscous factor l_nu in (0, 1].
         #[serde(default = "default_lambda_nu")]
         lambda_nu: f64,
+        /// Density-diffusion factor l_delta in (0, 1]: 1 is the bound under
+        /// which the explicit diffusion is proven stable.
+        #[serde(default = "default_lambda_delta")]
+        lambda_delta: f64,
         /// Lower bound, > 0: a step below it stops the run as unstable.
         dt_min: f64,
         /// Upper bound, >= dt_min.
@@ -490,6 +497,9 @@ fn default_lambda_f() -> f64 {
 }
 fn default_lambda_nu() -> f64 {
     0.125
+}
+fn default_lambda_delta() -> f64 {
+    0.5
 }
 
 /// Output cadence.

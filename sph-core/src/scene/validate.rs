@@ -600,12 +600,14 @@ impl Scene {
                 lambda_v,
                 lambda_f,
                 lambda_nu,
+                lambda_delta,
                 dt_min,
                 dt_max,
             } => {
                 p.fraction("time.step.lambda_v", lambda_v);
                 p.fraction("time.step.lambda_f", lambda_f);
                 p.fraction("time.step.lambda_nu", lambda_nu);
+                p.fraction("time.step.lambda_delta", lambda_delta);
                 p.positive("time.step.dt_min", dt_min);
                 p.positive("time.step.dt_max", dt_max);
                 if dt_min.is_finite() && dt_max.is_finite() && dt_max < dt_min {

@@ -11,7 +11,7 @@ use crate::executor::Executor;
 use crate::physics::{self, State};
 use crate::step::Bad;
 use nalgebra::SVector;
-use sph_core::model::{Continuity, Model};
+use sph_core::model::{Continuity, Model, TimeStepping};
 use sph_core::{Displace, OpenAxes, Real, SolverError};
 
 /// The wcsph step for `model`: only the stages its terms need (the
@@ -81,20 +81,36 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             volume: &self.volume,
         };
         let (nb, wall) = (&self.neighbours, &self.wall);
-        self.exec.for_chunks(&mut self.a, |start, out| {
-            for (k, a) in out.iter_mut().enumerate() {
-                let i = start + k;
-                *a = forces::acceleration(
-                    model,
-                    disp,
-                    walls,
-                    i,
-                    nb.of(i),
-                    &state,
-                    wall.get(i).and_then(Option::as_ref),
-                );
-            }
-        });
+        // The density diffusion's stiffness for the CFL step's limit, where
+        // it has one.
+        let stiffness = match (self.model.density.continuity, self.model.time_step) {
+            (Some(c), TimeStepping::Cfl { .. }) if c.diffusion > T::zero() => Some(c.diffusion),
+            _ => None,
+        };
+        self.diffusion_stiffness.resize(self.x.len(), T::zero());
+        let most = self.exec.for_chunks2(
+            &mut self.a,
+            &mut self.diffusion_stiffness,
+            |start, out, ks| {
+                let mut most = T::zero();
+                for (k, (a, kd)) in out.iter_mut().zip(ks.iter_mut()).enumerate() {
+                    let i = start + k;
+                    (*a, *kd) = forces::acceleration(
+                        model,
+                        disp,
+                        walls,
+                        i,
+                        nb.of(i),
+                        &state,
+                        wall.get(i).and_then(Option::as_ref),
+                        stiffness,
+                    );
+                    most = most.max(*kd);
+                }
+                most
+            },
+        );
+        self.diffusion_k = most.into_iter().fold(T::zero(), T::max);
     }
 }
 
@@ -121,7 +137,9 @@ fn kick<T: Real, const D: usize, X: Executor>(
 }
 
 /// The continuity equation's density at the end of the step, from the
-/// kicked velocities at the step's positions.
+/// kicked velocities at the step's positions; with a clamped equation of
+/// state at least the rest density
+/// ([`Eos::density_floor`](sph_core::eos::Eos::density_floor)).
 fn continuity<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
@@ -154,6 +172,7 @@ fn continuity_with<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
         }
     });
     let (x, m, nb, wall, vn, q) = (&s.x, &s.m, &s.neighbours, &s.wall, &s.v_new, &s.drho_q);
+    let floor = eos.density_floor();
     s.rho_next.resize(n, T::zero());
     s.exec.for_chunks(&mut s.rho_next, |start, out| {
         for (k, r) in out.iter_mut().enumerate() {
@@ -166,10 +185,19 @@ fn continuity_with<T: Real, const D: usize, X: Executor, P: Displace<T, D>>(
                 );
         }
     });
-    match s.first_bad_density(&s.rho_next) {
-        Some(b) => Err(s.unstable(b)),
-        None => Ok(()),
+    // A blow-up is the update's own (a floored NaN or negative would hide
+    // it); the floor then keeps a clamped law's densities in its range.
+    if let Some(b) = s.first_bad_density(&s.rho_next) {
+        return Err(s.unstable(b));
     }
+    if let Some(f) = floor {
+        s.exec.for_chunks(&mut s.rho_next, |_, out| {
+            for r in out {
+                *r = r.max(f);
+            }
+        });
+    }
+    Ok(())
 }
 
 /// Particle shifting (Lind et al. 2012): each particle's shift from the

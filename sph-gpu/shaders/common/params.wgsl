@@ -72,10 +72,11 @@ struct Params {
   mov_va: vec4<f32>,
   mov_vb: vec4<f32>,
   // Morris et al.'s eta^2 (VISCOSITY_MORRIS), Lind et al.'s anti-clumping
-  // coefficient R (SHIFTING).
+  // coefficient R (SHIFTING), the CFL step's density-diffusion factor
+  // (DIFFUSION_LIMIT).
   morris_eta_sq: f32,
   lind_r: f32,
-  pad_a: f32,
+  lambda_delta: f32,
   pad_b: f32,
 }
 

@@ -43,7 +43,8 @@ const S_BATCH_ITERATIONS: u32 = 40u;
 const S_BATCH_UNCONVERGED: u32 = 42u;
 const S_ITER_GROUP: u32 = 43u;
 const S_GROUP_MOST: u32 = 44u;
-const S_WORDS: u32 = 48u;
+const S_MAX_DIFFUSION: u32 = 48u;
+const S_WORDS: u32 = 52u;
 
 const NO_FAILURE: u32 = 4294967295u;
 const HALT_FAILED: u32 = 1u;

@@ -15,6 +15,7 @@ fn main() {
   st::set_word(st::S_NBR_MIN, 0xffffffffu);
   st::clear_wide(st::S_NBR_SUM);
   st::set_word(st::S_MAX_ACC, 0u);
+  st::set_word(st::S_MAX_DIFFUSION, 0u);
   st::clear_wide(st::S_DERR_SUM);
   st::set_word(st::S_LANDED, 0u);
   st::set_word(st::S_OUTSIDE, 0u);

@@ -2,7 +2,8 @@
 // from the velocities the integration will give (each thread forms its
 // neighbours' kicks): sum_j m_j (v_i - v_j) . grad W_ij, the walls' rate,
 // and Molteni & Colagrossi's (2009) diffusion less its hydrostatic part
-// (DISSIPATIVE: each pair's excess limited by minmod).
+// (DISSIPATIVE: each pair's excess limited by minmod); with a clamped
+// equation of state (CLAMP_NEGATIVE) at least the rest density.
 #import sph::params::{params, thread_index, gravity}
 #import sph::status as st
 #import sph::particles::{mass, rho, position, velocity, acceleration}
@@ -72,9 +73,14 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     rate += params.rest_density * dot(wall_terms(xi, e).share_grad, vi);
   }
 #endif
-  let next = rhoi + dt * rate;
+  var next = rhoi + dt * rate;
   if (!st::finite(next) || next <= 0.0) {
     st::fail(i, st::FAIL_DENSITY);
   }
+#ifdef CLAMP_NEGATIVE
+  // A clamped law's densities stay in its range
+  // (`sph_core::eos::Eos::density_floor`).
+  next = max(next, params.rest_density);
+#endif
   rho_next[i] = next;
 }

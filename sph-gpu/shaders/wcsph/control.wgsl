@@ -2,7 +2,8 @@
 // the batch (the host regrows the lists and the step is taken again), a
 // failed particle halts it; then dt, fixed or with CFL the bounded CFL
 // step (`sph_core::bounded_cfl_step`) from the previous step's largest
-// speed and this step's largest |a|, shortened to land on the time limit
+// speed, this step's largest |a| and (DIFFUSION_LIMIT) largest density
+// diffusion stiffness, shortened to land on the time limit
 // (with CFL, halved where it would leave a sliver).
 #import sph::params::params
 #import sph::status as st
@@ -34,6 +35,13 @@ fn main() {
   if (params.nu > 0.0) {
     dt = min(dt, params.lambda_nu * params.h * params.h / params.nu);
   }
+#ifdef DIFFUSION_LIMIT
+  // The density diffusion's stability (`sph_core::diffusion_time_step`).
+  let kmax = st::f32_word(st::S_MAX_DIFFUSION);
+  if (kmax > 0.0) {
+    dt = min(dt, params.lambda_delta / kmax);
+  }
+#endif
   if (dt < params.dt_min) {
     st::set_f32_word(st::S_FAILED_DT, dt);
     st::set_word(st::S_HALT, st::HALT_DT);

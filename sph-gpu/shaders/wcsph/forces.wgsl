@@ -1,13 +1,16 @@
 // The acceleration of every particle: its force terms (`sph::terms`, and
 // the generated walls), one line each, as `sph_cpu::scheme::wcsph::forces`
-// adds them. Reduces the largest |a| for the CFL step. DFSPH: every term
+// adds them. Reduces the largest |a| for the CFL step, and
+// (DIFFUSION_LIMIT) the largest density-diffusion stiffness `k_i = D
+// sum_j m_j / rho_j |gf_ij|` on the density kernel (as
+// `sph_cpu::scheme::wcsph::forces` sums it). DFSPH: every term
 // but pressure's (its solves add that), the walls' hydrostatic term
 // included.
 #import sph::params::{params, thread_index, gravity}
 #import sph::status as st
 #import sph::reduce::wg_max
-#import sph::particles::{rho, prs, position, velocity, vec4_of}
-#import sph::roles::pressure_gf
+#import sph::particles::{mass, rho, prs, position, velocity, vec4_of}
+#import sph::roles::{pressure_gf, density_gf}
 #import sph::pairs::pair
 #import sph::terms
 #import sph::geometry::{sdf, wall_terms, wall_friction, wall_no_slip}
@@ -33,6 +36,7 @@ fn main(
   let i = thread_index(gid, nw);
   let live = i < params.n && !st::halted();
   var amag = 0.0;
+  var stiffness = 0.0;
   if (live) {
     let xi = position(i);
     let vi = velocity(i);
@@ -55,6 +59,9 @@ fn main(
 #endif
 #ifdef VISCOSITY
         sum_v += terms::viscosity_pair(i, p.j, p.r, p.dist_sq, d, gf, vi, rhoi);
+#endif
+#ifdef DIFFUSION_LIMIT
+        stiffness += mass[p.j] / rho[p.j] * abs(density_gf(d));
 #endif
       }
     }
@@ -98,4 +105,16 @@ fn main(
   if (lid == 0u) {
     st::max_word(st::S_MAX_ACC, amax);
   }
+#ifdef DIFFUSION_LIMIT
+  // Non-negative finite f32 bits order as u32; a non-finite sum stops the
+  // step at dt_min (the CFL step's failure).
+  var k = stiffness * params.diffusion;
+  if (!st::finite(k)) {
+    k = st::infinity();
+  }
+  let kmax = wg_max(lid, bitcast<u32>(k));
+  if (lid == 0u) {
+    st::max_word(st::S_MAX_DIFFUSION, kmax);
+  }
+#endif
 }

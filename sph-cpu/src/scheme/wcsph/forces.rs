@@ -14,8 +14,11 @@ use sph_core::scene::PressureForm;
 use sph_core::{Displace, Real};
 
 /// `a_i = pressure + viscosity + body + wall + wall friction` for particle
-/// `i`, with only the terms the model holds.
+/// `i`, with only the terms the model holds; with `stiffness`, also the
+/// density diffusion's stiffness bound ([`diffusion_stiffness`]), summed
+/// over the same pairs (zero without).
 #[inline]
+#[allow(clippy::too_many_arguments)] // one particle: the model, its pairs, its wall, the CFL's need
 pub(crate) fn acceleration<T: Real, const D: usize, P: Displace<T, D>>(
     model: &Model<T, D>,
     disp: P,
@@ -24,15 +27,17 @@ pub(crate) fn acceleration<T: Real, const D: usize, P: Displace<T, D>>(
     neighbours: &[u32],
     s: &State<'_, T, D>,
     wall: Option<&WallSample<T, D>>,
-) -> SVector<T, D> {
+    stiffness: Option<T>,
+) -> (SVector<T, D>, T) {
     let (rhoi, pi) = (s.rho[i], s.p[i]);
     let kernel = &model.pressure.kernel;
-    let (sum_p, sum_v) = kernel.visit(PairSums {
+    let (sum_p, sum_v, sum_k) = kernel.visit(PairSums {
         disp,
         model,
         i,
         neighbours,
         s,
+        stiffness: stiffness.is_some(),
     });
     let mut a = pressure_acceleration(model.pressure.form, sum_p, rhoi);
     if let Some(visc) = &model.viscosity {
@@ -50,7 +55,19 @@ pub(crate) fn acceleration<T: Real, const D: usize, P: Displace<T, D>>(
             a += f;
         }
     }
-    a
+    (a, stiffness.map_or(T::zero(), |factor| factor * sum_k))
+}
+
+/// The density diffusion's stiffness bound of particle `i`, `k_i = D
+/// sum_j V_j |gf_ij|` (`D = 2 delta h_s c0`, `V_j = m_j / rho_j`, `gf` the
+/// density kernel's), the largest of which bounds the CFL step
+/// ([`sph_core::diffusion_time_step`]): at least the diagonal of the
+/// diffusion's Jacobian, whose pairs carry the factor `r^2 / (r^2 + eta^2)
+/// <= 1` beside. Summed in the force pass ([`acceleration`]), on the step's
+/// densities, which the continuity pass diffuses.
+#[inline(always)]
+fn diffusion_stiffness<T: Real>(volume_j: T, gf: T) -> T {
+    volume_j * gf.abs()
 }
 
 /// The pair sums of one particle in one loop over its neighbours,
@@ -62,10 +79,12 @@ struct PairSums<'a, T: Real, const D: usize, P> {
     i: usize,
     neighbours: &'a [u32],
     s: &'a State<'a, T, D>,
+    /// Sum the density diffusion's stiffness too.
+    stiffness: bool,
 }
 
 impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D> for PairSums<'_, T, D, P> {
-    type Output = (SVector<T, D>, SVector<T, D>);
+    type Output = (SVector<T, D>, SVector<T, D>, T);
 
     #[inline]
     fn visit<K: Kernel<T, D>>(self, kernel: &K) -> Self::Output {
@@ -78,18 +97,23 @@ impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D> for PairSum
 
 impl<T: Real, const D: usize, P: Displace<T, D>> PairSums<'_, T, D, P> {
     /// The pressure and viscosity pair sums (without their per-particle
-    /// factors).
+    /// factors), and the diffusion stiffness's without its factor `D`.
     #[inline]
     fn sums<K: Kernel<T, D>, const SYMMETRIC: bool>(
         &self,
         kernel: &K,
-    ) -> (SVector<T, D>, SVector<T, D>) {
+    ) -> (SVector<T, D>, SVector<T, D>, T) {
         let (s, model, i) = (self.s, self.model, self.i);
         let own = Own::of(s, i);
         let h = model.h;
         let constants = (h, T::of(0.01) * h * h, model.sound_speed);
         let mut sum_p = SVector::<T, D>::zeros();
         let mut sum_v = SVector::<T, D>::zeros();
+        let mut sum_k = T::zero();
+        // The density kernel's gf is the pressure kernel's where the two
+        // roles share a kernel (every built-in scene).
+        let density = &model.density.kernel;
+        let shared = *density == model.pressure.kernel;
         for_each_pair(self.disp, s.x[i], self.neighbours, s.x, |p| {
             let (j, r, d2) = (p.j, p.r, p.d2);
             if j == i {
@@ -102,7 +126,11 @@ impl<T: Real, const D: usize, P: Displace<T, D>> PairSums<'_, T, D, P> {
             if let Some(visc) = &model.viscosity {
                 sum_v += viscosity_pair(visc, &own, s, j, &r, (d2, d, gf), constants);
             }
+            if self.stiffness {
+                let gd = if shared { gf } else { density.grad_factor(d) };
+                sum_k += diffusion_stiffness(s.volume[j], gd);
+            }
         });
-        (sum_p, sum_v)
+        (sum_p, sum_v, sum_k)
     }
 }
