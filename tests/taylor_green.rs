@@ -14,16 +14,17 @@
 //! with shifting on; validation names what an initial flow or a shifting
 //! gets wrong. The resolution study (50^2, 100^2, 200^2) is the ignored
 //! test, held to issue 17's targets: L1 at most 1 % at 100^2 at t = 2,
-//! observed order at least 1.5.
+//! observed order at least 1.5, with h refined as `dx^(1/2)` (Zhu,
+//! Hernquist & Li 2015: SPH converges only as both h and dx / h vanish);
+//! it reports the series at a fixed h = 3 dx beside it.
 //!
 //! Measured (2-core VM): 100^2 L1 0.28 / 0.34 / 0.63 % at t = 0.5 / 1 / 2,
 //! peak decay +0.04 / +0.21 / -0.21 %; 50^2 at t = 0.5 serial f64 1.33 %,
-//! rayon f32 0.76 %, GPU f32 (lavapipe) 0.80 %. The study, at t = 2: L1
-//! 4.81 / 0.63 / 0.53 %, order 2.9 from 50^2 to 100^2 and **0.27** from
-//! 100^2 to 200^2: the order target is not met. At 200^2 the error is
-//! 0.09 % at t = 0.45 and grows with the lattice's slow disorder; a cap
-//! of 0.2 dx instead of 0.1 dx leaves 0.41 % at t = 1.95
-//! (docs/validation.md).
+//! rayon f32 0.76 %, GPU f32 (lavapipe) 0.80 %. The study, at t = 2, h =
+//! 3 dx: L1 4.81 / 0.63 / 0.53 %, order 2.9 from 50^2 to 100^2 and 0.27
+//! from 100^2 to 200^2 (at 200^2 the error is 0.09 % at t = 0.45 and grows
+//! with the lattice's slow disorder); h = 2.12 / 3 / 4.24 dx: 4.52 / 0.63
+//! / 0.094 %, order **2.75** from 100^2 to 200^2 (docs/validation.md).
 
 use sph::core::scene::Scene;
 use sph::validation::{TaylorGreenError, taylor_green_error};
@@ -174,21 +175,43 @@ fn validation_names_what_a_flow_or_a_shifting_gets_wrong() {
 #[test]
 #[ignore = "the resolution study (minutes on two cores); the closing note reports it"]
 fn resolution_study_meets_the_targets() {
-    let l1: Vec<f64> = [50, 100, 200]
-        .iter()
-        .map(|&n| {
-            let e = errors(&scene(n, &[]), &[2.0])[0];
-            eprintln!(
-                "taylor-green {n}^2 at t = {:.3}: L1 {:.4} %, peak decay {:+.4} %",
-                e.time,
-                100.0 * e.l1,
-                100.0 * e.decay
-            );
-            e.l1
-        })
-        .collect();
-    let order = (l1[1] / l1[2]).log2();
-    eprintln!("observed order (100^2 to 200^2): {order:.2}");
-    assert!(l1[1] <= 0.01, "L1 at 100^2: {}", l1[1]);
+    // Each series at 50^2, 100^2 and 200^2, L1 at t = 2; the order from
+    // 100^2 to 200^2.
+    let series = |support: &dyn Fn(u32) -> f64, label: &str| -> Vec<f64> {
+        [50, 100, 200]
+            .iter()
+            .map(|&n| {
+                let dx = 1.0 / f64::from(n);
+                let (k, fixed) = (support(n), 3.0 * dx);
+                let edit = (
+                    format!("smoothing_length = {fixed}"),
+                    format!("smoothing_length = {}", k * dx),
+                );
+                let e = errors(&scene(n, &[(&edit.0, &edit.1)]), &[2.0])[0];
+                eprintln!(
+                    "taylor-green {label} {n}^2 (h = {k:.3} dx) at t = {:.3}: L1 {:.4} %, peak decay {:+.4} %",
+                    e.time,
+                    100.0 * e.l1,
+                    100.0 * e.decay
+                );
+                e.l1
+            })
+            .collect()
+    };
+    // h = 3 dx at every resolution: the disordered lattice's sums keep
+    // their error as dx falls (measured 0.63 % and 0.53 %, order 0.27).
+    let fixed = series(&|_| 3.0, "h = 3 dx");
+    eprintln!(
+        "observed order at h = 3 dx (100^2 to 200^2): {:.2}",
+        (fixed[1] / fixed[2]).log2()
+    );
+    // Zhu, Hernquist & Li (2015): SPH converges only as both h and dx / h
+    // vanish. h proportional to dx^(1/2) (3 dx at 100^2, 2.12 dx at 50^2,
+    // 4.24 dx at 200^2): the smoothing error O(h^2) and the sums' error
+    // both fall.
+    let scaled = series(&|n| 3.0 * (f64::from(n) / 100.0).sqrt(), "h ~ dx^(1/2)");
+    let order = (scaled[1] / scaled[2]).log2();
+    eprintln!("observed order at h ~ dx^(1/2) (100^2 to 200^2): {order:.2}");
+    assert!(scaled[1] <= 0.01, "L1 at 100^2: {}", scaled[1]);
     assert!(order >= 1.5, "order {order}");
 }
