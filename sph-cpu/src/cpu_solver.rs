@@ -55,10 +55,9 @@ pub struct CpuSolver<T: Real, const D: usize, X: Executor> {
     /// Continuity density: rho at the end of the step, and `rho drho/dp`.
     pub(crate) rho_next: Vec<T>,
     pub(crate) drho_q: Vec<T>,
-    /// The density diffusion's stiffness of each particle and their
-    /// largest, from the force pass (zero without diffusion or CFL).
+    /// The density diffusion's stiffness of each particle, from the force
+    /// pass (zero without diffusion or CFL).
     pub(crate) diffusion_stiffness: Vec<T>,
-    pub(crate) diffusion_k: T,
     pub(crate) a: Vec<SVector<T, D>>,
     pub(crate) p_over_rho2: Vec<T>,
     pub(crate) volume: Vec<T>,
@@ -153,7 +152,6 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             rho_next: Vec::new(),
             drho_q: Vec::new(),
             diffusion_stiffness: Vec::new(),
-            diffusion_k: T::zero(),
             a: vec![SVector::zeros(); n],
             p_over_rho2: vec![T::zero(); n],
             volume: vec![T::zero(); n],

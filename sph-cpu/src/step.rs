@@ -226,6 +226,11 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
                     r.map(|i| a[i].norm_squared()).fold(T::zero(), T::max)
                 });
                 let amax = amax.into_iter().fold(T::zero(), T::max).sqrt();
+                let k = &self.diffusion_stiffness;
+                let kmax = self
+                    .exec
+                    .map_chunks(k.len(), |r| r.map(|i| k[i]).fold(T::zero(), T::max));
+                let kmax = kmax.into_iter().fold(T::zero(), T::max);
                 let m = &self.model;
                 let cfl = cfl_time_step(
                     (lambda_v, lambda_f, lambda_nu),
@@ -235,7 +240,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
                     amax,
                     m.kinematic_viscosity,
                 );
-                let cfl = match diffusion_time_step(lambda_delta, self.diffusion_k) {
+                let cfl = match diffusion_time_step(lambda_delta, kmax) {
                     Some(d) => Some(cfl.map_or(d, |c| c.min(d))),
                     None => cfl,
                 };

@@ -88,11 +88,10 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             _ => None,
         };
         self.diffusion_stiffness.resize(self.x.len(), T::zero());
-        let most = self.exec.for_chunks2(
+        self.exec.for_chunks2(
             &mut self.a,
             &mut self.diffusion_stiffness,
             |start, out, ks| {
-                let mut most = T::zero();
                 for (k, (a, kd)) in out.iter_mut().zip(ks.iter_mut()).enumerate() {
                     let i = start + k;
                     (*a, *kd) = forces::acceleration(
@@ -105,12 +104,9 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
                         wall.get(i).and_then(Option::as_ref),
                         stiffness,
                     );
-                    most = most.max(*kd);
                 }
-                most
             },
         );
-        self.diffusion_k = most.into_iter().fold(T::zero(), T::max);
     }
 }
 
