@@ -103,6 +103,11 @@ pub struct BenchArgs {
     /// Rayon threads (default: one per core).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Size of each of the STREAM kernels' three arrays (MiB), which
+    /// measure the memory bandwidth the stages are read against; 0 skips
+    /// the measurement.
+    #[arg(long, default_value_t = 256)]
+    pub bandwidth_mib: usize,
     /// Output directory.
     #[arg(long, default_value = "runs/bench")]
     pub out: PathBuf,

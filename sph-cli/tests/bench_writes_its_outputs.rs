@@ -1,7 +1,8 @@
-//! Contract: `sph bench` writes particles.csv, steps.csv, particles.svg,
-//! steps.svg and bench.md with one row per timing, the log-log slope and
-//! the rayon efficiency; bad arguments are input errors (exit 2) naming
-//! the argument.
+//! Contract: `sph bench` writes particles.csv, steps.csv, stages.csv,
+//! particles.svg, steps.svg and bench.md with one row per timing, the
+//! log-log slope, the rayon efficiency, the measured memory bandwidth and
+//! where each CPU series' time goes, stage by stage; bad arguments are
+//! input errors (exit 2) naming the argument.
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
@@ -25,6 +26,8 @@ fn small_bench(tag: &str, scenes: &str, backends: &str) -> std::path::PathBuf {
             "2,4",
             "--measure-steps",
             "2",
+            "--bandwidth-mib",
+            "8",
         ])
         .args(["--threads", "2", "--quiet", "--out"])
         .arg(&out)
@@ -59,6 +62,25 @@ fn bench_writes_csv_plots_and_summary() {
         md.contains("slope of log(time/step)") && md.contains("efficiency (2 threads)"),
         "{md}"
     );
+    // The bandwidth on one thread and on the bench's two, and a stage
+    // table per series.
+    assert_eq!(md.matches("| measured | ").count(), 2, "{md}");
+    assert_eq!(md.matches("Where the time goes:").count(), 4, "{md}");
+    // Every stage of every timed size, with its share of the stages'
+    // time: the shares of one size sum to 1.
+    let stages = std::fs::read_to_string(out.join("stages.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = stages
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert!(rows.iter().any(|r| r[6] == "\"neighbours\""), "{stages}");
+    let share: f64 = rows
+        .iter()
+        .filter(|r| r[0] == "seed-1" && r[1] == "serial" && r[4] == "100")
+        .map(|r| r[10].parse::<f64>().unwrap())
+        .sum();
+    assert!((share - 1.0).abs() < 1e-6, "{share}: {stages}");
     std::fs::remove_dir_all(&out).unwrap();
 }
 

@@ -32,6 +32,7 @@ mod real;
 pub mod scene;
 mod snapshot;
 mod solver;
+mod stage_time;
 mod state;
 mod stats;
 
@@ -42,5 +43,6 @@ pub use landing::{LANDING_TOLERANCE, has_landed};
 pub use real::Real;
 pub use snapshot::Snapshot;
 pub use solver::Solver;
+pub use stage_time::{StageTime, stage_time_between};
 pub use state::{SolverState, StateValues};
 pub use stats::{NeighbourStats, SolveStats, StepStats};

@@ -112,6 +112,15 @@ pub trait Solver<const D: usize>: Send {
     /// The backend's name: `"serial"`, `"rayon"`, `"gpu"`.
     fn backend(&self) -> &'static str;
 
+    /// The wall time each stage of the solver's scheme has taken since it
+    /// was built, in the scheme's order ([`crate::stage_time_between`]
+    /// gives the time between two readings). The CPU backends time every
+    /// stage; the default, for backends that do not (the GPU's stages run
+    /// inside one submission), is empty.
+    fn stage_times(&self) -> Vec<crate::StageTime> {
+        Vec::new()
+    }
+
     /// Samples the scene's probes (`[[probe]]`, [`crate::probes`]) in the
     /// current state: one reading per probe, in the scene's order; empty for
     /// a scene without any. The GPU evaluates them on the device and reads

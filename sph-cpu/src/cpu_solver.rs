@@ -10,7 +10,9 @@ use sph_boundaries::{WallSample, Walls};
 use sph_core::model::{Model, SchemeKind, Setup};
 use sph_core::probes::ProbeReading;
 use sph_core::scene::Scene;
-use sph_core::{Real, Snapshot, Solver, SolverError, SolverState, StepStats, has_landed};
+use sph_core::{
+    Real, Snapshot, Solver, SolverError, SolverState, StageTime, StepStats, has_landed,
+};
 use std::sync::Arc;
 
 /// SPH on the CPU in precision `T` and dimension `D`, driven by executor `X`
@@ -73,6 +75,8 @@ pub struct CpuSolver<T: Real, const D: usize, X: Executor> {
     pub(crate) dfsph: DfsphWork<T, D>,
     /// The step being taken.
     pub(crate) current: StepInProgress<T>,
+    /// Each stage's wall time since the solver was built (`Solver::stage_times`).
+    pub(crate) stage_clocks: Vec<StageTime>,
     // Bookkeeping.
     pub(crate) time: f64,
     pub(crate) stats: StepStats,
@@ -135,7 +139,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             model,
             walls,
             exec,
-            scheme,
+            scheme: Arc::clone(&scheme),
             x: particles.positions,
             v: particles.velocities,
             m: particles.masses,
@@ -162,6 +166,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             neighbours: NeighbourList::default(),
             dfsph: DfsphWork::default(),
             current: StepInProgress::default(),
+            stage_clocks: scheme.stage_clocks(),
             time: 0.0,
             stats: StepStats::default(),
         };
@@ -271,7 +276,10 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         let scheme = Arc::clone(&self.scheme);
         self.dfsph.reports = [SolveReport::default(); 2];
         let before = (self.stats.unconverged_solves, self.stats.solve_iterations);
-        let reports = scheme.run(self)?;
+        let mut clocks = std::mem::take(&mut self.stage_clocks);
+        let run = scheme.run_timed(self, &mut clocks);
+        self.stage_clocks = clocks;
+        let reports = run?;
         if let SchemeKind::Dfsph(_) = self.model.scheme {
             let [divergence, density] = self.dfsph.reports;
             self.stats.divergence_solve = divergence.stats();
@@ -310,6 +318,10 @@ impl<T: Real, const D: usize, X: Executor> Solver<D> for CpuSolver<T, D, X> {
 
     fn len(&self) -> usize {
         self.x.len()
+    }
+
+    fn stage_times(&self) -> Vec<StageTime> {
+        self.stage_clocks.clone()
     }
 
     fn snapshot(&self) -> Result<Snapshot<D>, SolverError> {

@@ -3,6 +3,7 @@
 //! plots and a Markdown summary with the log-log slope, particle-steps/s
 //! and rayon efficiency.
 
+pub mod machine;
 mod plot;
 mod summary;
 
@@ -13,7 +14,7 @@ use crate::error::{CliError, input};
 use crate::output::write_atomic;
 use crate::scene_source::load;
 use sph::core::scene::Scene;
-use sph::core::{Solver, SolverError};
+use sph::core::{Solver, SolverError, StageTime, stage_time_between};
 use sph::{AnySolver, Backend, Precision, SolverBuilder};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -32,6 +33,9 @@ pub struct SizePoint {
     pub steps: u64,
     /// Wall time of the timed steps (s).
     pub wall_s: f64,
+    /// Each stage's time over the timed steps (empty for backends that do
+    /// not time their stages).
+    pub stages: Vec<StageTime>,
 }
 
 impl SizePoint {
@@ -69,6 +73,8 @@ pub struct Setup {
     pub threads: usize,
     /// Steps timed per size.
     pub measure_steps: u64,
+    /// The memory bandwidth on one thread and on `threads`, when measured.
+    pub bandwidth: Vec<machine::Bandwidth>,
 }
 
 /// Runs `sph bench`.
@@ -127,6 +133,21 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
     } else {
         None
     };
+    let mut bandwidth = Vec::new();
+    if args.bandwidth_mib > 0 {
+        let mut counts = vec![1, threads];
+        counts.dedup();
+        for t in counts {
+            let b = machine::measure(t, args.bandwidth_mib).map_err(CliError::Run)?;
+            if !args.quiet {
+                eprintln!(
+                    "memory bandwidth, {t} thread(s), {} MiB arrays: copy {:.2} GB/s, triad {:.2} GB/s",
+                    b.mib, b.copy_gbs, b.triad_gbs
+                );
+            }
+            bandwidth.push(b);
+        }
+    }
     let mut sizes = Vec::new();
     let mut steps = Vec::new();
     for scene in &scenes {
@@ -168,6 +189,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
         precision,
         threads,
         measure_steps: args.measure_steps,
+        bandwidth,
     };
     write_outputs(&args.out, &sizes, &steps, &setup)?;
     let report = summary::markdown(&sizes, &steps, &setup);
@@ -198,53 +220,57 @@ fn builder(b: BackendArg, precision: Precision, threads: Option<usize>) -> Solve
     }
 }
 
+/// What [`solve`] measured: scene, backend, particles, wall time of the
+/// timed steps and their stages' times.
+type Solved = (String, &'static str, u64, f64, Vec<StageTime>);
+
 /// Steps `k` times a solver for `scene` (2D or 3D).
-fn solve(
-    builder: &SolverBuilder,
-    scene: &Scene,
-    warm: u64,
-    k: u64,
-) -> Result<(String, &'static str, u64, f64), CliError> {
+fn solve(builder: &SolverBuilder, scene: &Scene, warm: u64, k: u64) -> Result<Solved, CliError> {
     let failed = |e: SolverError| {
         CliError::Run(format!(
             "bench of {} on {}: {e}",
             scene.name, builder.backend
         ))
     };
-    let (backend, n, wall) = match builder.build_any(scene).map_err(failed)? {
+    let (backend, n, wall, stages) = match builder.build_any(scene).map_err(failed)? {
         AnySolver::D2(mut s) => timed(s.as_mut(), warm, k),
         AnySolver::D3(mut s) => timed(s.as_mut(), warm, k),
     }
     .map_err(failed)?;
-    Ok((scene.name.clone(), backend, n, wall.max(1e-9)))
+    Ok((scene.name.clone(), backend, n, wall.max(1e-9), stages))
 }
 
-/// `warm` steps, then `k` timed ones: backend, particles, seconds.
+/// `warm` steps, then `k` timed ones: backend, particles, seconds and the
+/// timed steps' stage times.
 fn timed<const D: usize>(
     s: &mut dyn Solver<D>,
     warm: u64,
     k: u64,
-) -> Result<(&'static str, u64, f64), SolverError> {
+) -> Result<(&'static str, u64, f64, Vec<StageTime>), SolverError> {
     s.steps(warm, None)?;
+    let before = s.stage_times();
     let t0 = Instant::now();
     s.steps(k, None)?;
-    Ok((s.backend(), s.len() as u64, t0.elapsed().as_secs_f64()))
+    let wall = t0.elapsed().as_secs_f64();
+    let stages = stage_time_between(&before, &s.stage_times());
+    Ok((s.backend(), s.len() as u64, wall, stages))
 }
 
 fn time_size(builder: &SolverBuilder, scene: &Scene, k: u64) -> Result<SizePoint, CliError> {
-    let (name, backend, particles, wall_s) = solve(builder, scene, 2, k)?;
+    let (name, backend, particles, wall_s, stages) = solve(builder, scene, 2, k)?;
     Ok(SizePoint {
         scene: name,
         backend,
         particles,
         steps: k,
         wall_s,
+        stages,
     })
 }
 
 fn time_steps(builder: &SolverBuilder, scene: &Scene, k: u64) -> Result<StepPoint, CliError> {
     let t0 = Instant::now();
-    let (name, backend, particles, _) = solve(builder, scene, 0, k)?;
+    let (name, backend, particles, ..) = solve(builder, scene, 0, k)?;
     Ok(StepPoint {
         scene: name,
         backend,
@@ -265,40 +291,54 @@ fn write_outputs(
         write_atomic(&path, bytes)
             .map_err(|e| CliError::Run(format!("cannot write {}: {e}", path.display())))
     };
-    let mut csv = String::from(
-        "scene,backend,precision,threads,particles,steps,wall_s,ms_per_step,particle_steps_per_s\n",
-    );
+    // Every CSV row opens with the run's key.
+    const KEY: &str = "scene,backend,precision,threads,particles,steps";
+    let key = |scene: &str, backend: &str, particles: u64, steps: u64| {
+        format!(
+            "{scene},{backend},{},{},{particles},{steps}",
+            precision_of(backend, setup.precision),
+            threads_of(backend, setup.threads)
+        )
+    };
+    let mut csv = format!("{KEY},wall_s,ms_per_step,particle_steps_per_s\n");
     for p in sizes {
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{:.6e},{:.6e},{:.6e}",
-            p.scene,
-            p.backend,
-            precision_of(p.backend, setup.precision),
-            threads_of(p.backend, setup.threads),
-            p.particles,
-            p.steps,
+            "{},{:.6e},{:.6e},{:.6e}",
+            key(&p.scene, p.backend, p.particles, p.steps),
             p.wall_s,
             p.ms_per_step(),
             p.throughput()
         );
     }
     write("particles.csv", csv.as_bytes())?;
-    let mut csv = String::from("scene,backend,precision,threads,particles,steps,wall_s\n");
+    let mut csv = format!("{KEY},wall_s\n");
     for p in steps {
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{:.6e}",
-            p.scene,
-            p.backend,
-            precision_of(p.backend, setup.precision),
-            threads_of(p.backend, setup.threads),
-            p.particles,
-            p.steps,
+            "{},{:.6e}",
+            key(&p.scene, p.backend, p.particles, p.steps),
             p.wall_s
         );
     }
     write("steps.csv", csv.as_bytes())?;
+    let mut csv = format!("{KEY},stage,runs,seconds,ms_per_step,share\n");
+    for p in sizes {
+        let total: f64 = p.stages.iter().map(|s| s.seconds).sum();
+        for s in &p.stages {
+            let _ = writeln!(
+                csv,
+                "{},\"{}\",{},{:.6e},{:.6e},{:.6e}",
+                key(&p.scene, p.backend, p.particles, p.steps),
+                s.name,
+                s.runs,
+                s.seconds,
+                1e3 * s.seconds / p.steps as f64,
+                if total > 0.0 { s.seconds / total } else { 0.0 }
+            );
+        }
+    }
+    write("stages.csv", csv.as_bytes())?;
     write("particles.svg", plot::particles(sizes).as_bytes())?;
     write("steps.svg", plot::steps(steps).as_bytes())?;
     write(

@@ -110,7 +110,66 @@ pub fn markdown(sizes: &[SizePoint], steps: &[StepPoint], setup: &Setup) -> Stri
             1e3 * per
         );
     }
+    machine_and_stages(&mut md, sizes, setup);
     md
+}
+
+/// The machine's measured bandwidth, and where each series' time goes at
+/// its largest size: each stage's time per step, share, time per
+/// particle-step and the bytes per particle-step that the machine's
+/// triad bandwidth would move in that time (a stage far above the bytes
+/// it must touch is far from the bandwidth limit).
+fn machine_and_stages(md: &mut String, sizes: &[SizePoint], setup: &Setup) {
+    if !setup.bandwidth.is_empty() {
+        md.push_str("\n| memory bandwidth (STREAM, best of 5) | threads | array MiB | copy GB/s | triad GB/s |\n|---|---:|---:|---:|---:|\n");
+        for b in &setup.bandwidth {
+            let _ = writeln!(
+                md,
+                "| measured | {} | {} | {:.2} | {:.2} |",
+                b.threads, b.mib, b.copy_gbs, b.triad_gbs
+            );
+        }
+    }
+    for (scene, backend) in series(sizes.iter().map(|p| (p.scene.as_str(), p.backend))) {
+        let Some(p) = sizes
+            .iter()
+            .filter(|p| p.scene == scene && p.backend == backend && !p.stages.is_empty())
+            .max_by_key(|p| p.particles)
+        else {
+            continue;
+        };
+        let threads = super::threads_of(backend, setup.threads);
+        let triad = setup
+            .bandwidth
+            .iter()
+            .find(|b| b.threads == threads)
+            .map(|b| b.triad_gbs);
+        let total: f64 = p.stages.iter().map(|s| s.seconds).sum();
+        let _ = writeln!(
+            md,
+            "\nWhere the time goes: {scene}, {backend}, {} particles, {} steps (stages {:.1} % of the wall time).\n\n| stage | runs / step | ms / step | share | ns / particle-step | bytes / particle-step at triad bandwidth |\n|---|---:|---:|---:|---:|---:|",
+            p.particles,
+            p.steps,
+            100.0 * total / p.wall_s
+        );
+        let mut stages: Vec<_> = p.stages.iter().filter(|s| s.runs > 0).collect();
+        stages.sort_by(|a, b| b.seconds.total_cmp(&a.seconds));
+        let particle_steps = p.particles as f64 * p.steps as f64;
+        for s in stages {
+            let bytes = triad.map_or("-".to_owned(), |gbs| {
+                format!("{:.0}", s.seconds * gbs * 1e9 / particle_steps)
+            });
+            let _ = writeln!(
+                md,
+                "| {} | {:.1} | {:.3} | {:.1} % | {:.1} | {bytes} |",
+                s.name,
+                s.runs as f64 / p.steps as f64,
+                1e3 * s.seconds / p.steps as f64,
+                100.0 * s.seconds / total.max(f64::MIN_POSITIVE),
+                1e9 * s.seconds / particle_steps
+            );
+        }
+    }
 }
 
 #[cfg(test)]

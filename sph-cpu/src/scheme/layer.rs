@@ -1,7 +1,8 @@
 //! The scheme layer: stages, iterations and the runner.
 
-use sph_core::SolverError;
+use sph_core::{SolverError, StageTime};
 use std::fmt;
+use std::time::Instant;
 
 /// What a stage does to the solver state `S`.
 pub type StageFn<S> = fn(&mut S) -> Result<(), SolverError>;
@@ -68,9 +69,30 @@ impl<S> Scheme<S> {
     /// Runs one step: every node in order. Returns the report of each
     /// iterated group, in order; the first error stops the step.
     pub fn run(&self, state: &mut S) -> Result<Vec<IterationReport>, SolverError> {
+        self.run_timed(state, &mut self.stage_clocks())
+    }
+
+    /// As [`run`](Self::run), adding each stage's wall time and run count
+    /// to `clocks`, which [`stage_clocks`](Self::stage_clocks) made (one
+    /// per stage, in order). A stage that fails is timed too.
+    pub fn run_timed(
+        &self,
+        state: &mut S,
+        clocks: &mut [StageTime],
+    ) -> Result<Vec<IterationReport>, SolverError> {
         let mut reports = Vec::new();
-        run_nodes(&self.nodes, state, &mut reports)?;
+        run_nodes(&self.nodes, state, &mut reports, clocks)?;
         Ok(reports)
+    }
+
+    /// One zeroed clock per stage, in the order the step runs them (an
+    /// iteration's stages where it stands), each named as `"iteration /
+    /// stage"` inside an iteration.
+    #[must_use]
+    pub fn stage_clocks(&self) -> Vec<StageTime> {
+        let mut clocks = Vec::new();
+        stage_names(&self.nodes, "", &mut clocks);
+        clocks
     }
 
     /// The names of the stages, in order, an iteration's as
@@ -81,20 +103,57 @@ impl<S> Scheme<S> {
     }
 }
 
+fn stage_names<S>(nodes: &[Node<S>], prefix: &str, out: &mut Vec<StageTime>) {
+    for node in nodes {
+        match node {
+            Node::Stage(stage) => out.push(StageTime {
+                name: format!("{prefix}{}", stage.name),
+                ..StageTime::default()
+            }),
+            Node::Iterate(it) => stage_names(&it.body, &format!("{prefix}{} / ", it.name), out),
+        }
+    }
+}
+
+/// The stages in `nodes`, an iteration's included.
+fn stage_count<S>(nodes: &[Node<S>]) -> usize {
+    nodes
+        .iter()
+        .map(|n| match n {
+            Node::Stage(_) => 1,
+            Node::Iterate(it) => stage_count(&it.body),
+        })
+        .sum()
+}
+
 fn run_nodes<S>(
     nodes: &[Node<S>],
     state: &mut S,
     reports: &mut Vec<IterationReport>,
+    clocks: &mut [StageTime],
 ) -> Result<(), SolverError> {
+    let mut slot = 0;
     for node in nodes {
         match node {
-            Node::Stage(stage) => (stage.run)(state)?,
+            Node::Stage(stage) => {
+                let started = Instant::now();
+                let result = (stage.run)(state);
+                if let Some(clock) = clocks.get_mut(slot) {
+                    clock.seconds += started.elapsed().as_secs_f64();
+                    clock.runs += 1;
+                }
+                slot += 1;
+                result?;
+            }
             Node::Iterate(it) => {
+                let count = stage_count(&it.body);
+                let body_clocks = clocks.get_mut(slot..slot + count).unwrap_or_default();
+                slot += count;
                 let mut report = IterationReport::default();
-                let slot = reports.len();
+                let at = reports.len();
                 reports.push(report);
                 loop {
-                    run_nodes(&it.body, state, reports)?;
+                    run_nodes(&it.body, state, reports, body_clocks)?;
                     report.iterations += 1;
                     report.residual = (it.residual)(state);
                     report.converged = report.residual <= it.tolerance;
@@ -102,7 +161,7 @@ fn run_nodes<S>(
                         break;
                     }
                 }
-                reports[slot] = report;
+                reports[at] = report;
             }
         }
     }
@@ -205,5 +264,32 @@ mod tests {
         assert_eq!((r[0].iterations, r[0].converged), (3, false));
         assert_eq!(t.residual, 0.125);
         assert_eq!(format!("{:?}", scheme(0.1, 1)), "toy: start, solve[halve]");
+    }
+
+    fn sleep(t: &mut Toy) -> Result<(), SolverError> {
+        t.log.push("sleep");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        Ok(())
+    }
+
+    #[test]
+    fn each_stage_is_timed_on_its_own_clock() {
+        // Contract: one clock per stage, in the order the step runs them,
+        // an iteration's stages named after it and counted per iteration;
+        // a stage's time is its own (the sleeping stage holds the 5 ms of
+        // each of its runs, the others far less).
+        let mut s = scheme(0.1, 100);
+        s.nodes.push(Node::stage("sleep", sleep));
+        let mut clocks = s.stage_clocks();
+        let names: Vec<&str> = clocks.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(names, ["start", "solve / halve", "sleep"]);
+        let mut t = Toy::default();
+        for _ in 0..2 {
+            s.run_timed(&mut t, &mut clocks).unwrap_or_default();
+        }
+        let runs: Vec<u64> = clocks.iter().map(|c| c.runs).collect();
+        assert_eq!(runs, [2, 8, 2]);
+        assert!(clocks[2].seconds >= 0.010, "{clocks:?}");
+        assert!(clocks[0].seconds + clocks[1].seconds < clocks[2].seconds);
     }
 }
