@@ -188,14 +188,11 @@ impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D>
                 let g = if p.j == i {
                     SVector::zeros()
                 } else {
-                    let f = kernel.grad_factor(d);
-                    // |m_j grad W_ij|^2 / m_j, without the division (4.6 %
-                    // of a 12,800-particle dam break's time).
-                    sum2 += f * f * p.d2 * m[p.j];
-                    p.r * (f * m[p.j])
+                    p.r * (kernel.grad_factor(d) * m[p.j])
                 };
                 out.grads.push(g);
                 sum += g;
+                sum2 += g.norm_squared() / m[p.j];
             });
             let w = self.wall.get(i).and_then(Option::as_ref);
             if let Some(w) = w {
