@@ -198,6 +198,14 @@ fn builds_and_steps(scene: &sph::core::scene::Scene) {
     if scene.particle_count() > 4_000 || scene.time.duration > 1e6 {
         return;
     }
+    // Nor steps of millions of pairs (validation allows supports of up to
+    // MAX_NEIGHBOURS lattice neighbours).
+    let spans = scene.physics.smoothing_length / scene.min_spacing().unwrap_or(f64::INFINITY);
+    let pairs =
+        scene.particle_count() as f64 * 4.2 * spans.powi(scene.dimension.clamp(2, 3) as i32);
+    if pairs > 2e6 || !pairs.is_finite() {
+        return;
+    }
     let Ok(solver) = SolverBuilder::new(Backend::Serial, Precision::F64).build_any(scene) else {
         return;
     };

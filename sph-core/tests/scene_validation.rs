@@ -35,6 +35,14 @@ fn error_of(text: &str) -> String {
 }
 
 #[test]
+fn a_support_within_the_neighbour_bound_is_valid() {
+    // 56 spacings in 2D: about 9,850 neighbours, under MAX_NEIGHBOURS.
+    let text = replace("smoothing_length = 0.2", "smoothing_length = 5.6");
+    assert!(Scene::from_toml_str(&text).is_ok());
+    assert_eq!(sph_core::scene::MAX_NEIGHBOURS, 10_000.0);
+}
+
+#[test]
 fn minimal_scene_is_valid() {
     let scene = Scene::from_toml_str(MINIMAL).unwrap();
     assert_eq!(scene.particle_count(), 16);
@@ -52,6 +60,13 @@ fn invalid_scenes() -> Vec<(&'static str, String, &'static str)> {
             "zero h",
             replace("smoothing_length = 0.2", "smoothing_length = 0.0"),
             "physics.smoothing_length",
+        ),
+        (
+            // 60 spacings: about 11,300 neighbours a particle, which also
+            // made resolving the shift's lattice bound run for hours.
+            "a support of thousands of neighbours",
+            replace("smoothing_length = 0.2", "smoothing_length = 6.0"),
+            "physics.smoothing_length: the support spans 60 times the finest fluid spacing (0.1): about 11310 neighbours",
         ),
         (
             "zero spacing",

@@ -19,7 +19,7 @@ pub use initial_flow::{InitialFlow, TaylorGreen};
 pub use lattice::Particles;
 pub use probe::{MAX_PROBES, ProbeSpec, valid_probe_name};
 pub use shifting::ShiftingSpec;
-pub use validate::MAX_PARTICLES;
+pub use validate::{MAX_NEIGHBOURS, MAX_PARTICLES};
 
 pub use load::SceneError;
 pub use model::{

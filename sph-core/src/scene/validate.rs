@@ -12,6 +12,15 @@ use crate::probes::{GAUGE_SPACING, MAX_GAUGE_POINTS};
 /// The most particles a scene may hold: ids are `u32` on the GPU.
 pub const MAX_PARTICLES: u64 = u32::MAX as u64;
 
+/// The most neighbours a particle's support may hold on the finest fluid
+/// lattice (the support's area or volume over the spacing's): a support of
+/// 56 spacings in 2D, 13 in 3D. SPH steps take 2 to 6 spacings; beyond
+/// this bound a step costs millions of pair terms a particle, and the
+/// lattice sums of the kernel-sum volume and the shift's stability bound
+/// (`sph_core::kernels::lattice_sum`, `concentration_stiffness`) would run
+/// for hours when the scene is resolved.
+pub const MAX_NEIGHBOURS: f64 = 10_000.0;
+
 /// A computed coordinate for a message: six significant digits, short.
 fn rounded(v: f64) -> String {
     short(format!("{v:.5e}").parse().unwrap_or(v))
@@ -240,6 +249,30 @@ impl Scene {
     fn validate_physics(&self, dim: usize, p: &mut Problems) {
         let ph = &self.physics;
         p.positive("physics.smoothing_length", ph.smoothing_length);
+        if let Some(dx) = self.min_spacing().filter(|dx| *dx > 0.0)
+            && ph.smoothing_length > 0.0
+        {
+            let spans = ph.smoothing_length / dx;
+            let ball = if dim == 3 {
+                4.0 / 3.0 * std::f64::consts::PI
+            } else {
+                std::f64::consts::PI
+            };
+            let neighbours = ball * spans.powi(dim.clamp(2, 3) as i32);
+            if neighbours > MAX_NEIGHBOURS || !neighbours.is_finite() {
+                p.push(
+                    "physics.smoothing_length",
+                    format!(
+                        "the support spans {} times the finest fluid spacing ({}): about \
+                         {neighbours:.0} neighbours a particle, more than {MAX_NEIGHBOURS} \
+                         that a step can afford (SPH takes 2 to 6 spacings); shorten \
+                         smoothing_length or coarsen the fluid's spacing",
+                        rounded(spans),
+                        short(dx)
+                    ),
+                );
+            }
+        }
         p.positive("physics.rest_density", ph.rest_density);
         p.vector("physics.gravity", &ph.gravity, dim);
         if !ph.kernels.density.has_finite_centre() {
