@@ -104,8 +104,8 @@ pub struct BenchArgs {
     #[arg(long)]
     pub threads: Option<usize>,
     /// Size of each of the STREAM kernels' three arrays (MiB), which
-    /// measure the memory bandwidth the stages are read against; 0 skips
-    /// the measurement.
+    /// measure the memory bandwidth the stages are read against (with the
+    /// arithmetic peak); 0 skips both measurements.
     #[arg(long, default_value_t = 256)]
     pub bandwidth_mib: usize,
     /// Output directory.

@@ -1,8 +1,8 @@
 //! Contract: `sph bench` writes particles.csv, steps.csv, stages.csv,
 //! particles.svg, steps.svg and bench.md with one row per timing, the
 //! log-log slope, the rayon efficiency, the measured memory bandwidth and
-//! where each CPU series' time goes, stage by stage; bad arguments are
-//! input errors (exit 2) naming the argument.
+//! arithmetic peak, and where each CPU series' time goes, stage by stage;
+//! bad arguments are input errors (exit 2) naming the argument.
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
@@ -62,9 +62,13 @@ fn bench_writes_csv_plots_and_summary() {
         md.contains("slope of log(time/step)") && md.contains("efficiency (2 threads)"),
         "{md}"
     );
-    // The bandwidth on one thread and on the bench's two, and a stage
-    // table per series.
-    assert_eq!(md.matches("| measured | ").count(), 2, "{md}");
+    // The bandwidth and the arithmetic peak on one thread and on the
+    // bench's two, and a stage table per series.
+    assert_eq!(md.matches("| measured | ").count(), 4, "{md}");
+    assert!(
+        md.contains("memory bandwidth") && md.contains("arithmetic peak"),
+        "{md}"
+    );
     assert_eq!(md.matches("Where the time goes:").count(), 4, "{md}");
     // Every stage of every timed size, with its share of the stages'
     // time: the shares of one size sum to 1.

@@ -7,6 +7,10 @@
 //! As STREAM does, each kernel's best of [`REPEATS`] runs is kept and its
 //! bytes are those it names: 16 per element for copy, 24 for triad (the
 //! write-allocate traffic of the stored array is not counted).
+//!
+//! Beside it, the arithmetic peak of the instructions this build emits
+//! ([`peak_flops`]): independent multiply-add chains held in registers,
+//! in f32 and f64, the compute-bound limit.
 
 use rayon::prelude::*;
 use std::time::Instant;
@@ -88,9 +92,86 @@ pub fn measure(threads: usize, mib: usize) -> Result<Bandwidth, String> {
     })
 }
 
+/// The arithmetic rate of this build's code on one machine (GFLOP/s, a
+/// multiply and an add counted as two).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Flops {
+    /// Threads the kernels ran on.
+    pub threads: usize,
+    /// f32 and f64 rates (GFLOP/s).
+    pub f32_gflops: f64,
+    pub f64_gflops: f64,
+}
+
+/// Independent accumulators per thread: enough chains to hide the adds'
+/// latency in vector registers.
+const LANES: usize = 32;
+
+/// Rounds of `x <- x * a + b` over the accumulators per timed run.
+const ROUNDS: usize = 1 << 22;
+
+/// `ROUNDS` multiply-add rounds on `LANES` accumulators; returns their sum
+/// (which the caller keeps, so nothing is optimised away).
+fn chains<T>(a: T, b: T) -> T
+where
+    T: Copy + Default + std::ops::Mul<Output = T> + std::ops::Add<Output = T>,
+{
+    // Opaque starts: the compiler may not merge the equal lanes, nor
+    // spill them every round.
+    let mut acc = std::hint::black_box([T::default(); LANES]);
+    let (a, b) = std::hint::black_box((a, b));
+    for _ in 0..ROUNDS {
+        for x in &mut acc {
+            *x = *x * a + b;
+        }
+    }
+    acc.iter().fold(T::default(), |s, &x| s + x)
+}
+
+/// Measures the multiply-add rate on `threads` threads: each runs
+/// [`chains`] at once, best of [`REPEATS`].
+pub fn peak_flops(threads: usize) -> Result<Flops, String> {
+    if threads == 0 {
+        return Err("peak flops: threads must be >= 1".to_owned());
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| format!("peak flops: cannot start {threads} threads: {e}"))?;
+    let rate = |run: &(dyn Fn() -> f64 + Sync)| {
+        let best = (0..REPEATS)
+            .map(|_| {
+                let t0 = Instant::now();
+                let sum: f64 = pool.install(|| (0..threads).into_par_iter().map(|_| run()).sum());
+                let t = t0.elapsed().as_secs_f64();
+                std::hint::black_box(sum);
+                t
+            })
+            .fold(f64::INFINITY, f64::min)
+            .max(1e-9);
+        (threads * ROUNDS * LANES * 2) as f64 / best / 1e9
+    };
+    // 0.5 x + 0.25 stays finite: the accumulators approach 0.5.
+    Ok(Flops {
+        threads,
+        f32_gflops: rate(&|| f64::from(chains(0.5f32, 0.25f32))),
+        f64_gflops: rate(&|| chains(0.5f64, 0.25f64)),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_arithmetic_peak_is_finite_and_the_chains_compute() {
+        // The chains converge to b / (1 - a) = 0.5 each.
+        assert!((chains(0.5f64, 0.25) - 0.5 * LANES as f64).abs() < 1e-9);
+        let f = peak_flops(1).unwrap_or_else(|e| panic!("{e}"));
+        assert!(f.f32_gflops.is_finite() && f.f32_gflops > 0.0, "{f:?}");
+        assert!(f.f64_gflops.is_finite() && f.f64_gflops > 0.0, "{f:?}");
+        assert!(peak_flops(0).is_err());
+    }
 
     #[test]
     fn the_kernels_run_and_report_a_finite_bandwidth() {

@@ -75,6 +75,8 @@ pub struct Setup {
     pub measure_steps: u64,
     /// The memory bandwidth on one thread and on `threads`, when measured.
     pub bandwidth: Vec<machine::Bandwidth>,
+    /// The arithmetic peak on one thread and on `threads`, measured with it.
+    pub flops: Vec<machine::Flops>,
 }
 
 /// Runs `sph bench`.
@@ -133,7 +135,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
     } else {
         None
     };
-    let mut bandwidth = Vec::new();
+    let (mut bandwidth, mut flops) = (Vec::new(), Vec::new());
     if args.bandwidth_mib > 0 {
         let mut counts = vec![1, threads];
         counts.dedup();
@@ -146,6 +148,14 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
                 );
             }
             bandwidth.push(b);
+            let f = machine::peak_flops(t).map_err(CliError::Run)?;
+            if !args.quiet {
+                eprintln!(
+                    "arithmetic peak, {t} thread(s): f32 {:.2} GFLOP/s, f64 {:.2} GFLOP/s",
+                    f.f32_gflops, f.f64_gflops
+                );
+            }
+            flops.push(f);
         }
     }
     let mut sizes = Vec::new();
@@ -190,6 +200,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
         threads,
         measure_steps: args.measure_steps,
         bandwidth,
+        flops,
     };
     write_outputs(&args.out, &sizes, &steps, &setup)?;
     let report = summary::markdown(&sizes, &steps, &setup);

@@ -130,6 +130,16 @@ fn machine_and_stages(md: &mut String, sizes: &[SizePoint], setup: &Setup) {
             );
         }
     }
+    if !setup.flops.is_empty() {
+        md.push_str("\n| arithmetic peak (multiply-add chains, this build's instructions, best of 5) | threads | f32 GFLOP/s | f64 GFLOP/s |\n|---|---:|---:|---:|\n");
+        for f in &setup.flops {
+            let _ = writeln!(
+                md,
+                "| measured | {} | {:.2} | {:.2} |",
+                f.threads, f.f32_gflops, f.f64_gflops
+            );
+        }
+    }
     for (scene, backend) in series(sizes.iter().map(|p| (p.scene.as_str(), p.backend))) {
         let Some(p) = sizes
             .iter()
