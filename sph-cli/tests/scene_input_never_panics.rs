@@ -200,9 +200,7 @@ fn builds_and_steps(scene: &sph::core::scene::Scene) {
     }
     // Nor steps of millions of pairs (validation allows supports of up to
     // MAX_NEIGHBOURS lattice neighbours).
-    let spans = scene.physics.smoothing_length / scene.min_spacing().unwrap_or(f64::INFINITY);
-    let pairs =
-        scene.particle_count() as f64 * 4.2 * spans.powi(scene.dimension.clamp(2, 3) as i32);
+    let pairs = scene.particle_count() as f64 * scene.lattice_neighbours().unwrap_or(0.0);
     if pairs > 2e6 || !pairs.is_finite() {
         return;
     }

@@ -31,6 +31,26 @@ pub struct Bandwidth {
     pub triad_gbs: f64,
 }
 
+/// A pool of `threads` threads for `what`'s kernels.
+fn pool(threads: usize, what: &str) -> Result<rayon::ThreadPool, String> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| format!("{what}: cannot start {threads} threads: {e}"))
+}
+
+/// The shortest of [`REPEATS`] runs of `f` (s), at least 1 ns.
+fn best_of(mut f: impl FnMut()) -> f64 {
+    (0..REPEATS)
+        .map(|_| {
+            let t0 = Instant::now();
+            f();
+            t0.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+        .max(1e-9)
+}
+
 /// Measures copy and triad on `threads` threads with arrays of `mib` MiB
 /// each (three arrays). Errors name what could not be had.
 pub fn measure(threads: usize, mib: usize) -> Result<Bandwidth, String> {
@@ -39,10 +59,7 @@ pub fn measure(threads: usize, mib: usize) -> Result<Bandwidth, String> {
             "bandwidth: threads and MiB must be >= 1 (got {threads}, {mib})"
         ));
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| format!("bandwidth: cannot start {threads} threads: {e}"))?;
+    let pool = pool(threads, "bandwidth")?;
     let n = mib * (1 << 20) / size_of::<f64>();
     // Blocks of 64 Ki elements, each thread's first touch placing them.
     const BLOCK: usize = 1 << 16;
@@ -54,22 +71,12 @@ pub fn measure(threads: usize, mib: usize) -> Result<Bandwidth, String> {
         };
         let (mut a, b, c) = (init(0.0), init(1.0), init(2.0));
         let s = 3.0;
-        let best = |f: &mut dyn FnMut()| {
-            (0..REPEATS)
-                .map(|_| {
-                    let t0 = Instant::now();
-                    f();
-                    t0.elapsed().as_secs_f64()
-                })
-                .fold(f64::INFINITY, f64::min)
-                .max(1e-9)
-        };
-        let copy = best(&mut || {
+        let copy = best_of(|| {
             a.par_chunks_mut(BLOCK)
                 .zip(b.par_chunks(BLOCK))
                 .for_each(|(a, b)| a.copy_from_slice(b));
         });
-        let triad = best(&mut || {
+        let triad = best_of(|| {
             a.par_chunks_mut(BLOCK)
                 .zip(b.par_chunks(BLOCK).zip(c.par_chunks(BLOCK)))
                 .for_each(|(a, (b, c))| {
@@ -134,21 +141,12 @@ pub fn peak_flops(threads: usize) -> Result<Flops, String> {
     if threads == 0 {
         return Err("peak flops: threads must be >= 1".to_owned());
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| format!("peak flops: cannot start {threads} threads: {e}"))?;
+    let pool = pool(threads, "peak flops")?;
     let rate = |run: &(dyn Fn() -> f64 + Sync)| {
-        let best = (0..REPEATS)
-            .map(|_| {
-                let t0 = Instant::now();
-                let sum: f64 = pool.install(|| (0..threads).into_par_iter().map(|_| run()).sum());
-                let t = t0.elapsed().as_secs_f64();
-                std::hint::black_box(sum);
-                t
-            })
-            .fold(f64::INFINITY, f64::min)
-            .max(1e-9);
+        let best = best_of(|| {
+            let sum: f64 = pool.install(|| (0..threads).into_par_iter().map(|_| run()).sum());
+            std::hint::black_box(sum);
+        });
         (threads * ROUNDS * LANES * 2) as f64 / best / 1e9
     };
     // 0.5 x + 0.25 stays finite: the accumulators approach 0.5.

@@ -125,6 +125,27 @@ impl Scene {
         s.is_finite().then_some(s)
     }
 
+    /// The neighbours a particle's support holds on the finest fluid
+    /// lattice: the support's area (2D) or volume (3D) over the spacing's,
+    /// `pi (h / dx)^2` or `4/3 pi (h / dx)^3`. `None` without fluid or
+    /// with a spacing or support that is not positive; infinite where `h
+    /// / dx` overflows. Validation bounds it by
+    /// [`MAX_NEIGHBOURS`](super::MAX_NEIGHBOURS).
+    #[must_use]
+    pub fn lattice_neighbours(&self) -> Option<f64> {
+        let dx = self.min_spacing().filter(|dx| *dx > 0.0)?;
+        let h = self.physics.smoothing_length;
+        if h.is_nan() || h <= 0.0 {
+            return None;
+        }
+        let spans = h / dx;
+        Some(if self.dimension == 3 {
+            4.0 / 3.0 * std::f64::consts::PI * spans.powi(3)
+        } else {
+            std::f64::consts::PI * spans.powi(2)
+        })
+    }
+
     /// Whether the continuity density's diffusion keeps only the pairs
     /// that cannot raise the energy ([`DensitySpec::Continuity`]'s
     /// `dissipative`); false for summed density.

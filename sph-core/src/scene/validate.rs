@@ -249,16 +249,8 @@ impl Scene {
     fn validate_physics(&self, dim: usize, p: &mut Problems) {
         let ph = &self.physics;
         p.positive("physics.smoothing_length", ph.smoothing_length);
-        if let Some(dx) = self.min_spacing().filter(|dx| *dx > 0.0)
-            && ph.smoothing_length > 0.0
-        {
+        if let (Some(neighbours), Some(dx)) = (self.lattice_neighbours(), self.min_spacing()) {
             let spans = ph.smoothing_length / dx;
-            let ball = if dim == 3 {
-                4.0 / 3.0 * std::f64::consts::PI
-            } else {
-                std::f64::consts::PI
-            };
-            let neighbours = ball * spans.powi(dim.clamp(2, 3) as i32);
             if neighbours > MAX_NEIGHBOURS || !neighbours.is_finite() {
                 p.push(
                     "physics.smoothing_length",
