@@ -147,11 +147,30 @@ impl<T: Real, const D: usize> Domain<T, D> {
             for k in 0..D {
                 if self.periodic[k] {
                     let (l, c) = (self.period[k], r[k]);
-                    r[k] = c - l * (c / l).round();
+                    r[k] = Self::minimum_image(c, l);
                 }
             }
         }
         r
+    }
+
+    /// `c - l round(c / l)`, bit for bit, without the call to `round`
+    /// where the turns are `0` or `±1` (the points within one period of
+    /// each other: every pair inside the box): there `l round(c / l)` is
+    /// `±0` or `±l` exactly, and `c - (±0)` is `c + 0` (which also turns
+    /// `-0` into `+0`, as the product form does). `round` is a library
+    /// call on x86-64's baseline instructions, and this runs per pair.
+    #[inline(always)]
+    fn minimum_image(c: T, l: T) -> T {
+        let q = c / l;
+        let turns = q.abs();
+        if turns < T::of(0.5) {
+            c + T::zero()
+        } else if turns < T::of(1.5) {
+            if q > T::zero() { c - l } else { c + l }
+        } else {
+            c - l * q.round()
+        }
     }
 
     /// `x` brought into `[lower, upper)` on periodic axes (a particle that
@@ -245,6 +264,41 @@ mod tests {
         for k in 0..3 {
             assert_eq!(r[k].to_bits(), want[k].to_bits());
         }
+    }
+
+    /// Contract: the minimum image's fast path is the product form `c - l
+    /// round(c / l)` bit for bit, in both precisions, for every
+    /// difference: zeros of either sign, the half and one-and-a-half
+    /// turns and the values next to them, far turns, and not-a-number.
+    #[test]
+    fn minimum_image_is_the_product_form_bitwise() {
+        fn check<T: Real>(l: T, next: impl Fn(T, bool) -> T) {
+            let mut cs = vec![T::zero(), -T::zero(), T::of(f64::NAN)];
+            for turns in [0.5, 1.5, 2.5, 1.0, 0.25, 3.0, 1e6] {
+                let c = l * T::of(turns);
+                for v in [c, -c] {
+                    cs.extend([v, next(v, true), next(v, false)]);
+                }
+            }
+            for k in 0..2000 {
+                cs.push(l * T::of((k as f64 - 1000.0) * 1.7e-3));
+            }
+            for c in cs {
+                let want = c - l * (c / l).round();
+                let got = Domain::<T, 2>::minimum_image(c, l);
+                assert!(
+                    got.as_f64().to_bits() == want.as_f64().to_bits()
+                        || (got.as_f64().is_nan() && want.as_f64().is_nan()),
+                    "c = {c:?}, l = {l:?}: {got:?} against {want:?}"
+                );
+            }
+        }
+        check(0.37f32, |v: f32, up| {
+            f32::from_bits(if up { v.to_bits() + 1 } else { v.to_bits() - 1 })
+        });
+        check(0.37f64, |v: f64, up| {
+            f64::from_bits(if up { v.to_bits() + 1 } else { v.to_bits() - 1 })
+        });
     }
 
     #[test]
