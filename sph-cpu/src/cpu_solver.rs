@@ -277,7 +277,8 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         self.dfsph.reports = [SolveReport::default(); 2];
         let before = (self.stats.unconverged_solves, self.stats.solve_iterations);
         let mut clocks = std::mem::take(&mut self.stage_clocks);
-        let run = scheme.run_timed(self, &mut clocks);
+        let exec = self.exec.clone();
+        let run = exec.install(|| scheme.run_timed(self, &mut clocks));
         self.stage_clocks = clocks;
         let reports = run?;
         if let SchemeKind::Dfsph(_) = self.model.scheme {

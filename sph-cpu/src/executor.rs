@@ -16,7 +16,7 @@ use std::sync::Arc;
 pub const CHUNK: usize = 512;
 
 /// A loop driver. Implemented by [`Serial`] and [`Rayon`].
-pub trait Executor: Send + Sync + Debug + 'static {
+pub trait Executor: Clone + Send + Sync + Debug + 'static {
     /// `"serial"` or `"rayon"`.
     fn name(&self) -> &'static str;
 
@@ -51,6 +51,16 @@ pub trait Executor: Send + Sync + Debug + 'static {
     where
         A: Send,
         F: Fn(usize, &mut A) + Sync + Send;
+
+    /// Runs `f`, whose loops are this executor's, where they start
+    /// cheapest: for rayon on one of the pool's own threads, so that each
+    /// loop inside is pushed onto that thread's queue for the others to
+    /// take instead of being handed over from outside the pool and waited
+    /// for (see [`Rayon`]). Which thread runs which chunk never changes a
+    /// result.
+    fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        f()
+    }
 }
 
 /// The particles of chunk `c` of `0..n`: the chunks every executor loop
@@ -217,6 +227,14 @@ impl Executor for Rayon {
         F: Fn(usize, &mut A) + Sync + Send,
     {
         self.run(|| items.par_iter_mut().enumerate().for_each(|(k, a)| f(k, a)));
+    }
+
+    fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        match &self.pool {
+            Some(p) => p.install(f),
+            // rayon's scope runs its body on a thread of the global pool.
+            None => rayon::scope(|_| f()),
+        }
     }
 }
 
