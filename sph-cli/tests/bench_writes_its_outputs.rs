@@ -1,7 +1,8 @@
 //! Contract: `sph bench` writes particles.csv, steps.csv, stages.csv,
 //! particles.svg, steps.svg and bench.md with one row per timing, the
 //! log-log slope, the rayon efficiency, the measured memory bandwidth and
-//! arithmetic peak, and where each CPU series' time goes, stage by stage;
+//! arithmetic peak, and where each CPU series' time goes, stage by stage,
+//! with each stage's counted bytes and flops against those limits;
 //! bad arguments are input errors (exit 2) naming the argument.
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
@@ -85,6 +86,23 @@ fn bench_writes_csv_plots_and_summary() {
         .map(|r| r[10].parse::<f64>().unwrap())
         .sum();
     assert!((share - 1.0).abs() < 1e-6, "{share}: {stages}");
+    // The CPU stages' work models: bytes and flops per particle-step, and
+    // in the summary each stage's rates against the measured limits.
+    let header = stages.lines().next().unwrap();
+    assert!(
+        header.ends_with(",bytes_per_particle_step,flops_per_particle_step"),
+        "{header}"
+    );
+    for stage in ["\"neighbours\"", "\"forces\""] {
+        assert!(
+            rows.iter()
+                .filter(|r| r[6] == stage && r[1] != "gpu")
+                .all(|r| r[11].parse::<f64>().unwrap() > 0.0
+                    && r[12].parse::<f64>().unwrap() > 0.0),
+            "{stage}: {stages}"
+        );
+    }
+    assert_eq!(md.matches("| of the nearer limit |").count(), 4, "{md}");
     std::fs::remove_dir_all(&out).unwrap();
 }
 

@@ -12,6 +12,16 @@ pub struct StageTime {
     pub seconds: f64,
     /// How many times it ran (an iteration's stages once per iteration).
     pub runs: u64,
+    /// The memory traffic its work model counts over those runs (bytes):
+    /// each particle array it reads or writes once, the neighbour lists
+    /// and per-pair caches it walks once, neighbours' values gathered
+    /// from cache (the least it must move). 0 where the backend has no
+    /// model for the stage.
+    pub bytes: f64,
+    /// The floating-point operations its work model counts over those
+    /// runs: each `+ - * /`, square root and library function as written
+    /// in its loops, one. 0 where the backend has no model.
+    pub flops: f64,
 }
 
 /// The time each stage took between two readings of
@@ -28,6 +38,8 @@ pub fn stage_time_between(before: &[StageTime], after: &[StageTime]) -> Vec<Stag
                 name: a.name.clone(),
                 seconds: a.seconds - b.map_or(0.0, |b| b.seconds),
                 runs: a.runs - b.map_or(0, |b| b.runs),
+                bytes: a.bytes - b.map_or(0.0, |b| b.bytes),
+                flops: a.flops - b.map_or(0.0, |b| b.flops),
             }
         })
         .collect()
@@ -42,6 +54,8 @@ mod tests {
             name: name.into(),
             seconds,
             runs,
+            bytes: 8.0 * seconds,
+            flops: 4.0 * runs as f64,
         }
     }
 

@@ -13,6 +13,8 @@ struct ChunkList {
     indices: Vec<u32>,
     candidates: Vec<u32>,
     seen: Vec<usize>,
+    /// Candidates tested against the support at the last build.
+    tested: usize,
 }
 
 impl PartialEq for ChunkList {
@@ -58,6 +60,14 @@ impl NeighbourList {
     #[must_use]
     pub fn pairs(&self) -> usize {
         self.chunks.iter().map(|c| c.indices.len()).sum()
+    }
+
+    /// Candidate pairs the last build tested against the support (the
+    /// particles of the `3^D` cells around each particle): the neighbour
+    /// search's work.
+    #[must_use]
+    pub fn candidates(&self) -> usize {
+        self.chunks.iter().map(|c| c.tested).sum()
     }
 
     /// Minimum, mean and maximum neighbour count.
@@ -187,6 +197,7 @@ pub fn build<T: Real, const D: usize, X: Executor>(
         chunk.offsets.clear();
         chunk.indices.clear();
         chunk.offsets.push(0);
+        chunk.tested = 0;
         let mut cell = None;
         for i in range {
             let ci = grid_ref.cells[i];
@@ -213,6 +224,7 @@ pub fn build<T: Real, const D: usize, X: Executor>(
             // mispredict on most of them. Write every candidate, advance the
             // end only for those inside h.
             let xi = x[i];
+            chunk.tested += chunk.candidates.len();
             let mut end = chunk.indices.len();
             chunk.indices.resize(end + chunk.candidates.len(), 0);
             let out = &mut chunk.indices[end..];

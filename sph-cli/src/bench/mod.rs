@@ -333,19 +333,24 @@ fn write_outputs(
         );
     }
     write("steps.csv", csv.as_bytes())?;
-    let mut csv = format!("{KEY},stage,runs,seconds,ms_per_step,share\n");
+    let mut csv = format!(
+        "{KEY},stage,runs,seconds,ms_per_step,share,bytes_per_particle_step,flops_per_particle_step\n"
+    );
     for p in sizes {
         let total: f64 = p.stages.iter().map(|s| s.seconds).sum();
+        let particle_steps = (p.particles * p.steps).max(1) as f64;
         for s in &p.stages {
             let _ = writeln!(
                 csv,
-                "{},\"{}\",{},{:.6e},{:.6e},{:.6e}",
+                "{},\"{}\",{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
                 key(&p.scene, p.backend, p.particles, p.steps),
                 s.name,
                 s.runs,
                 s.seconds,
                 1e3 * s.seconds / p.steps as f64,
-                if total > 0.0 { s.seconds / total } else { 0.0 }
+                if total > 0.0 { s.seconds / total } else { 0.0 },
+                s.bytes / particle_steps,
+                s.flops / particle_steps
             );
         }
     }

@@ -2,6 +2,7 @@
 //! efficiency, and the step sweep's fitted setup and per-step times.
 
 use super::{Setup, SizePoint, StepPoint, precision_of};
+use sph::Precision;
 use std::fmt::Write as _;
 
 /// Least-squares slope and intercept of `y` against `x`.
@@ -114,11 +115,12 @@ pub fn markdown(sizes: &[SizePoint], steps: &[StepPoint], setup: &Setup) -> Stri
     md
 }
 
-/// The machine's measured bandwidth, and where each series' time goes at
-/// its largest size: each stage's time per step, share, time per
-/// particle-step and the bytes per particle-step that the machine's
-/// triad bandwidth would move in that time (a stage far above the bytes
-/// it must touch is far from the bandwidth limit).
+/// The machine's measured bandwidth and arithmetic peak, and where each
+/// series' time goes at its largest size: each stage's time per step,
+/// share, time per particle-step, its work model's bytes and flops per
+/// particle-step, the rates they were achieved at against the measured
+/// limits, and the time the nearer limit allows as a share of the time
+/// taken (100 % is at the limit).
 fn machine_and_stages(md: &mut String, sizes: &[SizePoint], setup: &Setup) {
     if !setup.bandwidth.is_empty() {
         md.push_str("\n| memory bandwidth (STREAM, best of 5) | threads | array MiB | copy GB/s | triad GB/s |\n|---|---:|---:|---:|---:|\n");
@@ -154,10 +156,25 @@ fn machine_and_stages(md: &mut String, sizes: &[SizePoint], setup: &Setup) {
             .iter()
             .find(|b| b.threads == threads)
             .map(|b| b.triad_gbs);
+        // The GPU computes in f32; the CPU in the bench's precision.
+        let f64_arith = backend != "gpu" && setup.precision == Precision::F64;
+        let peak = setup.flops.iter().find(|f| f.threads == threads).map(|f| {
+            if f64_arith {
+                f.f64_gflops
+            } else {
+                f.f32_gflops
+            }
+        });
         let total: f64 = p.stages.iter().map(|s| s.seconds).sum();
         let _ = writeln!(
             md,
-            "\nWhere the time goes: {scene}, {backend}, {} particles, {} steps (stages {:.1} % of the wall time).\n\n| stage | runs / step | ms / step | share | ns / particle-step | bytes / particle-step at triad bandwidth |\n|---|---:|---:|---:|---:|---:|",
+            "\nWhere the time goes: {scene}, {backend}, {} particles, {} steps (stages {:.1} % of the wall time). \
+             Bytes and flops are each stage's work model (sph-cpu/src/scheme/work.rs: compulsory traffic, \
+             operations as written); each rate is given with its share of the measured triad bandwidth or \
+             arithmetic peak, and the last column is the time the nearer of the two limits allows over the \
+             time taken.\n\n| stage | runs / step | ms / step | share | ns / particle-step | bytes / particle-step | \
+             flops / particle-step | GB/s (of triad) | GFLOP/s (of peak) | of the nearer limit |\n\
+             |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
             p.particles,
             p.steps,
             100.0 * total / p.wall_s
@@ -166,17 +183,43 @@ fn machine_and_stages(md: &mut String, sizes: &[SizePoint], setup: &Setup) {
         stages.sort_by(|a, b| b.seconds.total_cmp(&a.seconds));
         let particle_steps = p.particles as f64 * p.steps as f64;
         for s in stages {
-            let bytes = triad.map_or("-".to_owned(), |gbs| {
-                format!("{:.0}", s.seconds * gbs * 1e9 / particle_steps)
-            });
+            let modelled = s.bytes > 0.0 || s.flops > 0.0;
+            let per = |x: f64| {
+                if modelled {
+                    format!("{:.0}", x / particle_steps)
+                } else {
+                    "-".to_owned()
+                }
+            };
+            let rate = |x: f64, limit: Option<f64>| {
+                if !modelled || s.seconds <= 0.0 {
+                    return "-".to_owned();
+                }
+                let g = x / s.seconds / 1e9;
+                match limit {
+                    Some(l) if l > 0.0 => format!("{g:.2} ({:.0} %)", 100.0 * g / l),
+                    _ => format!("{g:.2}"),
+                }
+            };
+            let nearer = match (modelled, triad, peak) {
+                (true, Some(bw), Some(pk)) if s.seconds > 0.0 => {
+                    let bound = (s.bytes / (bw * 1e9)).max(s.flops / (pk * 1e9));
+                    format!("{:.1} %", 100.0 * bound / s.seconds)
+                }
+                _ => "-".to_owned(),
+            };
             let _ = writeln!(
                 md,
-                "| {} | {:.1} | {:.3} | {:.1} % | {:.1} | {bytes} |",
+                "| {} | {:.1} | {:.3} | {:.1} % | {:.1} | {} | {} | {} | {} | {nearer} |",
                 s.name,
                 s.runs as f64 / p.steps as f64,
                 1e3 * s.seconds / p.steps as f64,
                 100.0 * s.seconds / total.max(f64::MIN_POSITIVE),
-                1e9 * s.seconds / particle_steps
+                1e9 * s.seconds / particle_steps,
+                per(s.bytes),
+                per(s.flops),
+                rate(s.bytes, triad),
+                rate(s.flops, peak),
             );
         }
     }

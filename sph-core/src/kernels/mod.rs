@@ -23,7 +23,7 @@ pub use any_kernel::{AnyKernel, AnyLaplacianKernel, KernelVisitor};
 pub use coefficients::KernelCoefficients;
 pub use cubic_spline::CubicSpline;
 pub use kernel::{Kernel, KernelLaplacian};
-pub use kind::KernelKind;
+pub use kind::{KernelFlops, KernelKind};
 pub use lattice_hessian::concentration_stiffness;
 pub use lattice_sum::lattice_sum;
 pub use poly6::Poly6;

@@ -32,7 +32,7 @@
 mod krylov;
 mod operator;
 
-use super::{Iteration, Node, Scheme};
+use super::{Iteration, Node, Scheme, work};
 use crate::cpu_solver::CpuSolver;
 use crate::executor::Executor;
 use crate::physics::{Own, State, for_each_pair, viscosity_acceleration, viscosity_pair};
@@ -248,11 +248,18 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
     model: &Model<T, D>,
 ) -> Scheme<CpuSolver<T, D, X>> {
     let cfg = settings(model);
-    let mut nodes: Vec<Node<CpuSolver<T, D, X>>> =
-        super::opening(Node::stage("density and factors", density_and_factors));
+    let mut nodes: Vec<Node<CpuSolver<T, D, X>>> = super::opening(Node::counted(
+        "density and factors",
+        density_and_factors,
+        work::dfsph::density_and_factors,
+    ));
     nodes.extend([
-        Node::stage("non-pressure forces", non_pressure_forces),
-        Node::stage("time step", CpuSolver::time_step_stage),
+        Node::counted(
+            "non-pressure forces",
+            non_pressure_forces,
+            work::dfsph::non_pressure_forces,
+        ),
+        Node::counted("time step", CpuSolver::time_step_stage, work::time_step),
     ]);
     // The shifts come before the density solve, which (summed density)
     // makes the shifted positions keep rho0.
@@ -261,16 +268,40 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
     }
     // Every solver needs the relaxation: the Krylov solves finish with
     // Jacobi sweeps where their active set does not settle.
-    nodes.push(Node::stage("relaxation", relaxation));
-    nodes.push(Node::stage("divergence source", divergence_source));
+    nodes.push(Node::counted(
+        "relaxation",
+        relaxation,
+        work::dfsph::relaxation,
+    ));
+    nodes.push(Node::counted(
+        "divergence source",
+        divergence_source,
+        work::dfsph::source,
+    ));
     nodes.push(solve_node(Solve::Divergence, cfg.max_divergence_error, cfg));
-    nodes.push(Node::stage("divergence finish", divergence_finish));
-    nodes.push(Node::stage("predict", predict));
-    nodes.push(Node::stage("density source", density_source));
+    nodes.push(Node::counted(
+        "divergence finish",
+        divergence_finish,
+        work::dfsph::divergence_finish,
+    ));
+    nodes.push(Node::counted("predict", predict, work::dfsph::predict));
+    nodes.push(Node::counted(
+        "density source",
+        density_source,
+        work::dfsph::source,
+    ));
     nodes.push(solve_node(Solve::Density, cfg.max_density_error, cfg));
-    nodes.push(Node::stage("density finish", density_finish));
+    nodes.push(Node::counted(
+        "density finish",
+        density_finish,
+        work::dfsph::density_finish,
+    ));
     if model.density.continuity.is_some() {
-        nodes.push(Node::stage("transported density", transported_density));
+        nodes.push(Node::counted(
+            "transported density",
+            transported_density,
+            work::dfsph::transported_density,
+        ));
     }
     if model.shifting.is_some() {
         nodes.push(Node::stage(
@@ -278,8 +309,8 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
             super::wcsph::shift_corrections,
         ));
     }
-    nodes.push(Node::stage("drift", super::wcsph::drift));
-    nodes.push(Node::stage("commit", commit));
+    nodes.push(Node::counted("drift", super::wcsph::drift, work::drift));
+    nodes.push(Node::counted("commit", commit, work::commit));
     Scheme {
         name: "dfsph",
         nodes,
@@ -297,8 +328,8 @@ fn solve_node<T: Real, const D: usize, X: Executor>(
         LinearSolver::Jacobi => Node::Iterate(Iteration {
             name: solve.name(),
             body: vec![
-                Node::stage("update", jacobi_update),
-                Node::stage("apply", apply_stage),
+                Node::counted("update", jacobi_update, work::dfsph::update),
+                Node::counted("apply", apply_stage, work::dfsph::apply_stage),
             ],
             residual: |s| s.current.residual,
             tolerance,

@@ -7,12 +7,49 @@ use std::time::Instant;
 /// What a stage does to the solver state `S`.
 pub type StageFn<S> = fn(&mut S) -> Result<(), SolverError>;
 
+/// The work a stage has just done, as its model counts it from the state
+/// it left (particle and pair counts, the options that ran).
+pub type WorkFn<S> = fn(&S) -> Work;
+
+/// Memory traffic and arithmetic, as a work model counts them
+/// ([`sph_core::StageTime`]'s `bytes` and `flops`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Work {
+    /// Bytes moved.
+    pub bytes: f64,
+    /// Floating-point operations.
+    pub flops: f64,
+}
+
+impl std::ops::Add for Work {
+    type Output = Work;
+    fn add(self, o: Work) -> Work {
+        Work {
+            bytes: self.bytes + o.bytes,
+            flops: self.flops + o.flops,
+        }
+    }
+}
+
+impl std::ops::Mul<f64> for Work {
+    type Output = Work;
+    fn mul(self, k: f64) -> Work {
+        Work {
+            bytes: self.bytes * k,
+            flops: self.flops * k,
+        }
+    }
+}
+
 /// One named stage of a step.
 pub struct Stage<S> {
     /// Its name (`"density"`, `"forces"`, ...), for profiles and errors.
     pub name: &'static str,
     /// What it does.
     pub run: StageFn<S>,
+    /// Its work model, where it has one: evaluated after each run that
+    /// succeeded and added to the stage's clock.
+    pub work: Option<WorkFn<S>>,
 }
 
 /// A group of stages repeated until its convergence measure falls to its
@@ -61,7 +98,21 @@ impl<S> Node<S> {
     /// A stage named `name` that runs `run`.
     #[must_use]
     pub fn stage(name: &'static str, run: StageFn<S>) -> Self {
-        Node::Stage(Stage { name, run })
+        Node::Stage(Stage {
+            name,
+            run,
+            work: None,
+        })
+    }
+
+    /// A stage named `name` that runs `run`, whose work `work` counts.
+    #[must_use]
+    pub fn counted(name: &'static str, run: StageFn<S>, work: WorkFn<S>) -> Self {
+        Node::Stage(Stage {
+            name,
+            run,
+            work: Some(work),
+        })
     }
 }
 
@@ -141,6 +192,11 @@ fn run_nodes<S>(
                 if let Some(clock) = clocks.get_mut(slot) {
                     clock.seconds += started.elapsed().as_secs_f64();
                     clock.runs += 1;
+                    if let (Some(work), Ok(())) = (stage.work, &result) {
+                        let w = work(state);
+                        clock.bytes += w.bytes;
+                        clock.flops += w.flops;
+                    }
                 }
                 slot += 1;
                 result?;

@@ -10,8 +10,9 @@ pub mod dfsph;
 mod layer;
 pub mod relaxation;
 pub mod wcsph;
+mod work;
 
-pub use layer::{Iteration, IterationReport, Node, Scheme, Stage, StageFn};
+pub use layer::{Iteration, IterationReport, Node, Scheme, Stage, StageFn, Work, WorkFn};
 
 use crate::cpu_solver::CpuSolver;
 use crate::executor::Executor;
@@ -34,10 +35,14 @@ pub(crate) fn for_model<T: Real, const D: usize, X: Executor>(
 /// its check before anything moves.
 pub(crate) fn summed_density_opening<T: Real, const D: usize, X: Executor>()
 -> Vec<Node<CpuSolver<T, D, X>>> {
-    opening(Node::stage("density", |s| {
-        s.density_stage();
-        Ok(())
-    }))
+    opening(Node::counted(
+        "density",
+        |s| {
+            s.density_stage();
+            Ok(())
+        },
+        work::density,
+    ))
 }
 
 /// The opening with `density` as its density stage (DFSPH's sums the
@@ -46,12 +51,20 @@ pub(crate) fn opening<T: Real, const D: usize, X: Executor>(
     density: Node<CpuSolver<T, D, X>>,
 ) -> Vec<Node<CpuSolver<T, D, X>>> {
     vec![
-        Node::stage("reorder", CpuSolver::reorder_stage),
-        Node::stage("neighbours", |s| {
-            s.neighbour_stage();
-            Ok(())
-        }),
+        Node::counted("reorder", CpuSolver::reorder_stage, work::reorder),
+        Node::counted(
+            "neighbours",
+            |s| {
+                s.neighbour_stage();
+                Ok(())
+            },
+            work::neighbours,
+        ),
         density,
-        Node::stage("check density", CpuSolver::check_density_stage),
+        Node::counted(
+            "check density",
+            CpuSolver::check_density_stage,
+            work::check_density,
+        ),
     ]
 }

@@ -5,7 +5,7 @@
 
 mod forces;
 
-use super::{Node, Scheme};
+use super::{Node, Scheme, work};
 use crate::cpu_solver::CpuSolver;
 use crate::executor::Executor;
 use crate::physics::{self, State};
@@ -21,21 +21,25 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
 ) -> Scheme<CpuSolver<T, D, X>> {
     let mut nodes: Vec<Node<CpuSolver<T, D, X>>> = super::summed_density_opening();
     nodes.extend([
-        Node::stage("forces", |s: &mut CpuSolver<T, D, X>| {
-            s.force_stage();
-            Ok(())
-        }),
-        Node::stage("time step", CpuSolver::time_step_stage),
-        Node::stage("kick", kick),
+        Node::counted(
+            "forces",
+            |s: &mut CpuSolver<T, D, X>| {
+                s.force_stage();
+                Ok(())
+            },
+            work::forces,
+        ),
+        Node::counted("time step", CpuSolver::time_step_stage, work::time_step),
+        Node::counted("kick", kick, work::kick),
     ]);
     if model.density.continuity.is_some() {
-        nodes.push(Node::stage("continuity", continuity));
+        nodes.push(Node::counted("continuity", continuity, work::continuity));
     }
     if model.shifting.is_some() {
         nodes.push(Node::stage("shifting", shifting));
     }
-    nodes.push(Node::stage("drift", drift));
-    nodes.push(Node::stage("commit", commit));
+    nodes.push(Node::counted("drift", drift, work::drift));
+    nodes.push(Node::counted("commit", commit, work::commit));
     Scheme {
         name: "wcsph",
         nodes,
