@@ -264,7 +264,11 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
     // The shifts come before the density solve, which (summed density)
     // makes the shifted positions keep rho0.
     if model.shifting.is_some() {
-        nodes.push(Node::stage("shifting", super::wcsph::shifts));
+        nodes.push(Node::counted(
+            "shifting",
+            super::wcsph::shifts,
+            work::shifts,
+        ));
     }
     // Every solver needs the relaxation: the Krylov solves finish with
     // Jacobi sweeps where their active set does not settle.
@@ -304,9 +308,10 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
         ));
     }
     if model.shifting.is_some() {
-        nodes.push(Node::stage(
+        nodes.push(Node::counted(
             "shift corrections",
             super::wcsph::shift_corrections,
+            work::shift_corrections,
         ));
     }
     nodes.push(Node::counted("drift", super::wcsph::drift, work::drift));

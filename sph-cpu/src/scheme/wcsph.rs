@@ -36,7 +36,7 @@ pub(crate) fn scheme<T: Real, const D: usize, X: Executor>(
         nodes.push(Node::counted("continuity", continuity, work::continuity));
     }
     if model.shifting.is_some() {
-        nodes.push(Node::stage("shifting", shifting));
+        nodes.push(Node::counted("shifting", shifting, work::shifting));
     }
     nodes.push(Node::counted("drift", drift, work::drift));
     nodes.push(Node::counted("commit", commit, work::commit));

@@ -20,11 +20,10 @@
 //!
 //! Not counted: the guard's and the walls' signed-distance evaluations
 //! (their cost depends on the geometry's tree), the Z-order keys and
-//! the hash (integer work), and the rayon scheduling. Shifting, the
-//! Krylov solves' stage (`linear_solver = "bicgstab"` or
-//! `"conjugate-gradient"`: faer's vector work beside the operator's
-//! products) and the relaxation test scheme have no model yet; their
-//! rows read `-`.
+//! the hash (integer work), and the rayon scheduling. The Krylov solves'
+//! stage (`linear_solver = "bicgstab"` or `"conjugate-gradient"`: faer's
+//! vector work beside the operator's products) and the relaxation test
+//! scheme have no model yet; their rows read `-`.
 
 use super::Work;
 use crate::cpu_solver::CpuSolver;
@@ -206,6 +205,48 @@ pub(crate) fn continuity<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, 
     let per_pair = z.distance() + grad + (3.0 * z.d + 2.0) + (2.0 * z.d + 3.0) + 8.0;
     // Read: x, v, m, rho, q; written q and the new density.
     z.pair_pass(per_pair) + z.particles(2.0 * z.v() + 5.0 * z.s, 6.0)
+}
+
+/// Particle shifting's shifts (Lind et al. 2012): each pair's distance,
+/// `W` (with the tensile weight) and gradient, and its shares of the
+/// concentration, velocity (an outer product) and density gradients;
+/// each particle's limited shift and its velocity and density
+/// corrections, and the largest speed.
+pub(crate) fn shifts<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X>) -> Work {
+    let z = Sizes::of(s);
+    let k = s.model.density.kernel.kind().flops();
+    let (d, d2) = (z.d, z.d * z.d);
+    let per_pair = z.distance()
+        + d
+        + k.grad
+        + k.w
+        + 4.0
+        + (1.0 + 2.0 * d)
+        + (2.0 * d + 2.0 * d2)
+        + (2.0 + 2.0 * d);
+    // Read: x, v, rho, volume, and v again for the largest speed; written:
+    // dr, dv, drho.
+    let own = 3.0 * z.v() + 2.0 * z.s + 2.0 * z.v() + z.s;
+    z.pair_pass(per_pair) + z.particles(own, 2.0 * d2 + 6.0 * d + 4.0)
+}
+
+/// The shift's corrections carried into the step's velocities (and, with
+/// the continuity equation, densities).
+pub(crate) fn shift_corrections<T: Real, const D: usize, X: Executor>(
+    s: &CpuSolver<T, D, X>,
+) -> Work {
+    let z = Sizes::of(s);
+    let density = if s.model.density.continuity.is_some() {
+        z.particles(3.0 * z.s, 1.0)
+    } else {
+        Work::default()
+    };
+    z.particles(3.0 * z.v(), z.d) + density
+}
+
+/// WCSPH's shifting stage: the shifts and their corrections.
+pub(crate) fn shifting<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X>) -> Work {
+    shifts(s) + shift_corrections(s)
 }
 
 /// The drift: `x + v dt` (and the shift), wrapped; the speed's square for
@@ -404,9 +445,9 @@ mod tests {
         Scene::from_toml_str(toml).unwrap_or_else(|e| panic!("{e}"))
     }
 
-    /// Contract: every stage of the built-in schemes has a work model,
-    /// shifting's (documented as missing) aside, so that no stage's time
-    /// is read against the limits without its work.
+    /// Contract: every stage of the built-in schemes (Jacobi's DFSPH; the
+    /// Krylov stage is documented as missing) has a work model, so that
+    /// no stage's time is read against the limits without its work.
     #[test]
     fn every_stage_of_the_shipped_schemes_is_counted() {
         for toml in [
@@ -414,13 +455,13 @@ mod tests {
             include_str!("../../../scenes/dam-break-2d-dfsph.toml"),
             include_str!("../../../scenes/hydrostatic-2d-dfsph.toml"),
             include_str!("../../../scenes/taylor-green-2d.toml"),
+            include_str!("../../../scenes/taylor-green-2d-dfsph.toml"),
         ] {
             let s = CpuSolver::<f64, 2, Serial>::new(&scene(toml), Serial)
                 .unwrap_or_else(|e| panic!("{e}"));
             let scheme = for_model::<f64, 2, Serial>(&s.model);
             let mut missing = Vec::new();
             names_without_work(&scheme.nodes, &mut missing);
-            missing.retain(|&n| n != "shifting" && n != "shift corrections");
             assert!(missing.is_empty(), "{}: {missing:?}", scheme.name);
         }
     }
