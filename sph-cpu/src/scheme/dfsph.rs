@@ -29,7 +29,7 @@
 //! particle shifting the shifts are computed before the solves, and the
 //! density solve (summed density) predicts the shifted positions.
 
-mod krylov;
+pub(crate) mod krylov;
 mod operator;
 
 use super::{Iteration, Node, Scheme, work};
@@ -226,6 +226,8 @@ pub(crate) struct DfsphWork<T, const D: usize> {
     /// The summed densities of the step where the density is transported
     /// (the continuity equation): what [`SPARSE`] is tested on.
     pub summed: Vec<T>,
+    /// What the latest Krylov solve did (its stage's work model).
+    pub krylov: krylov::KrylovCounts,
 }
 
 /// The tolerances of `model`'s DFSPH.
@@ -341,7 +343,7 @@ fn solve_node<T: Real, const D: usize, X: Executor>(
             max_iterations: cfg.max_iterations,
         }),
         LinearSolver::Bicgstab | LinearSolver::ConjugateGradient => {
-            Node::stage(solve.name(), krylov::solve_stage)
+            Node::counted(solve.name(), krylov::solve_stage, work::dfsph::krylov_solve)
         }
     }
 }
@@ -778,7 +780,7 @@ fn start<T: Real, const D: usize, X: Executor>(
     Ok(())
 }
 
-fn report_slot(solve: Solve) -> usize {
+pub(crate) fn report_slot(solve: Solve) -> usize {
     match solve {
         Solve::Divergence => 0,
         Solve::Density => 1,

@@ -21,9 +21,9 @@
 //! Not counted: the guard's and the walls' signed-distance evaluations
 //! (their cost depends on the geometry's tree), the Z-order keys and
 //! the hash (integer work), and the rayon scheduling. The Krylov solves'
-//! stage (`linear_solver = "bicgstab"` or `"conjugate-gradient"`: faer's
-//! vector work beside the operator's products) and the relaxation test
-//! scheme have no model yet; their rows read `-`.
+//! vector work inside faer is estimated from the algorithms, not counted
+//! ([`dfsph::krylov_solve`]). The relaxation test scheme has no model; its
+//! rows read `-`.
 
 use super::Work;
 use crate::cpu_solver::CpuSolver;
@@ -407,6 +407,48 @@ pub(crate) mod dfsph {
         finish(&z) + z.particles(4.0 * z.s, 4.0)
     }
 
+    /// A Krylov solve (`dfsph/krylov.rs`): the set-up (scaled diagonal,
+    /// active set), faer's products with the operator (each converting its
+    /// `f64` vector to and from the solver's precision), each active-set
+    /// pass's start (right-hand side, iterate, stopping norm) and close
+    /// (projection, apply, error), the restored best pass's apply, the
+    /// Jacobi sweeps it finished with; and faer's vector work per Krylov
+    /// iteration on `f64` vectors, estimated from the algorithms: BiCGSTAB
+    /// six updates, four dot products and two preconditioner applications
+    /// (22 operations and 240 bytes a particle), the conjugate gradient
+    /// three, two and one (11 and 120).
+    pub(crate) fn krylov_solve<T: Real, const D: usize, X: Executor>(
+        s: &CpuSolver<T, D, X>,
+    ) -> Work {
+        let z = Sizes::of(s);
+        let counts = s.dfsph.krylov;
+        let report = s.dfsph.reports[crate::scheme::dfsph::report_slot(s.dfsph.solve)];
+        let sweeps = f64::from(report.jacobi_sweeps);
+        let krylov_iterations = f64::from(report.iterations) - sweeps;
+        let conversions = z.particles(16.0 + 2.0 * z.s, 3.0);
+        let product = apply(&z) + conversions;
+        let pass = z.particles(3.0 * (8.0 + z.s) + 2.0 * z.s, 6.0) + apply(&z) + error(&z);
+        let vector = match s.model.scheme {
+            sph_core::model::SchemeKind::Dfsph(d)
+                if d.linear_solver == sph_core::scene::LinearSolver::ConjugateGradient =>
+            {
+                z.particles(120.0, 11.0)
+            }
+            _ => z.particles(240.0, 22.0),
+        };
+        let restored = if counts.restored {
+            apply(&z)
+        } else {
+            Work::default()
+        };
+        z.particles(2.0 * z.s + 9.0, 2.0)
+            + product * counts.products as f64
+            + pass * f64::from(counts.passes)
+            + restored
+            + (update(s) + apply(&z) + error(&z)) * sweeps
+            + vector * krylov_iterations.max(0.0)
+    }
+
     /// The prediction `v* = (v + dt a) relax`.
     pub(crate) fn predict<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X>) -> Work {
         let z = Sizes::of(s);
@@ -464,6 +506,44 @@ mod tests {
             names_without_work(&scheme.nodes, &mut missing);
             assert!(missing.is_empty(), "{}: {missing:?}", scheme.name);
         }
+    }
+
+    /// Contract: the Krylov solves' stage is counted from what the solve
+    /// did: BiCGSTAB's products with the operator (two an iteration, at
+    /// least) and its active-set passes, each product's apply in the
+    /// stage's bytes.
+    #[test]
+    fn the_krylov_stage_counts_its_products() {
+        use sph_core::scene::{LinearSolver, PressureSolver};
+        let mut scene = scene(include_str!("../../../scenes/dam-break-2d-dfsph.toml"));
+        if let PressureSolver::Dfsph { linear_solver, .. } = &mut scene.physics.pressure {
+            *linear_solver = LinearSolver::Bicgstab;
+        }
+        let mut s =
+            CpuSolver::<f64, 2, Serial>::new(&scene, Serial).unwrap_or_else(|e| panic!("{e}"));
+        let scheme = for_model::<f64, 2, Serial>(&s.model);
+        let mut missing = Vec::new();
+        names_without_work(&scheme.nodes, &mut missing);
+        assert!(missing.is_empty(), "{missing:?}");
+        for _ in 0..3 {
+            s.step().unwrap_or_else(|e| panic!("{e}"));
+        }
+        let report = s.dfsph.reports[1];
+        let krylov = s.dfsph.krylov;
+        let iterations = u64::from(report.iterations - report.jacobi_sweeps);
+        assert!(iterations > 0, "{report:?}");
+        assert!(krylov.products >= 2 * iterations, "{krylov:?} {report:?}");
+        assert!(krylov.passes >= 1, "{krylov:?}");
+        let times = s.stage_times();
+        let solve = times.iter().find(|t| t.name == "density solve");
+        let solve = solve.unwrap_or_else(|| panic!("{times:?}"));
+        let pairs = s.neighbours.pairs() as f64;
+        // Each product walks the gradient cache (16 bytes a pair in 2D f64)
+        // and the lists twice.
+        assert!(
+            solve.bytes >= 2.0 * krylov.products as f64 * 20.0 * pairs,
+            "{solve:?}"
+        );
     }
 
     /// Contract: the stage clocks carry the models' counts, which follow

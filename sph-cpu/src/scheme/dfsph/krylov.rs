@@ -41,6 +41,7 @@ use nalgebra::SVector;
 use sph_core::scene::LinearSolver;
 use sph_core::{Real, SolverError};
 use std::fmt;
+use std::sync::Mutex;
 
 /// Active-set passes at most per solve.
 const MAX_PASSES: u32 = 16;
@@ -54,6 +55,35 @@ struct System<'a, T: Real, const D: usize, X> {
     /// `m_i A_ii`, floored at a tiny positive value.
     scaled_diag: &'a [f64],
     active: &'a [bool],
+    /// The products' work arrays, kept across the solve's products (faer
+    /// applies the operator through `&self`).
+    scratch: &'a Mutex<Scratch<T, D>>,
+}
+
+/// What the latest Krylov solve did beyond its iterations (for the
+/// stage's work model): the products with the operator inside faer's
+/// passes, the active-set passes (each closed by an apply of the
+/// projected stiffnesses), and whether the best pass's stiffnesses were
+/// restored (one more apply).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct KrylovCounts {
+    /// Products with the operator inside the passes.
+    pub products: u64,
+    /// Active-set passes.
+    pub passes: u32,
+    /// Whether the lowest-error pass was restored at the end.
+    pub restored: bool,
+}
+
+/// The arrays one product with the operator works in, and the products
+/// taken (for the stage's work model).
+#[derive(Debug, Default)]
+pub(super) struct Scratch<T, const D: usize> {
+    kappa: Vec<T>,
+    ap: Vec<SVector<T, D>>,
+    div: Vec<T>,
+    /// Products with the operator since the scratch was made.
+    pub products: u64,
 }
 
 impl<T: Real, const D: usize, X> fmt::Debug for System<'_, T, D, X> {
@@ -78,20 +108,32 @@ impl<T: Real, const D: usize, X: Executor> LinOp<f64> for System<'_, T, D, X> {
     fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _: &mut MemStack) {
         let mut out = out;
         let n = self.active.len();
+        // A poisoned lock only means a product panicked; its arrays are
+        // overwritten whole below.
+        let mut guard = self
+            .scratch
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        let Scratch {
+            kappa,
+            ap,
+            div,
+            products,
+        } = &mut *guard;
+        kappa.resize(n, T::zero());
+        ap.resize(n, SVector::zeros());
+        div.resize(n, T::zero());
         for c in 0..rhs.ncols() {
-            let kappa: Vec<T> = (0..n)
-                .map(|i| {
-                    if self.active[i] {
-                        T::of(rhs[(i, c)])
-                    } else {
-                        T::zero()
-                    }
-                })
-                .collect();
-            let mut ap = vec![SVector::<T, D>::zeros(); n];
-            let mut div = vec![T::zero(); n];
-            self.op.accelerations(&kappa, &mut ap);
-            self.op.divergence(&ap, &mut div);
+            for (i, k) in kappa.iter_mut().enumerate() {
+                *k = if self.active[i] {
+                    T::of(rhs[(i, c)])
+                } else {
+                    T::zero()
+                };
+            }
+            self.op.accelerations(kappa, ap);
+            self.op.divergence(ap, div);
+            *products += 1;
             for i in 0..n {
                 out[(i, c)] = if self.active[i] {
                     // (A kappa)_i = -dt^2 (D ap)_i.
@@ -188,13 +230,16 @@ pub(super) fn solve_stage<T: Real, const D: usize, X: Executor>(
     let mut error = s.current.residual;
     // The lowest error yet and its stiffnesses (the start's, at worst).
     let mut best = (error, s.dfsph.kappa.clone());
+    let scratch = Mutex::new(Scratch::default());
+    let mut passes = 0u32;
     for _ in 0..MAX_PASSES {
         if error <= tol || iterations >= cfg.max_iterations {
             break;
         }
         let budget = (cfg.max_iterations - iterations) as usize;
         let stop = pass_tolerance(s, &active, error, tol);
-        let x = krylov_pass(s, &cfg, &active, &scaled_diag, stop, budget);
+        let x = krylov_pass(s, &cfg, &active, &scaled_diag, stop, budget, &scratch);
+        passes += 1;
         iterations += u32::try_from(x.1.max(1)).unwrap_or(u32::MAX);
         // Project onto kappa >= 0 (the negative leave the set) and take
         // the residual in T.
@@ -236,11 +281,20 @@ pub(super) fn solve_stage<T: Real, const D: usize, X: Executor>(
             break;
         }
     }
-    if best.0 < error {
+    let restored = best.0 < error;
+    if restored {
         s.dfsph.kappa = best.1;
         apply(s);
         error = best.0;
     }
+    s.dfsph.krylov = KrylovCounts {
+        products: scratch
+            .into_inner()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .products,
+        passes,
+        restored,
+    };
     s.current.residual = error;
     // Where the active set did not settle: projected Jacobi sweeps.
     s.dfsph.previous = error;
@@ -299,6 +353,7 @@ fn krylov_pass<T: Real, const D: usize, X: Executor>(
     scaled_diag: &[f64],
     abs_tolerance: f64,
     budget: usize,
+    scratch: &Mutex<Scratch<T, D>>,
 ) -> (Vec<f64>, usize) {
     let n = s.x.len();
     let mut x = Mat::<f64>::from_fn(n, 1, |i, _| {
@@ -320,6 +375,7 @@ fn krylov_pass<T: Real, const D: usize, X: Executor>(
         dt2: s.current.dt * s.current.dt,
         scaled_diag,
         active,
+        scratch,
     };
     let precond = Jacobi { scaled_diag };
     let par = Par::Seq;
