@@ -155,8 +155,8 @@ impl<T: Real, const D: usize> Domain<T, D> {
     }
 
     /// `c - l round(c / l)`, bit for bit, without the call to `round`
-    /// where the turns are `0` or `±1` (the points within one period of
-    /// each other: every pair inside the box): there `l round(c / l)` is
+    /// where the turns are `0` or `±1` (`|c| < 1.5 l`: every pair of
+    /// points inside the box): there `l round(c / l)` is
     /// `±0` or `±l` exactly, and `c - (±0)` is `c + 0` (which also turns
     /// `-0` into `+0`, as the product form does). `round` is a library
     /// call on x86-64's baseline instructions, and this runs per pair.

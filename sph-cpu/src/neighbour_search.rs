@@ -105,6 +105,12 @@ pub struct Grid<const D: usize> {
 }
 
 impl<const D: usize> Grid<D> {
+    /// The hash table's buckets at the last build.
+    #[must_use]
+    pub fn buckets(&self) -> usize {
+        self.start.len().saturating_sub(1)
+    }
+
     /// The cell of each particle, as computed by the last build.
     #[must_use]
     pub fn cells(&self) -> &[Cell<D>] {

@@ -228,6 +228,9 @@ pub(crate) struct DfsphWork<T, const D: usize> {
     pub summed: Vec<T>,
     /// What the latest Krylov solve did (its stage's work model).
     pub krylov: krylov::KrylovCounts,
+    /// The power iterations (operator applies) the latest relaxation stage
+    /// took (its work model).
+    pub power_iterations: u32,
 }
 
 /// The tolerances of `model`'s DFSPH.
@@ -547,7 +550,9 @@ fn relaxation<T: Real, const D: usize, X: Executor>(
         }
         let mut lambda = 0.0;
         s.dfsph.source.fill(T::zero());
+        s.dfsph.power_iterations = 0;
         for _ in 0..if first { FIRST_POWER_ITERATIONS } else { 1 } {
+            s.dfsph.power_iterations += 1;
             s.dfsph.kappa.copy_from_slice(&s.carried[field.clone()]);
             // r = -dt^2 D(-G v)... with b = 0: r = -A v.
             s.current.dt = T::one();
@@ -752,7 +757,7 @@ fn start<T: Real, const D: usize, X: Executor>(
             };
         }
     });
-    let warm_error = if carried.iter().any(|&k| k != T::zero()) {
+    let warm_error = if has_carried(s, solve) {
         apply(s);
         Some(solve_error(s))
     } else {
@@ -778,6 +783,18 @@ fn start<T: Real, const D: usize, X: Executor>(
         ..SolveReport::default()
     };
     Ok(())
+}
+
+/// Whether `solve` has carried stiffnesses from the previous step (any
+/// not zero): then its start applies the warm start.
+pub(crate) fn has_carried<T: Real, const D: usize, X: Executor>(
+    s: &CpuSolver<T, D, X>,
+    solve: Solve,
+) -> bool {
+    let n = s.x.len();
+    s.carried[solve.field() * n..(solve.field() + 1) * n]
+        .iter()
+        .any(|&k| k != T::zero())
 }
 
 pub(crate) fn report_slot(solve: Solve) -> usize {

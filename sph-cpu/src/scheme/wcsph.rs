@@ -87,10 +87,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         let (nb, wall) = (&self.neighbours, &self.wall);
         // The density diffusion's stiffness for the CFL step's limit, where
         // it has one.
-        let stiffness = match (self.model.density.continuity, self.model.time_step) {
-            (Some(c), TimeStepping::Cfl { .. }) if c.diffusion > T::zero() => Some(c.diffusion),
-            _ => None,
-        };
+        let stiffness = diffusion_stiffness(&self.model);
         self.diffusion_stiffness.resize(self.x.len(), T::zero());
         self.exec.for_chunks2(
             &mut self.a,
@@ -111,6 +108,16 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
                 }
             },
         );
+    }
+}
+
+/// The density diffusion's stiffness factor where the CFL step takes
+/// its limit (the continuity density with diffusion, CFL stepping): the
+/// force pass then sums each particle's stiffness bound.
+pub(crate) fn diffusion_stiffness<T: Real, const D: usize>(model: &Model<T, D>) -> Option<T> {
+    match (model.density.continuity, model.time_step) {
+        (Some(c), TimeStepping::Cfl { .. }) if c.diffusion > T::zero() => Some(c.diffusion),
+        _ => None,
     }
 }
 

@@ -30,7 +30,7 @@ use crate::cpu_solver::CpuSolver;
 use crate::executor::Executor;
 use sph_boundaries::WallSample;
 use sph_core::Real;
-use sph_core::model::{TimeStepping, Viscosity};
+use sph_core::model::Viscosity;
 
 /// The sizes a model counts with.
 struct Sizes {
@@ -77,6 +77,15 @@ impl Sizes {
         }
     }
 
+    /// DFSPH's per-pair gradient cache (`D` reals a pair) read or written
+    /// once.
+    fn cache(&self) -> Work {
+        Work {
+            bytes: self.pairs * self.v(),
+            flops: 0.0,
+        }
+    }
+
     /// A pass over the pairs (the lists walked) with `flops` a pair.
     fn pair_pass(&self, flops: f64) -> Work {
         Work {
@@ -106,7 +115,7 @@ pub(crate) fn reorder<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, 
 pub(crate) fn neighbours<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X>) -> Work {
     let z = Sizes::of(s);
     let candidates = s.neighbours.candidates() as f64;
-    let buckets = (2.0 * z.n.max(1.0)).log2().ceil().exp2();
+    let buckets = s.grid.buckets() as f64;
     // Cells (D i64) and buckets written, read back by the sort and the
     // build; the table's starts written and read thrice; the sorted
     // indices written.
@@ -173,9 +182,10 @@ pub(crate) fn forces<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X
     // Either form: a sum and two products, `D` products, `D` sums.
     let pressure = 2.0 * z.d + 3.0;
     let viscosity = m.viscosity.as_ref().map_or(0.0, |v| viscosity_pair(v, z.d));
-    let stiffness = match (m.density.continuity, m.time_step) {
-        (Some(c), TimeStepping::Cfl { .. }) if c.diffusion > T::zero() => 2.0,
-        _ => 0.0,
+    let stiffness = if crate::scheme::wcsph::diffusion_stiffness(m).is_some() {
+        2.0
+    } else {
+        0.0
     };
     let per_pair = z.distance() + grad + pressure + viscosity + stiffness;
     // Read: x, v, m, rho, p; written: p / rho^2, m / rho, a, stiffness.
@@ -278,21 +288,15 @@ pub(crate) mod dfsph {
 
     /// `-(G kappa)_i = -(kappa_i S_i + sum_j kappa_j m_j grad W_ij)`.
     fn accelerations(z: &Sizes) -> Work {
-        Work {
-            bytes: z.pairs * z.v(),
-            flops: 0.0,
-        } + z.pair_pass(2.0 * z.d)
-            + z.particles(2.0 * z.v() + z.s, 2.0 * z.d)
+        z.cache() + z.pair_pass(2.0 * z.d) + z.particles(2.0 * z.v() + z.s, 2.0 * z.d)
     }
 
     /// `(D u)_i = u_i . S_i - sum_j u_j . m_j grad W_ij`, and with a source
     /// `b_i + scale (D u)_i`.
     fn divergence(z: &Sizes, affine: bool) -> Work {
         let (scalars, flops) = if affine { (2.0, 2.0) } else { (1.0, 0.0) };
-        Work {
-            bytes: z.pairs * z.v(),
-            flops: 0.0,
-        } + z.pair_pass(2.0 * z.d)
+        z.cache()
+            + z.pair_pass(2.0 * z.d)
             + z.particles(2.0 * z.v() + scalars * z.s, 2.0 * z.d + flops)
     }
 
@@ -307,11 +311,11 @@ pub(crate) mod dfsph {
         z.particles(3.0 * z.s, 3.0)
     }
 
-    /// A solve's start: the cold error, the warm stiffnesses and (from the
-    /// second step, when there are carried stiffnesses) their apply and
+    /// A solve's start: the cold error, the warm stiffnesses and (where
+    /// there are carried stiffnesses, as the start tests) their apply and
     /// error.
     fn start<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X>, z: &Sizes) -> Work {
-        let warm = if s.stats.step > 0 {
+        let warm = if crate::scheme::dfsph::has_carried(s, s.dfsph.solve) {
             apply(z) + error(z)
         } else {
             Work::default()
@@ -329,11 +333,7 @@ pub(crate) mod dfsph {
         let z = Sizes::of(s);
         let k = s.model.density.kernel.kind().flops();
         let per_pair = z.distance() + k.w + k.grad + 2.0 + (1.0 + z.d) + z.d + (2.0 * z.d + 1.0);
-        Work {
-            bytes: z.pairs * z.v(),
-            flops: 0.0,
-        } + z.pair_pass(per_pair)
-            + z.particles(2.0 * z.v() + 3.0 * z.s, 2.0 * z.d + 1.0)
+        z.cache() + z.pair_pass(per_pair) + z.particles(2.0 * z.v() + 3.0 * z.s, 2.0 * z.d + 1.0)
     }
 
     /// The non-pressure forces: each particle's volume, the viscosity's
@@ -353,12 +353,12 @@ pub(crate) mod dfsph {
         }
     }
 
-    /// The relaxation's power iterations (20 in the first step, one
-    /// after): an apply each, the scaled residual, two norms and the
-    /// carried vector's update.
+    /// The relaxation's power iterations (as many as it took: 20 in the
+    /// first step, one after): an apply each, the scaled residual, two
+    /// norms and the carried vector's update.
     pub(crate) fn relaxation<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X>) -> Work {
         let z = Sizes::of(s);
-        let runs = if s.stats.step == 0 { 20.0 } else { 1.0 };
+        let runs = f64::from(s.dfsph.power_iterations);
         (apply(&z) + z.particles(8.0 * z.s, 6.0)) * runs
     }
 
