@@ -145,13 +145,25 @@ impl<T: Real, const D: usize> Domain<T, D> {
         let mut r = Self::open_displacement(xi, xj);
         if self.any_periodic {
             for k in 0..D {
-                if self.periodic[k] {
-                    let (l, c) = (self.period[k], r[k]);
-                    r[k] = Self::minimum_image(c, l);
-                }
+                r[k] = self.component(k, r[k]);
             }
         }
         r
+    }
+
+    /// Axis `k`'s component of a displacement, `c = x_i[k] - x_j[k]`,
+    /// through the wrap where that axis is periodic (the minimum image) and
+    /// `c` itself where it is open: [`displacement`](Self::displacement)
+    /// one axis at a time, bit for bit, for loops that hold coordinates
+    /// axis by axis.
+    #[inline(always)]
+    #[must_use]
+    pub fn component(&self, k: usize, c: T) -> T {
+        if self.periodic[k] {
+            Self::minimum_image(c, self.period[k])
+        } else {
+            c
+        }
     }
 
     /// `c - l round(c / l)`, bit for bit, without the call to `round`

@@ -10,16 +10,31 @@ use sph_core::{Domain, NeighbourStats, Real};
 #[derive(Clone, Debug, Default)]
 struct ChunkList {
     offsets: Vec<u32>,
+    /// The lists, back to back; past the last offset, scratch (kept from
+    /// build to build, so the filter writes into storage it need not
+    /// clear).
     indices: Vec<u32>,
     candidates: Vec<u32>,
+    /// The candidates' coordinates axis by axis, then their squared
+    /// distances to the particle being filtered: `T` words (f32 or f64)
+    /// held in `f64` storage, so that the list needs no precision
+    /// parameter.
+    words: Vec<f64>,
     seen: Vec<usize>,
     /// Candidates tested against the support at the last build.
     tested: usize,
 }
 
+impl ChunkList {
+    /// The indices the offsets cover.
+    fn used(&self) -> &[u32] {
+        &self.indices[..self.offsets.last().map_or(0, |&e| e as usize)]
+    }
+}
+
 impl PartialEq for ChunkList {
     fn eq(&self, other: &Self) -> bool {
-        self.offsets == other.offsets && self.indices == other.indices
+        self.offsets == other.offsets && self.used() == other.used()
     }
 }
 
@@ -59,7 +74,7 @@ impl NeighbourList {
     /// Total number of (ordered) pairs, self-pairs included.
     #[must_use]
     pub fn pairs(&self) -> usize {
-        self.chunks.iter().map(|c| c.indices.len()).sum()
+        self.chunks.iter().map(|c| c.used().len()).sum()
     }
 
     /// Candidate pairs the last build tested against the support (the
@@ -194,6 +209,7 @@ pub fn build<T: Real, const D: usize, X: Executor>(
     let cell_map = &cells;
     let offsets = stencil::<D>();
     let h2 = h * h;
+    let periodic = domain.periodic();
     let grid_ref = &*grid;
     list.len = n;
     list.chunks
@@ -201,7 +217,6 @@ pub fn build<T: Real, const D: usize, X: Executor>(
     exec.for_each(&mut list.chunks, |c, chunk| {
         let range = c * CHUNK..((c + 1) * CHUNK).min(n);
         chunk.offsets.clear();
-        chunk.indices.clear();
         chunk.offsets.push(0);
         chunk.tested = 0;
         let mut cell = None;
@@ -219,43 +234,83 @@ pub fn build<T: Real, const D: usize, X: Executor>(
                         continue;
                     }
                     chunk.seen.push(b);
-                    chunk.candidates.extend_from_slice(
-                        &grid_ref.sorted
-                            [grid_ref.start[b] as usize..grid_ref.start[b + 1] as usize],
-                    );
+                    // A bucket holds a handful of particles: copied one by
+                    // one, not through a library `memmove` per bucket.
+                    let bucket = &grid_ref.sorted
+                        [grid_ref.start[b] as usize..grid_ref.start[b + 1] as usize];
+                    for &j in bucket {
+                        chunk.candidates.push(j);
+                    }
+                }
+                // The cell's candidates' coordinates, gathered once for the
+                // cell's particles (about (h / dx)^D of them) and laid out
+                // axis by axis, so that the distance loop below reads them
+                // in order and runs several candidates a lane. (A particle
+                // is always among its own cell's candidates; the `max(1)`s
+                // only keep an empty set from being a zero chunk size.)
+                let words = axis_words::<T>(&mut chunk.words, (D + 1) * chunk.candidates.len());
+                let len = chunk.candidates.len();
+                for (k, axis) in words[..D * len].chunks_exact_mut(len.max(1)).enumerate() {
+                    for (w, &j) in axis.iter_mut().zip(&chunk.candidates) {
+                        *w = x[j as usize][k];
+                    }
+                }
+            }
+            // The squared distance to each candidate, axis by axis: `((0 +
+            // r_0^2) + r_1^2) + r_2^2`, nalgebra's `norm_squared` of
+            // `Domain::displacement` bit for bit (for D <= 3, which is
+            // `(r_0^2 + r_1^2) + r_2^2`), so the lists are those of a
+            // pair-by-pair test.
+            let xi = x[i];
+            let len = chunk.candidates.len();
+            chunk.tested += len;
+            let words = axis_words::<T>(&mut chunk.words, (D + 1) * len);
+            let (coords, d2) = words.split_at_mut(D * len);
+            d2.fill(T::zero());
+            for (k, axis) in coords.chunks_exact(len.max(1)).enumerate() {
+                let xk = xi[k];
+                if periodic[k] {
+                    for (d, &c) in d2.iter_mut().zip(axis) {
+                        let r = domain.component(k, xk - c);
+                        *d += r * r;
+                    }
+                } else {
+                    for (d, &c) in d2.iter_mut().zip(axis) {
+                        let r = xk - c;
+                        *d += r * r;
+                    }
                 }
             }
             // Branch-free filter: about a third of the candidates are kept,
             // in no predictable pattern, so a conditional push would
             // mispredict on most of them. Write every candidate, advance the
             // end only for those inside h.
-            let xi = x[i];
-            chunk.tested += chunk.candidates.len();
-            let mut end = chunk.indices.len();
-            chunk.indices.resize(end + chunk.candidates.len(), 0);
-            let out = &mut chunk.indices[end..];
+            let mut end = *chunk.offsets.last().unwrap_or(&0) as usize;
+            if chunk.indices.len() < end + len {
+                chunk.indices.resize(end + len, 0);
+            }
+            let out = &mut chunk.indices[end..end + len];
             let mut kept = 0;
-            // The domain is asked once whether an axis wraps, not per pair.
-            if domain.is_periodic() {
-                for &j in &chunk.candidates {
-                    out[kept] = j;
-                    kept +=
-                        usize::from(domain.displacement(&xi, &x[j as usize]).norm_squared() < h2);
-                }
-            } else {
-                for &j in &chunk.candidates {
-                    out[kept] = j;
-                    kept += usize::from(
-                        Domain::open_displacement(&xi, &x[j as usize]).norm_squared() < h2,
-                    );
-                }
+            for (&j, &d) in chunk.candidates.iter().zip(d2.iter()) {
+                out[kept] = j;
+                kept += usize::from(d < h2);
             }
             end += kept;
-            chunk.indices.truncate(end);
             chunk.offsets.push(end as u32);
         }
     });
     list.chunks.truncate(n.div_ceil(CHUNK));
+}
+
+/// The first `len` words of `words` as `T`, growing it where it is
+/// shorter (its contents are scratch, overwritten by the caller).
+#[inline(always)]
+fn axis_words<T: Real>(words: &mut Vec<f64>, len: usize) -> &mut [T] {
+    let need = (len * size_of::<T>()).div_ceil(size_of::<f64>());
+    if words.len() < need {
+        words.resize(need, 0.0);
+    }
+    &mut bytemuck::cast_slice_mut::<f64, T>(&mut words[..need])[..len]
 }
 
 /// Sorts `x` into `grid`'s cells of side at least `h` (count, exclusive

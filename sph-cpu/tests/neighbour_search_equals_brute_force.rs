@@ -102,6 +102,26 @@ fn check<T: Real, const D: usize>(points: &[[f64; D]], h: f64) -> Result<(), Tes
         &mut reused,
     );
     prop_assert_eq!(&reused, &list);
+    prop_assert_eq!(reused.pairs(), list.pairs());
+    prop_assert_eq!(reused.stats(), list.stats());
+    // And the other way: storage holding longer lists than the new build
+    // writes (the filter writes into kept storage without clearing it).
+    let half = &x[..x.len().div_ceil(2)];
+    let fresh = list_of(&Serial, half, h);
+    let mut shrunk = list_of(&Serial, &x, h * T::of(1.5));
+    build(
+        &Serial,
+        &sph_core::Domain::open(),
+        half,
+        h,
+        &mut Grid::default(),
+        &mut shrunk,
+    );
+    prop_assert_eq!(&shrunk, &fresh);
+    prop_assert_eq!(shrunk.pairs(), fresh.pairs());
+    for i in 0..half.len() {
+        prop_assert_eq!(shrunk.of(i), fresh.of(i));
+    }
     Ok(())
 }
 
