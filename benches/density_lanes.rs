@@ -132,6 +132,20 @@ fn density_lanes(c: &mut Criterion) {
             *rho = sum;
         }
     };
+    // List order dealt round eight accumulators (neighbour k to k % 8),
+    // joined in a fixed order: the lanes' order, in scalar code.
+    let split = |out: &mut [f32]| {
+        for (i, rho) in out.iter_mut().enumerate() {
+            let mut acc = [0.0f32; BLOCK];
+            for block in list.of(i).chunks(BLOCK) {
+                for (a, &j) in acc.iter_mut().zip(block) {
+                    let j = j as usize;
+                    *a += m[j] * kernel.w((x[i] - x[j]).norm_squared().sqrt());
+                }
+            }
+            *rho = acc.iter().sum();
+        }
+    };
     let lanes = |out: &mut [f32]| {
         for (c, chunk) in out.chunks_mut(512).enumerate() {
             arch.dispatch(Lanes {
@@ -170,6 +184,9 @@ fn density_lanes(c: &mut Criterion) {
     group.throughput(Throughput::Elements(n as u64));
     group.bench_function(BenchmarkId::new("list-order", n), |bench| {
         bench.iter(|| scalar(&mut a));
+    });
+    group.bench_function(BenchmarkId::new("eight-accumulators", n), |bench| {
+        bench.iter(|| split(&mut a));
     });
     group.bench_function(BenchmarkId::new("pulp-lanes", n), |bench| {
         bench.iter(|| lanes(&mut b));

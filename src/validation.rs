@@ -118,8 +118,12 @@ pub struct SurgeFront {
     pub mean_error: Vec<(String, f64)>,
     /// The simulated (T, Z) at each experimental time.
     pub simulated: Vec<(f64, f64)>,
+    /// The simulated (T, Z) at the [`FRONT_SPEED_SAMPLES`] times evenly
+    /// spaced over [`FRONT_SPEED_WINDOW`], its ends included: the same
+    /// times for every run, whichever series it compares with.
+    pub speed_samples: Vec<(f64, f64)>,
     /// The simulated front's speed dZ/dT over [`FRONT_SPEED_WINDOW`]: the
-    /// least-squares slope of its (T, Z).
+    /// least-squares slope of `speed_samples`.
     pub speed: f64,
     /// Per series: the experiment's front speed over the same window
     /// (least-squares slope of its points there) and the relative error of
@@ -132,6 +136,15 @@ pub struct SurgeFront {
 /// instantaneous release gives, docs/validation.md) to the end of the
 /// data.
 pub const FRONT_SPEED_WINDOW: (f64, f64) = (1.6, 3.0);
+
+/// How many evenly spaced times of [`FRONT_SPEED_WINDOW`] the simulated
+/// front's speed is fitted on. Fitted on the experiments' own times
+/// instead, a run against one series (two of its points fall in the
+/// window) and a run against both (five) measure different slopes of the
+/// same front: the friction run's two-point slope came out above the
+/// free-slip run's five-point one although its front was behind at every
+/// time.
+pub const FRONT_SPEED_SAMPLES: usize = 15;
 
 /// The least-squares slope of `points` (x, y); `NaN` for fewer than two
 /// distinct x.
@@ -149,9 +162,10 @@ pub fn slope(points: &[(f64, f64)]) -> f64 {
 
 /// Runs the dam break `solver` of `scene` (a column of width
 /// `fluid[0].counts[0] * spacing` from x = 0) through Martin & Moyce's times
-/// in `0.8 <= T <= 3` and compares its surge front (more than 4 neighbours
-/// within h) with theirs, position and speed: with the one `series`
-/// named, or with both.
+/// in `0.8 <= T <= 3` (and the [`FRONT_SPEED_SAMPLES`] times of the speed
+/// window) and compares its surge front (more than 4 neighbours within h)
+/// with theirs, position and speed: with the one `series` named, or with
+/// both.
 pub fn surge_front_error(
     solver: &mut dyn Solver<2>,
     scene: &Scene,
@@ -166,11 +180,35 @@ pub fn surge_front_error(
         .filter(|p| (0.8..=3.0).contains(&p.t) && series.is_none_or(|s| s == p.series))
         .collect();
     points.sort_by(|p, q| p.t.total_cmp(&q.t));
+    let (t0, t1) = FRONT_SPEED_WINDOW;
+    let window = |t: f64| (t0..=t1).contains(&t);
+    let last = (FRONT_SPEED_SAMPLES - 1) as f64;
+    let grid: Vec<f64> = (0..FRONT_SPEED_SAMPLES)
+        .map(|k| t0 + (t1 - t0) * k as f64 / last)
+        .collect();
+    // Every time either list asks for, in order: the solver only advances.
+    let mut times: Vec<f64> = points
+        .iter()
+        .map(|p| p.t)
+        .chain(grid.iter().copied())
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    let mut fronts = Vec::with_capacity(times.len());
+    for &t in &times {
+        solver.advance_to(t / scale)?;
+        fronts.push((t, surge_front(&solver.snapshot()?.positions, h, 4) / a));
+    }
+    let front_at = |t: f64| {
+        fronts
+            .iter()
+            .find(|(tf, _)| *tf == t)
+            .map_or(f64::NAN, |&(_, z)| z)
+    };
     let mut errors: Vec<(String, Vec<f64>)> = Vec::new();
     let mut simulated = Vec::new();
     for p in &points {
-        solver.advance_to(p.t / scale)?;
-        let z = surge_front(&solver.snapshot()?.positions, h, 4) / a;
+        let z = front_at(p.t);
         simulated.push((p.t, z));
         let e = (z - p.z).abs() / p.z;
         match errors.iter_mut().find(|(s, _)| *s == p.series) {
@@ -178,15 +216,8 @@ pub fn surge_front_error(
             None => errors.push((p.series.clone(), vec![e])),
         }
     }
-    let (t0, t1) = FRONT_SPEED_WINDOW;
-    let window = |t: f64| (t0..=t1).contains(&t);
-    let speed = slope(
-        &simulated
-            .iter()
-            .copied()
-            .filter(|(t, _)| window(*t))
-            .collect::<Vec<_>>(),
-    );
+    let speed_samples: Vec<(f64, f64)> = grid.iter().map(|&t| (t, front_at(t))).collect();
+    let speed = slope(&speed_samples);
     let speed_error = errors
         .iter()
         .map(|(name, _)| {
@@ -205,6 +236,7 @@ pub fn surge_front_error(
             .map(|(s, e)| (s, e.iter().sum::<f64>() / e.len() as f64))
             .collect(),
         simulated,
+        speed_samples,
         speed,
         speed_error,
     })

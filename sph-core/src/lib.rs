@@ -26,6 +26,7 @@ mod error;
 pub mod geometry;
 pub mod kernels;
 mod landing;
+pub mod lanes;
 pub mod model;
 pub mod probes;
 mod real;

@@ -24,7 +24,16 @@ mod sealed {
 /// assert_eq!(half(3.0_f64).as_f64(), 1.5);
 /// ```
 pub trait Real:
-    RealField + Copy + bytemuck::Pod + Send + Sync + Debug + Display + Default + sealed::Sealed
+    RealField
+    + Copy
+    + bytemuck::Pod
+    + Send
+    + Sync
+    + Debug
+    + Display
+    + Default
+    + crate::lanes::LaneReal
+    + sealed::Sealed
 {
     /// `"f32"` or `"f64"`, as written in scene files and on the command line.
     const NAME: &'static str;

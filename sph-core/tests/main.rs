@@ -6,6 +6,7 @@
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 mod eos_properties;
+mod kernel_lanes;
 mod kernel_properties;
 mod scene_validation;
 mod sdf_properties;

@@ -105,12 +105,10 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         let eos = model.pressure.eos;
         self.exec
             .for_chunks2(&mut self.rho_new, &mut self.p_new, |start, rho, p| {
-                for k in 0..rho.len() {
-                    let i = start + k;
-                    let w = wall.get(i).and_then(Option::as_ref);
-                    rho[k] = physics::density(model, disp, walls, i, nb.of(i), x, m, w);
-                    if let Some(eos) = &eos {
-                        p[k] = eos.pressure(rho[k]);
+                physics::densities(model, disp, walls, start, nb, x, m, wall, rho);
+                if let Some(eos) = &eos {
+                    for (p, &rho) in p.iter_mut().zip(rho.iter()) {
+                        *p = eos.pressure(rho);
                     }
                 }
             });

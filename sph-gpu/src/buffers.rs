@@ -68,6 +68,8 @@ struct DfsphBuffers {
     ap: wgpu::Buffer,
     wall_grad: wgpu::Buffer,
     partials: wgpu::Buffer,
+    best_kr: wgpu::Buffer,
+    best_ap: wgpu::Buffer,
 }
 
 impl DfsphBuffers {
@@ -83,6 +85,8 @@ impl DfsphBuffers {
             ap: zeros(device, "dfsph pressure accelerations", n * 16),
             wall_grad: zeros(device, "dfsph wall gradients", n * 16),
             partials: zeros(device, "partial sums per workgroup", groups * 8),
+            best_kr: zeros(device, "dfsph best stiffnesses and residuals", n * 8),
+            best_ap: zeros(device, "dfsph best pressure accelerations", n * 16),
         }
     }
 }
@@ -315,6 +319,8 @@ impl Buffers {
             Buf::Partials => &self.df.partials,
             Buf::DfPrev => &self.df.prev,
             Buf::Shift => &self.shift,
+            Buf::DfBestKr => &self.df.best_kr,
+            Buf::DfBestAp => &self.df.best_ap,
         }
     }
 }

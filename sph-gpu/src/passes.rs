@@ -91,6 +91,11 @@ pub enum Pass {
     DfStart(u32),
     /// DFSPH: a cold start's zero stiffnesses.
     DfStartCommit,
+    /// DFSPH: the latest check's guard action (the iterate kept as the
+    /// best, or the solve restarted from it).
+    DfGuard,
+    /// DFSPH: the best iterate restored where the solve ended elsewhere.
+    DfRestore,
     /// DFSPH: the relaxed, projected Jacobi update.
     DfJacobi,
     /// DFSPH: the divergence-free velocities, then the non-pressure
@@ -147,6 +152,8 @@ impl Pass {
             Pass::DfResidual => file!("dfsph/residual.wgsl"),
             Pass::DfStart(_) => file!("dfsph/start.wgsl"),
             Pass::DfStartCommit => file!("dfsph/start_commit.wgsl"),
+            Pass::DfGuard => file!("dfsph/guard.wgsl"),
+            Pass::DfRestore => file!("dfsph/restore.wgsl"),
             Pass::DfJacobi => file!("dfsph/jacobi.wgsl"),
             Pass::DfDivergenceFinish => file!("dfsph/divergence_finish.wgsl"),
             Pass::DfDensityFinish => file!("dfsph/density_finish.wgsl"),
@@ -256,11 +263,16 @@ pub enum Buf {
     /// density's correction) at `2 i` and the velocity's correction at `2 i
     /// + 1`.
     Shift,
+    /// DFSPH: the solve's best iterate's stiffness and residual (vec2 per
+    /// particle; `dfsph::guard`).
+    DfBestKr,
+    /// DFSPH: the best iterate's pressure accelerations (vec4).
+    DfBestAp,
 }
 
 impl Buf {
     /// Every buffer, in binding order.
-    pub const ALL: [Buf; 32] = [
+    pub const ALL: [Buf; 34] = [
         Buf::Params,
         Buf::Status,
         Buf::Table,
@@ -293,6 +305,8 @@ impl Buf {
         Buf::Partials,
         Buf::DfPrev,
         Buf::Shift,
+        Buf::DfBestKr,
+        Buf::DfBestAp,
     ];
 
     /// The binding number every pass declares this buffer at.

@@ -65,6 +65,10 @@ const MODULES: &[(&str, &str)] = &[
         include_str!("../shaders/common/lists.wgsl"),
     ),
     (
+        "common/lanes.wgsl",
+        include_str!("../shaders/common/lanes.wgsl"),
+    ),
+    (
         "common/kernels.wgsl",
         include_str!("../shaders/common/kernels.wgsl"),
     ),

@@ -102,13 +102,29 @@ pub const MAX_DIFFUSION: usize = 48;
 /// DFSPH, with a centred source (`Model::dfsph_source_centred`): the
 /// solve's source's mass-weighted mean (f32 bits).
 pub const DF_MEAN: usize = 49;
+/// DFSPH: the solve's lowest error yet (f32 bits; `dfsph::guard`).
+pub const DF_BEST: usize = 50;
+/// DFSPH: what the latest check asks of the next guard pass: nothing,
+/// [`GUARD_KEEP`] or [`GUARD_RESTART`].
+pub const DF_ACTION: usize = 51;
+/// DFSPH: the iteration the Chebyshev recurrence counts from (the solve's
+/// start, or its latest restart).
+pub const DF_CHEBYSHEV_FROM: usize = 52;
+/// DFSPH: 1 where the solve just done ended short of its tolerance on an
+/// iterate worse than its best (the restore pass restores the best).
+pub const DF_RESTORE: usize = 53;
 /// Words before the dt log.
-pub const WORDS: usize = 52;
+pub const WORDS: usize = 54;
 /// Most steps in one batch; the dt of completed step `k` is word
 /// `WORDS + k`.
 pub const MAX_BATCH: usize = 64;
 /// Words in the status buffer.
 pub const LEN: usize = WORDS + MAX_BATCH;
+
+/// [`DF_ACTION`]: the iterate is the solve's best, to be kept.
+pub const GUARD_KEEP: u32 = 1;
+/// [`DF_ACTION`]: the solve restarts from its best.
+pub const GUARD_RESTART: u32 = 2;
 
 /// [`FAIL`] when no particle failed.
 pub const NO_FAILURE: u32 = u32::MAX;
@@ -173,6 +189,12 @@ pub fn named() -> Vec<(&'static str, u64)> {
         ("S_GROUP_MOST", GROUP_MOST as u64),
         ("S_MAX_DIFFUSION", MAX_DIFFUSION as u64),
         ("S_DF_MEAN", DF_MEAN as u64),
+        ("S_DF_BEST", DF_BEST as u64),
+        ("S_DF_ACTION", DF_ACTION as u64),
+        ("S_DF_CHEBYSHEV_FROM", DF_CHEBYSHEV_FROM as u64),
+        ("S_DF_RESTORE", DF_RESTORE as u64),
+        ("GUARD_KEEP", u64::from(GUARD_KEEP)),
+        ("GUARD_RESTART", u64::from(GUARD_RESTART)),
         ("S_WORDS", WORDS as u64),
         ("NO_FAILURE", u64::from(NO_FAILURE)),
         ("HALT_FAILED", u64::from(HALT_FAILED)),

@@ -4,6 +4,7 @@ use super::{
     CubicSpline, Kernel, KernelKind, KernelLaplacian, Poly6, Spiky, Viscosity, WendlandC2,
 };
 use crate::Real;
+use crate::lanes::{Lanes, Simd};
 
 /// Any kernel, chosen by [`KernelKind`] at run time. The match per call is
 /// predictable (the same arm every time) and costs little next to the
@@ -93,6 +94,10 @@ impl<T: Real, const D: usize> Kernel<T, D> for AnyKernel<T, D> {
     fn w(&self, r: T) -> T {
         dispatch!(self, k => k.w(r), [Spiky, Poly6, Viscosity, CubicSpline, WendlandC2])
     }
+    #[inline(always)]
+    fn w_lanes<S: Simd>(&self, l: Lanes<S, T>, r: T::V<S>) -> T::V<S> {
+        dispatch!(self, k => k.w_lanes(l, r), [Spiky, Poly6, Viscosity, CubicSpline, WendlandC2])
+    }
     #[inline]
     fn dw_dr(&self, r: T) -> T {
         dispatch!(self, k => k.dw_dr(r), [Spiky, Poly6, Viscosity, CubicSpline, WendlandC2])
@@ -100,6 +105,10 @@ impl<T: Real, const D: usize> Kernel<T, D> for AnyKernel<T, D> {
     #[inline]
     fn grad_factor(&self, r: T) -> T {
         dispatch!(self, k => k.grad_factor(r), [Spiky, Poly6, Viscosity, CubicSpline, WendlandC2])
+    }
+    #[inline(always)]
+    fn grad_factor_lanes<S: Simd>(&self, l: Lanes<S, T>, r: T::V<S>) -> T::V<S> {
+        dispatch!(self, k => k.grad_factor_lanes(l, r), [Spiky, Poly6, Viscosity, CubicSpline, WendlandC2])
     }
 }
 

@@ -4,6 +4,7 @@ use super::kernel::{Kernel, KernelLaplacian};
 use super::scale::Scale;
 use crate::Real;
 use crate::constants::CUBIC_SPLINE;
+use crate::lanes::{Lanes, Simd};
 
 /// The cubic B-spline kernel of Monaghan (1992), "Smoothed particle
 /// hydrodynamics", written with support h (q = r / h in [0, 1]):
@@ -42,6 +43,34 @@ impl<T: Real, const D: usize> Kernel<T, D> for CubicSpline<T, D> {
             let a = T::one() - q;
             self.s.w * T::of(2.0) * a * a * a
         }
+    }
+
+    #[inline(always)]
+    fn w_lanes<S: Simd>(&self, l: Lanes<S, T>, r: T::V<S>) -> T::V<S> {
+        let (q, inside) = self.s.inside_lanes(l, r);
+        let (one, w) = (l.splat(T::one()), l.splat(self.s.w));
+        let q2 = l.mul(q, q);
+        let near = l.mul(
+            w,
+            l.add(l.mul(l.splat(T::of(6.0)), l.sub(l.mul(q2, q), q2)), one),
+        );
+        let a = l.sub(one, q);
+        let far = l.mul(l.mul(l.mul(l.mul(w, l.splat(T::of(2.0))), a), a), a);
+        let inner = l.less_equal(q, l.splat(T::of(0.5)));
+        l.select(inside, l.select(inner, near, far), l.splat(T::zero()))
+    }
+
+    #[inline(always)]
+    fn grad_factor_lanes<S: Simd>(&self, l: Lanes<S, T>, r: T::V<S>) -> T::V<S> {
+        let (q, inside) = self.s.inside_lanes(l, r);
+        let near = l.mul(
+            l.splat(self.s.l * T::of(6.0)),
+            l.sub(l.mul(l.splat(T::of(3.0)), q), l.splat(T::of(2.0))),
+        );
+        let a = l.sub(l.splat(T::one()), q);
+        let far = l.div(l.mul(l.mul(l.splat(-self.s.l * T::of(6.0)), a), a), q);
+        let inner = l.less_equal(q, l.splat(T::of(0.5)));
+        l.select(inside, l.select(inner, near, far), l.splat(T::zero()))
     }
 
     #[inline]

@@ -1,6 +1,7 @@
 //! The kernel traits.
 
 use crate::Real;
+use crate::lanes::{Lanes, Simd};
 use nalgebra::SVector;
 use std::fmt::Debug;
 
@@ -28,6 +29,16 @@ pub trait Kernel<T: Real, const D: usize>: Copy + Debug + Send + Sync {
     /// W at distance `r >= 0`.
     fn w(&self, r: T) -> T;
 
+    /// [`w`](Self::w) lane by lane under the instruction set `S`: bitwise
+    /// `w`'s values (the same operations in the same order, the support
+    /// test as a mask; tested for every kernel by
+    /// `sph-core/tests/kernel_lanes.rs`). The default calls `w` on each
+    /// lane; kernels with a polynomial form override it.
+    #[inline(always)]
+    fn w_lanes<S: Simd>(&self, l: Lanes<S, T>, r: T::V<S>) -> T::V<S> {
+        l.each(r, |r| self.w(r))
+    }
+
     /// The radial derivative dW/dr at distance `r >= 0`.
     fn dw_dr(&self, r: T) -> T;
 
@@ -43,6 +54,14 @@ pub trait Kernel<T: Real, const D: usize>: Copy + Debug + Send + Sync {
         } else {
             T::zero()
         }
+    }
+
+    /// [`grad_factor`](Self::grad_factor) lane by lane under `S`, bitwise
+    /// its values as [`w_lanes`](Self::w_lanes) is `w`'s. The default calls
+    /// `grad_factor` on each lane.
+    #[inline(always)]
+    fn grad_factor_lanes<S: Simd>(&self, l: Lanes<S, T>, r: T::V<S>) -> T::V<S> {
+        l.each(r, |r| self.grad_factor(r))
     }
 
     /// The gradient of W with respect to the first point, at offset

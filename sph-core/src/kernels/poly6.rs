@@ -4,6 +4,7 @@ use super::kernel::{Kernel, KernelLaplacian};
 use super::scale::Scale;
 use crate::Real;
 use crate::constants::POLY6;
+use crate::lanes::{Lanes, Simd};
 
 /// The poly6 kernel of Mueller et al. (2003), their density kernel:
 /// `W = sigma_D / h^D (1 - q^2)^3`, `sigma_2 = 4/pi`, `sigma_3 = 315/(64 pi)`.
@@ -35,6 +36,22 @@ impl<T: Real, const D: usize> Kernel<T, D> for Poly6<T, D> {
         };
         let a = T::one() - q * q;
         self.s.w * a * a * a
+    }
+
+    #[inline(always)]
+    fn w_lanes<S: Simd>(&self, l: Lanes<S, T>, r: T::V<S>) -> T::V<S> {
+        let (q, inside) = self.s.inside_lanes(l, r);
+        let a = l.sub(l.splat(T::one()), l.mul(q, q));
+        let w = l.mul(l.mul(l.mul(l.splat(self.s.w), a), a), a);
+        l.select(inside, w, l.splat(T::zero()))
+    }
+
+    #[inline(always)]
+    fn grad_factor_lanes<S: Simd>(&self, l: Lanes<S, T>, r: T::V<S>) -> T::V<S> {
+        let (q, inside) = self.s.inside_lanes(l, r);
+        let a = l.sub(l.splat(T::one()), l.mul(q, q));
+        let g = l.mul(l.mul(l.splat(-T::of(6.0) * self.s.l), a), a);
+        l.select(inside, g, l.splat(T::zero()))
     }
 
     #[inline]

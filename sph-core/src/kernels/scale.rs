@@ -2,6 +2,7 @@
 
 use crate::Real;
 use crate::constants::{Normalisation, assert_dimension};
+use crate::lanes::{Lanes, Simd};
 
 /// `sigma / h^D`, `sigma / h^(D+1)` and `sigma / h^(D+2)` for one kernel and
 /// one h, formed in `f64` and then rounded, so that extreme h do not
@@ -54,6 +55,18 @@ impl<T: Real> Scale<T> {
                 hf,
             ))
         }
+    }
+
+    /// [`inside`](Self::inside) by lanes: `q` and the mask of the lanes
+    /// inside the support (the same comparisons).
+    #[inline(always)]
+    pub fn inside_lanes<S: Simd>(&self, l: Lanes<S, T>, r: T::V<S>) -> (T::V<S>, T::M<S>) {
+        let q = l.mul(r, l.splat(self.inv_h));
+        let inside = l.and(
+            l.less_than(r, l.splat(self.h)),
+            l.less_than(q, l.splat(T::one())),
+        );
+        (q, inside)
     }
 
     /// `Some(q)` strictly inside the support, `None` for `r >= h` (tested

@@ -4,6 +4,7 @@ use super::kernel::Kernel;
 use super::scale::Scale;
 use crate::Real;
 use crate::constants::SPIKY;
+use crate::lanes::{Lanes, Simd};
 
 /// The spiky kernel of Desbrun & Gascuel (1996), as used by Mueller et al.
 /// (2003) for the pressure gradient: `W = sigma_D / h^D (1 - r/h)^3`, with
@@ -37,6 +38,14 @@ impl<T: Real, const D: usize> Kernel<T, D> for Spiky<T, D> {
         };
         let a = T::one() - q;
         self.s.w * a * a * a
+    }
+
+    #[inline(always)]
+    fn w_lanes<S: Simd>(&self, l: Lanes<S, T>, r: T::V<S>) -> T::V<S> {
+        let (q, inside) = self.s.inside_lanes(l, r);
+        let a = l.sub(l.splat(T::one()), q);
+        let w = l.mul(l.mul(l.mul(l.splat(self.s.w), a), a), a);
+        l.select(inside, w, l.splat(T::zero()))
     }
 
     #[inline]

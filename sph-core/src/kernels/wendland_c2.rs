@@ -4,6 +4,7 @@ use super::kernel::{Kernel, KernelLaplacian};
 use super::scale::Scale;
 use crate::Real;
 use crate::constants::WENDLAND_C2;
+use crate::lanes::{Lanes, Simd};
 
 /// The Wendland C2 kernel (Wendland 1995, "Piecewise polynomial, positive
 /// definite and compactly supported radial functions of minimal degree"),
@@ -38,6 +39,27 @@ impl<T: Real, const D: usize> Kernel<T, D> for WendlandC2<T, D> {
         let a = T::one() - q;
         let a2 = a * a;
         self.s.w * a2 * a2 * (T::one() + T::of(4.0) * q)
+    }
+
+    #[inline(always)]
+    fn w_lanes<S: Simd>(&self, l: Lanes<S, T>, r: T::V<S>) -> T::V<S> {
+        let (q, inside) = self.s.inside_lanes(l, r);
+        let a = l.sub(l.splat(T::one()), q);
+        let a2 = l.mul(a, a);
+        let w = l.mul(
+            l.mul(l.mul(l.splat(self.s.w), a2), a2),
+            l.add(l.splat(T::one()), l.mul(l.splat(T::of(4.0)), q)),
+        );
+        l.select(inside, w, l.splat(T::zero()))
+    }
+
+    #[inline(always)]
+    fn grad_factor_lanes<S: Simd>(&self, l: Lanes<S, T>, r: T::V<S>) -> T::V<S> {
+        let (q, inside) = self.s.inside_lanes(l, r);
+        let a = l.sub(l.splat(T::one()), q);
+        let c = l.splat(-self.s.l * T::of(20.0));
+        let g = l.mul(l.mul(l.mul(c, a), a), a);
+        l.select(inside, g, l.splat(T::zero()))
     }
 
     #[inline]

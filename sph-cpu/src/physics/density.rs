@@ -1,14 +1,17 @@
 //! Density: by summation, and the continuity equation's rate.
 
 use super::pairs::for_each_pair;
+use crate::neighbour_search::NeighbourList;
 use nalgebra::SVector;
 use sph_boundaries::{WallSample, Walls};
 use sph_core::kernels::{Kernel, KernelVisitor};
+use sph_core::lanes::{Arch, BLOCK, Lanes, Scalar, Simd, WithSimd, join};
 use sph_core::model::{Continuity, Model};
 use sph_core::{Displace, Real};
 
 /// `rho_i = sum_j m_j W(|x_i - x_j|)` over the neighbours (i itself
-/// included), plus the wall's share when the boundary model has one.
+/// included), plus the wall's share when the boundary model has one: one
+/// particle's [`densities`].
 #[inline]
 #[allow(clippy::too_many_arguments)] // the particle state, split by field
 pub fn density<T: Real, const D: usize, P: Displace<T, D>>(
@@ -21,25 +24,86 @@ pub fn density<T: Real, const D: usize, P: Displace<T, D>>(
     m: &[T],
     wall: Option<&WallSample<T, D>>,
 ) -> T {
-    summed(model, disp, walls, i, neighbours, x, m, wall)
+    let mut rho = [T::zero()];
+    let sum = Sum {
+        disp,
+        start: i,
+        lists: |_| neighbours,
+        x,
+        m,
+    };
+    sum.into(model, &mut rho);
+    rho[0] + wall.map_or(T::zero(), |s| walls.density(s))
 }
 
-/// The summed density with each mass weighted by `weight` (the relaxation
-/// scheme's `sum_j m_j s_j W_ij`), plus the wall's share.
+/// The summed densities of particles `start..start + rho.len()` into
+/// `rho`: each `sum_j m_j W(|x_i - x_j|)` over its neighbours in `lists`
+/// (i itself included), by lanes ([`sph_core::lanes`]: neighbour `k` of a
+/// list adds to partial sum `k % BLOCK`, the partials joined in order), plus
+/// the walls' share where `wall` has a sample.
 #[inline]
 #[allow(clippy::too_many_arguments)] // the particle state, split by field
-pub fn weighted_density<T: Real, const D: usize, P: Displace<T, D>>(
+pub fn densities<T: Real, const D: usize, P: Displace<T, D>>(
     model: &Model<T, D>,
     disp: P,
     walls: &Walls<T, D>,
-    i: usize,
-    neighbours: &[u32],
+    start: usize,
+    lists: &NeighbourList,
     x: &[SVector<T, D>],
     m: &[T],
-    weight: &[T],
-    wall: Option<&WallSample<T, D>>,
-) -> T {
-    summed(model, disp, walls, i, neighbours, x, (m, weight), wall)
+    wall: &[Option<WallSample<T, D>>],
+    rho: &mut [T],
+) {
+    let sum = Sum {
+        disp,
+        start,
+        lists: |i| lists.of(i),
+        x,
+        m,
+    };
+    sum.into(model, rho);
+    add_walls(walls, start, wall, rho);
+}
+
+/// [`densities`] with each mass weighted by `weight` (the relaxation
+/// scheme's `sum_j m_j s_j W_ij`), plus the walls' share.
+#[inline]
+#[allow(clippy::too_many_arguments)] // the particle state, split by field
+pub fn weighted_densities<T: Real, const D: usize, P: Displace<T, D>>(
+    model: &Model<T, D>,
+    disp: P,
+    walls: &Walls<T, D>,
+    start: usize,
+    lists: &NeighbourList,
+    x: &[SVector<T, D>],
+    (m, weight): (&[T], &[T]),
+    wall: &[Option<WallSample<T, D>>],
+    rho: &mut [T],
+) {
+    let sum = Sum {
+        disp,
+        start,
+        lists: |i| lists.of(i),
+        x,
+        m: (m, weight),
+    };
+    sum.into(model, rho);
+    add_walls(walls, start, wall, rho);
+}
+
+/// The density-map walls' share added to `rho` (particles from `start`).
+#[inline]
+fn add_walls<T: Real, const D: usize>(
+    walls: &Walls<T, D>,
+    start: usize,
+    wall: &[Option<WallSample<T, D>>],
+    rho: &mut [T],
+) {
+    for (k, r) in rho.iter_mut().enumerate() {
+        if let Some(s) = wall.get(start + k).and_then(Option::as_ref) {
+            *r += walls.density(s);
+        }
+    }
 }
 
 /// The mass particle `j` contributes to a density sum.
@@ -62,51 +126,130 @@ impl<T: Real> MassOf<T> for (&[T], &[T]) {
     }
 }
 
-#[inline(always)]
-#[allow(clippy::too_many_arguments)] // the particle state, split by field
-fn summed<T: Real, const D: usize, P: Displace<T, D>, M: MassOf<T>>(
-    model: &Model<T, D>,
+/// The fluid part of the sums of particles from `start`: their lists,
+/// positions and masses.
+#[derive(Clone, Copy)]
+struct Sum<'a, T: Real, const D: usize, P, L, M> {
     disp: P,
-    walls: &Walls<T, D>,
-    i: usize,
-    neighbours: &[u32],
-    x: &[SVector<T, D>],
-    m: M,
-    wall: Option<&WallSample<T, D>>,
-) -> T {
-    let mut rho = model.density.kernel.visit(Sum {
-        disp,
-        i,
-        neighbours,
-        x,
-        m,
-    });
-    if let Some(s) = wall {
-        rho += walls.density(s);
-    }
-    rho
-}
-
-/// The fluid part of the sum, monomorphised per kernel.
-struct Sum<'a, T: Real, const D: usize, P, M> {
-    disp: P,
-    i: usize,
-    neighbours: &'a [u32],
+    start: usize,
+    lists: L,
     x: &'a [SVector<T, D>],
     m: M,
 }
 
-impl<T: Real, const D: usize, P: Displace<T, D>, M: MassOf<T>> KernelVisitor<T, D>
-    for Sum<'_, T, D, P, M>
+impl<'a, T, const D: usize, P, L, M> Sum<'a, T, D, P, L, M>
+where
+    T: Real,
+    P: Displace<T, D>,
+    L: Fn(usize) -> &'a [u32] + Copy,
+    M: MassOf<T>,
 {
-    type Output = T;
+    /// The sums into `out`, the kernel matched once and the instruction
+    /// set chosen once for all of them.
     #[inline]
-    fn visit<K: Kernel<T, D>>(self, kernel: &K) -> T {
-        let mut rho = T::zero();
-        for_each_pair(self.disp, self.x[self.i], self.neighbours, self.x, |p| {
-            rho += self.m.mass(p.j) * kernel.w(p.d2.sqrt());
+    fn into(self, model: &Model<T, D>, out: &mut [T]) {
+        model.density.kernel.visit(ByKernel { sum: self, out });
+    }
+}
+
+/// [`Sum::into`] with the concrete kernel.
+struct ByKernel<'a, 'o, T: Real, const D: usize, P, L, M> {
+    sum: Sum<'a, T, D, P, L, M>,
+    out: &'o mut [T],
+}
+
+impl<'a, T, const D: usize, P, L, M> KernelVisitor<T, D> for ByKernel<'a, '_, T, D, P, L, M>
+where
+    T: Real,
+    P: Displace<T, D>,
+    L: Fn(usize) -> &'a [u32] + Copy,
+    M: MassOf<T>,
+{
+    type Output = ();
+    #[inline]
+    fn visit<K: Kernel<T, D>>(self, kernel: &K) {
+        Arch::new().dispatch(ByLanes {
+            sum: self.sum,
+            kernel,
+            out: self.out,
         });
-        rho
+    }
+}
+
+/// [`Sum::into`] under the instruction set pulp dispatches to.
+struct ByLanes<'a, 'o, 'k, T: Real, const D: usize, P, L, M, K> {
+    sum: Sum<'a, T, D, P, L, M>,
+    kernel: &'k K,
+    out: &'o mut [T],
+}
+
+impl<'a, T, const D: usize, P, L, M, K> WithSimd for ByLanes<'a, '_, '_, T, D, P, L, M, K>
+where
+    T: Real,
+    P: Displace<T, D>,
+    L: Fn(usize) -> &'a [u32] + Copy,
+    M: MassOf<T>,
+    K: Kernel<T, D>,
+{
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let l = Lanes::<S, T>::new(simd);
+        match l.per_block() {
+            Some(vectors) => self.run(l, vectors),
+            None => self.run(Lanes::<Scalar, T>::new(Scalar::new()), BLOCK),
+        }
+    }
+}
+
+impl<'a, T, const D: usize, P, L, M, K> ByLanes<'a, '_, '_, T, D, P, L, M, K>
+where
+    T: Real,
+    P: Displace<T, D>,
+    L: Fn(usize) -> &'a [u32] + Copy,
+    M: MassOf<T>,
+    K: Kernel<T, D>,
+{
+    /// The sums with `vectors` vectors of `l` to a block: each block's
+    /// squared distances and masses gathered in list order (the
+    /// displacements through the domain's wrap, as [`for_each_pair`]
+    /// forms them), then roots, kernel values and products by lanes. A
+    /// short block's missing neighbours have mass 0: they add +0.
+    #[inline(always)]
+    fn run<S: Simd>(self, l: Lanes<S, T>, vectors: usize) {
+        let Sum {
+            disp,
+            start,
+            lists,
+            x,
+            m,
+        } = self.sum;
+        let w = l.width();
+        let zero = l.splat(T::zero());
+        for (k, out) in self.out.iter_mut().enumerate() {
+            let i = start + k;
+            let xi = x[i];
+            let mut acc = [zero; BLOCK];
+            let (mut d2, mut mass) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
+            for block in lists(i).chunks(BLOCK) {
+                for (b, &j) in block.iter().enumerate() {
+                    let j = j as usize;
+                    d2[b] = disp.displacement(&xi, &x[j]).norm_squared();
+                    mass[b] = m.mass(j);
+                }
+                mass[block.len()..].fill(T::zero());
+                for (v, a) in acc.iter_mut().enumerate().take(vectors) {
+                    let lanes = v * w..(v + 1) * w;
+                    let wij = self.kernel.w_lanes(l, l.sqrt(l.load(&d2[lanes.clone()])));
+                    *a = l.add(*a, l.mul(l.load(&mass[lanes]), wij));
+                }
+            }
+            let mut partials = [T::zero(); BLOCK];
+            for (v, a) in acc.iter().enumerate().take(vectors) {
+                l.store(*a, &mut partials[v * w..(v + 1) * w]);
+            }
+            *out = join(&partials);
+        }
     }
 }
 

@@ -7,7 +7,7 @@ mod forces;
 mod pairs;
 mod shifting;
 
-pub use density::{density, density_rate, weighted_density};
+pub use density::{densities, density, density_rate, weighted_densities};
 pub use forces::{
     Own, State, pressure_acceleration, pressure_pair, viscosity_acceleration, viscosity_pair,
 };

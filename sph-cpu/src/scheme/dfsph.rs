@@ -218,6 +218,20 @@ pub(crate) struct DfsphWork<T, const D: usize> {
     /// iterations in a row raised it.
     pub previous: f64,
     pub rises: u32,
+    /// The solve's lowest error yet, and its stiffnesses (the start's at
+    /// worst): what a growing solve restarts from ([`guard`]) and what an
+    /// unconverged one ends with ([`finish`]).
+    pub best_error: f64,
+    pub best: Vec<T>,
+    /// The iteration the Chebyshev recurrence counts from: the solve's
+    /// start, or its latest restart from the best iterate.
+    pub chebyshev_from: u32,
+    /// What the latest guarded iteration did: kept a new best, or
+    /// restarted from the best (one more apply); and whether the latest
+    /// finish restored the best (one more apply). For the work models.
+    pub kept: bool,
+    pub restarted: bool,
+    pub restored: bool,
     /// The reports of the latest step: divergence, density.
     pub reports: [SolveReport; 2],
     /// The iterate before the latest Jacobi sweep (the Chebyshev
@@ -403,6 +417,7 @@ fn density_and_factors<T: Real, const D: usize, X: Executor>(
         work.source.resize(n, T::zero());
         work.kappa.resize(n, T::zero());
         work.prev.resize(n, T::zero());
+        work.best.resize(n, T::zero());
         work.ap.resize(n, SVector::zeros());
         work.r.resize(n, T::zero());
         let rho = if continuity {
@@ -775,6 +790,8 @@ fn start<T: Real, const D: usize, X: Executor>(
     s.current.residual = start_error;
     s.dfsph.previous = start_error;
     s.dfsph.rises = 0;
+    s.dfsph.chebyshev_from = 0;
+    keep_best(s, start_error);
     s.dfsph.reports[report_slot(solve)] = SolveReport {
         cold_error: cold,
         start_error,
@@ -819,7 +836,7 @@ fn jacobi_update<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
     let k = s.dfsph.reports[report_slot(s.dfsph.solve)].iterations;
-    sweep(s, chebyshev_weight(k));
+    sweep(s, chebyshev_weight(k - s.dfsph.chebyshev_from.min(k)));
     Ok(())
 }
 
@@ -870,7 +887,7 @@ fn apply_stage<T: Real, const D: usize, X: Executor>(
     s: &mut CpuSolver<T, D, X>,
 ) -> Result<(), SolverError> {
     apply(s);
-    let error = solve_error(s);
+    let error = guard(s, solve_error(s));
     watch_growth(s, error);
     s.current.residual = error;
     let slot = report_slot(s.dfsph.solve);
@@ -879,6 +896,67 @@ fn apply_stage<T: Real, const D: usize, X: Executor>(
     report.error = error;
     check_diverged(s, error)
 }
+
+/// Keeps the stiffnesses under way, of error `error`, as the solve's best.
+fn keep_best<T: Real, const D: usize, X: Executor>(s: &mut CpuSolver<T, D, X>, error: f64) {
+    let work = &mut s.dfsph;
+    work.best_error = error;
+    let kappa = &work.kappa;
+    s.exec.for_chunks(&mut work.best, |start, b| {
+        b.copy_from_slice(&kappa[start..start + b.len()]);
+    });
+}
+
+/// Guards a sweep's iterate of error `error` against growth: keeps it
+/// where it is the solve's best; where its error is finite but beyond
+/// [`GROWN`] times the best, restarts from the best (its stiffnesses
+/// applied again), at half the relaxation and with the Chebyshev
+/// recurrence from its first weight. Returns the error of the iterate now
+/// held. A non-finite error is left to [`check_diverged`].
+///
+/// The rises of [`watch_growth`] catch a mode that grows steadily; an
+/// iterate can also grow tenfold in two or three sweeps, where the flow's
+/// impact changes the operator faster than the one power iteration a step
+/// follows it, or the active set changes under the Chebyshev weights.
+/// Without the guard, the Lobovsky dam break at H/80
+/// (dam-break-lobovsky-dfsph with 160 x 80 particles, rayon f64) failed
+/// at step 882 (its density solve's error grown to 1.3e3), and at H/40
+/// the error of a solve stopped at its most iterations was carried into
+/// the next step, which diverged. With it both run to their end: 52
+/// restarts in 1,277 steps at H/40, 258 in 2,067 at H/80, 25 in 1,501
+/// on bowl-3d-dfsph; none on dam-break-2d-dfsph or hydrostatic-2d-dfsph,
+/// one on taylor-green-2d-dfsph. The GPU's check pass decides alike and
+/// its guard pass copies (`shaders/dfsph/guard.wgsl`).
+pub(super) fn guard<T: Real, const D: usize, X: Executor>(
+    s: &mut CpuSolver<T, D, X>,
+    error: f64,
+) -> f64 {
+    s.dfsph.kept = false;
+    s.dfsph.restarted = false;
+    if error < s.dfsph.best_error {
+        keep_best(s, error);
+        s.dfsph.kept = true;
+        return error;
+    }
+    if !error.is_finite() || error <= GROWN * s.dfsph.best_error {
+        return error;
+    }
+    let work = &mut s.dfsph;
+    work.kappa.clone_from(&work.best);
+    work.prev.clone_from(&work.best);
+    work.omega *= 0.5;
+    work.chebyshev_from = work.reports[report_slot(work.solve)].iterations + 1;
+    work.rises = 0;
+    work.restarted = true;
+    apply(s);
+    let error = solve_error(s);
+    s.dfsph.previous = error;
+    error
+}
+
+/// An iterate whose error is this many times the solve's best restarts it
+/// from the best (the guard of each Jacobi iterate).
+pub const GROWN: f64 = 10.0;
 
 /// Halves the Jacobi relaxation when the error has risen [`RISES`]
 /// iterations in a row: the eigenvalue estimate behind it is one power
@@ -943,12 +1021,23 @@ fn tolerance(cfg: &Dfsph, solve: Solve) -> f64 {
     }
 }
 
-/// Closes the solve under way: its report, and its stiffnesses carried
-/// (times `scale`) to the next step.
+/// Closes the solve under way: the best iterate restored where the solve
+/// stopped short of its tolerance on a worse one, its report, and its
+/// stiffnesses carried (times `scale`) to the next step.
 fn finish<T: Real, const D: usize, X: Executor>(s: &mut CpuSolver<T, D, X>, scale: T) {
     let n = s.x.len();
     let solve = s.dfsph.solve;
     let tol = tolerance(&settings(&s.model), solve);
+    // Only a solve that ends short of its tolerance: a converged one ends
+    // on its last iterate (within the tolerance, whichever is lower), so
+    // that no rounding of a converged error decides its stiffnesses.
+    s.dfsph.restored = s.current.residual > tol && s.dfsph.best_error < s.current.residual;
+    if s.dfsph.restored {
+        let work = &mut s.dfsph;
+        work.kappa.clone_from(&work.best);
+        apply(s);
+        s.current.residual = s.dfsph.best_error;
+    }
     let report = &mut s.dfsph.reports[report_slot(solve)];
     report.error = s.current.residual;
     report.converged = report.error <= tol;
@@ -1351,6 +1440,63 @@ mod tests {
         assert_eq!(
             chebyshev_weight(CHEBYSHEV_STEPS),
             chebyshev_weight(10 * CHEBYSHEV_STEPS)
+        );
+    }
+
+    #[test]
+    fn a_solve_whose_relaxation_is_too_large_restarts_from_its_best() {
+        // The tank's first density solve at four times the estimated
+        // relaxation (omega lambda about 7, where a sweep converges below
+        // 2): unguarded, the sweeps grow the error past ten times its
+        // start; guarded, the solve restarts from its best at half the
+        // relaxation until it contracts, never holds an iterate worse than
+        // GROWN times its best, and ends no worse than it started.
+        let started = || {
+            let mut s = prepared();
+            run_until(&mut s, "density source");
+            s.dfsph.omega *= 4.0;
+            s
+        };
+        let mut s = started();
+        let start = solve_error(&s);
+        let mut worst = start;
+        for k in 0..200 {
+            sweep(&mut s, chebyshev_weight(k));
+            apply(&mut s);
+            worst = worst.max(solve_error(&s));
+        }
+        assert!(
+            worst > GROWN * start,
+            "unguarded: worst {worst:e}, start {start:e}"
+        );
+
+        let mut s = started();
+        let omega = s.dfsph.omega;
+        let mut seen = start;
+        for _ in 0..200 {
+            jacobi_update(&mut s).unwrap_or_else(|e| panic!("{e}"));
+            apply_stage(&mut s).unwrap_or_else(|e| panic!("{e}"));
+            let error = s.current.residual;
+            assert!(error <= GROWN * seen, "held {error:e}, best {seen:e}");
+            seen = seen.min(error);
+        }
+        assert!(
+            s.dfsph.omega <= omega / 4.0,
+            "omega {} from {omega}",
+            s.dfsph.omega
+        );
+        finish(&mut s, 1.0);
+        let report = s.dfsph.reports[1];
+        assert!(
+            report.error <= start,
+            "ended at {:e}, started at {start:e}",
+            report.error
+        );
+        assert_eq!(report.error, seen);
+        assert_eq!(
+            solve_error(&s),
+            seen,
+            "the best iterate's residual is the one held"
         );
     }
 

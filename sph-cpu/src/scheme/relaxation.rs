@@ -70,11 +70,7 @@ fn weighted_density_with<T: Real, const D: usize, X: Executor, P: Displace<T, D>
     let (model, walls) = (&s.model, &s.walls);
     let (x, m, w, nb, wall) = (&s.x, &s.m, &s.carried, &s.neighbours, &s.wall);
     s.exec.for_chunks(&mut s.rho_new, |start, rho| {
-        for (k, r) in rho.iter_mut().enumerate() {
-            let i = start + k;
-            let sample = wall.get(i).and_then(Option::as_ref);
-            *r = physics::weighted_density(model, disp, walls, i, nb.of(i), x, m, w, sample);
-        }
+        physics::weighted_densities(model, disp, walls, start, nb, x, (m, w), wall, rho);
     });
     let rho0 = model.rest_density.as_f64();
     let rho = &s.rho_new;

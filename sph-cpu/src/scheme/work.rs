@@ -313,14 +313,14 @@ pub(crate) mod dfsph {
 
     /// A solve's start: the cold error, the warm stiffnesses and (where
     /// there are carried stiffnesses, as the start tests) their apply and
-    /// error.
+    /// error, and the start's stiffnesses copied as the solve's best.
     fn start<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X>, z: &Sizes) -> Work {
         let warm = if crate::scheme::dfsph::has_carried(s, s.dfsph.solve) {
             apply(z) + error(z)
         } else {
             Work::default()
         };
-        z.particles(4.0 * z.s, 2.0) + warm
+        z.particles(6.0 * z.s, 2.0) + warm
     }
 
     /// The pass before the solves: each pair's distance, `W` and gradient
@@ -376,25 +376,40 @@ pub(crate) mod dfsph {
         z.particles(6.0 * z.s, 7.0)
     }
 
-    /// An iteration's apply and its error.
+    /// An iteration's apply and its error; the iterate copied where it
+    /// was the best, or the best copied back, applied and its error taken
+    /// where the guard restarted (`dfsph::guard`).
     pub(crate) fn apply_stage<T: Real, const D: usize, X: Executor>(
         s: &CpuSolver<T, D, X>,
     ) -> Work {
         let z = Sizes::of(s);
-        apply(&z) + error(&z)
+        let once = apply(&z) + error(&z);
+        if s.dfsph.restarted {
+            once + apply(&z) + error(&z) + z.particles(3.0 * z.s, 0.0)
+        } else if s.dfsph.kept {
+            once + z.particles(2.0 * z.s, 0.0)
+        } else {
+            once
+        }
     }
 
-    /// A solve's finish: the stiffnesses carried (scaled), the velocities
+    /// A solve's finish: the best iterate copied back and applied where it
+    /// was restored, the stiffnesses carried (scaled), the velocities
     /// corrected by `dt ap`.
-    fn finish(z: &Sizes) -> Work {
-        z.particles(2.0 * z.s + 3.0 * z.v(), 1.0 + 2.0 * z.d)
+    fn finish<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X>, z: &Sizes) -> Work {
+        let carry = z.particles(2.0 * z.s + 3.0 * z.v(), 1.0 + 2.0 * z.d);
+        if s.dfsph.restored {
+            carry + apply(z) + z.particles(2.0 * z.s, 0.0)
+        } else {
+            carry
+        }
     }
 
     /// The divergence solve's finish.
     pub(crate) fn divergence_finish<T: Real, const D: usize, X: Executor>(
         s: &CpuSolver<T, D, X>,
     ) -> Work {
-        finish(&Sizes::of(s))
+        finish(s, &Sizes::of(s))
     }
 
     /// The density solve's finish, and the pressures that acted, `(kappa +
@@ -404,7 +419,7 @@ pub(crate) mod dfsph {
         s: &CpuSolver<T, D, X>,
     ) -> Work {
         let z = Sizes::of(s);
-        finish(&z) + z.particles(4.0 * z.s, 4.0)
+        finish(s, &z) + z.particles(4.0 * z.s, 4.0)
     }
 
     /// A Krylov solve (`dfsph/krylov.rs`): the set-up (scaled diagonal,

@@ -45,7 +45,13 @@ const S_ITER_GROUP: u32 = 43u;
 const S_GROUP_MOST: u32 = 44u;
 const S_MAX_DIFFUSION: u32 = 48u;
 const S_DF_MEAN: u32 = 49u;
-const S_WORDS: u32 = 52u;
+const S_DF_BEST: u32 = 50u;
+const S_DF_ACTION: u32 = 51u;
+const S_DF_CHEBYSHEV_FROM: u32 = 52u;
+const S_DF_RESTORE: u32 = 53u;
+const GUARD_KEEP: u32 = 1u;
+const GUARD_RESTART: u32 = 2u;
+const S_WORDS: u32 = 54u;
 
 const NO_FAILURE: u32 = 4294967295u;
 const HALT_FAILED: u32 = 1u;

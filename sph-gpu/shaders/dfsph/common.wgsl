@@ -49,6 +49,9 @@ fn chebyshev_weight(k: u32) -> f32 {
 // Iterations in a row of a rising error after which the relaxation is
 // halved (`dfsph::RISES`).
 const RISES: u32 = 10u;
+// An iterate whose error is this many times the solve's best restarts the
+// solve from the best (`dfsph::GROWN`).
+const GROWN: f32 = 10.0;
 
 // grad W_ij of the pair at displacement r (x_i - x_j), squared length
 // dist_sq (below h^2).

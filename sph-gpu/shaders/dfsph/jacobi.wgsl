@@ -21,7 +21,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
   }
   let dt = st::f32_word(st::S_DT);
   let omega = st::f32_word(st::S_DF_OMEGA);
-  let k = st::word(st::S_ITER_COUNT);
+  // The Chebyshev recurrence counts from the solve's start or its latest
+  // restart (`dfsph::guard`).
+  let count = st::word(st::S_ITER_COUNT);
+  let k = count - min(st::word(st::S_DF_CHEBYSHEV_FROM), count);
   let a = diag[i] * (dt * dt);
   let old = kappa[i];
   var y = 0.0;

@@ -2,7 +2,7 @@
 // (the carried stiffnesses, whose error the residual pass summed) where a
 // carried stiffness is non-zero and it starts no worse than zero
 // stiffnesses, else the cold start; the start's error opens the watch on
-// a rising error.
+// a rising error and the guard's best.
 #import sph::params::params
 #import sph::status as st
 
@@ -22,6 +22,12 @@ fn main() {
   let start = select(cold_error, warm_error, warm);
   st::set_f32_word(st::S_DF_PREVIOUS, start);
   st::set_word(st::S_DF_RISES, 0u);
+  // The start is the solve's best so far (`dfsph::guard`): the commit
+  // pass copies it aside.
+  st::set_f32_word(st::S_DF_BEST, start);
+  st::set_word(st::S_DF_ACTION, 0u);
+  st::set_word(st::S_DF_CHEBYSHEV_FROM, 0u);
+  st::set_word(st::S_DF_RESTORE, 0u);
   st::set_f32_word(st::S_ITER_LAST, start);
   st::set_f32_word(st::S_DF_ERROR + #{GROUP}u, start);
 }

@@ -8,6 +8,7 @@
 #import sph::particles::{mass, position}
 #import sph::roles::density_w
 #import sph::pairs::pair
+#import sph::lanes
 #import sph::geometry::{sdf, wall_terms}
 #ifdef NEIGHBOUR_LISTS
 #import sph::lists as nbrs
@@ -29,7 +30,8 @@ fn main(
   var err = 0.0;
   if (live) {
     let xi = position(i);
-    var sum = 0.0;
+    // In the CPU's lane order (`sph::lanes`).
+    var acc = lanes::lane_sum();
     var ranges = nbrs::ranges(i, xi);
     while (nbrs::next_range(&ranges)) {
       for (var t = ranges.start; t < ranges.end; t++) {
@@ -37,9 +39,10 @@ fn main(
         if (p.dist_sq >= params.h_sq) {
           continue;
         }
-        sum += mass[p.j] * carried[p.j] * density_w(sqrt(p.dist_sq));
+        lanes::add(&acc, mass[p.j] * carried[p.j] * density_w(sqrt(p.dist_sq)));
       }
     }
+    var sum = lanes::join(acc);
 #ifdef WALLS_DENSITY_MAP
     let e = sdf(xi);
     if (e.phi < params.h) {

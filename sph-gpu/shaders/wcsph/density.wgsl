@@ -11,6 +11,7 @@
 #import sph::particles::{mass, vel, position}
 #import sph::roles::density_w
 #import sph::pairs::pair
+#import sph::lanes
 #import sph::eos::pressure
 #import sph::geometry::{sdf, wall_terms}
 #ifdef NEIGHBOUR_LISTS
@@ -28,9 +29,10 @@
 @group(0) @binding(13) var<storage, read_write> prs_out: array<f32>;
 
 // The summed density of particle i at xi (its neighbours and the walls'
-// share); its neighbours within h counted into count.
+// share); its neighbours within h counted into count. The neighbours add
+// in the CPU's lane order (`sph::lanes`).
 fn summed(i: u32, xi: vec#{DIM}<f32>, count: ptr<function, u32>) -> f32 {
-  var sum = 0.0;
+  var acc = lanes::lane_sum();
   var ranges = nbrs::ranges(i, xi);
   while (nbrs::next_range(&ranges)) {
     for (var t = ranges.start; t < ranges.end; t++) {
@@ -38,10 +40,11 @@ fn summed(i: u32, xi: vec#{DIM}<f32>, count: ptr<function, u32>) -> f32 {
       if (p.dist_sq >= params.h_sq) {
         continue;
       }
-      sum += mass[p.j] * density_w(sqrt(p.dist_sq));
+      lanes::add(&acc, mass[p.j] * density_w(sqrt(p.dist_sq)));
       *count += 1u;
     }
   }
+  var sum = lanes::join(acc);
 #ifdef WALLS_DENSITY_MAP
   let e = sdf(xi);
   if (e.phi < params.h) {

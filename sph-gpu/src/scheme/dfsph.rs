@@ -64,9 +64,15 @@ pub fn scheme<const D: usize>(
             PassNode::Pass(Pass::DfStartCommit),
             PassNode::Iterate {
                 group,
-                body: vec![Pass::DfJacobi, Pass::DfAccelerations, Pass::DfResidual],
+                body: vec![
+                    Pass::DfGuard,
+                    Pass::DfJacobi,
+                    Pass::DfAccelerations,
+                    Pass::DfResidual,
+                ],
                 max,
             },
+            PassNode::Pass(Pass::DfRestore),
         ]);
         nodes
     };

@@ -296,13 +296,16 @@ pub(super) fn solve_stage<T: Real, const D: usize, X: Executor>(
         restored,
     };
     s.current.residual = error;
+    if error < s.dfsph.best_error {
+        super::keep_best(s, error);
+    }
     // Where the active set did not settle: projected Jacobi sweeps.
     s.dfsph.previous = error;
     s.dfsph.rises = 0;
     while error > tol && iterations < cfg.max_iterations {
         sweep(s, 1.0);
         apply(s);
-        error = solve_error(s);
+        error = super::guard(s, solve_error(s));
         watch_growth(s, error);
         check_diverged(s, error)?;
         iterations += 1;

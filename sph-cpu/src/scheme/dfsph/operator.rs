@@ -61,6 +61,7 @@ use crate::physics::for_each_pair;
 use nalgebra::SVector;
 use sph_boundaries::{WallSample, Walls};
 use sph_core::kernels::{Kernel, KernelVisitor};
+use sph_core::lanes::{BLOCK, join};
 use sph_core::model::Model;
 use sph_core::{Displace, Real};
 
@@ -86,7 +87,8 @@ pub(crate) struct Operator<'a, T: Real, const D: usize, X> {
 
 /// The step's pass over the pairs, before the solves: each particle's
 /// summed density into `rho` (the fluid's share and the density-map wall's
-/// once, as [`crate::physics::density`] sums it), every pair's `m_j grad
+/// once, as [`crate::physics::densities`] sums it, in the lane sum's
+/// order), every pair's `m_j grad
 /// W_ij` of the density kernel into `grads` (zero for the particle itself;
 /// per chunk of [`CHUNK`] particles, in neighbour-list order), each
 /// particle's total gradient `S_i = sum_j m_j grad W_ij + 2 rho0 grad
@@ -181,10 +183,14 @@ impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D>
         let (m, out) = (self.m, self.out);
         for k in 0..out.rho.len() {
             let i = self.start + k;
-            let (mut rho, mut sum, mut sum2) = (T::zero(), SVector::zeros(), T::zero());
+            let (mut sum, mut sum2) = (SVector::zeros(), T::zero());
+            // The density in the lane sum's order (`sph_core::lanes`), so
+            // that it is the density stage's bitwise.
+            let (mut partials, mut b) = ([T::zero(); BLOCK], 0);
             for_each_pair(self.disp, self.x[i], self.neighbours.of(i), self.x, |p| {
                 let d = p.d2.sqrt();
-                rho += m[p.j] * kernel.w(d);
+                partials[b] += m[p.j] * kernel.w(d);
+                b = (b + 1) % BLOCK;
                 let g = if p.j == i {
                     SVector::zeros()
                 } else {
@@ -194,6 +200,7 @@ impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D>
                 sum += g;
                 sum2 += g.norm_squared() / m[p.j];
             });
+            let mut rho = join(&partials);
             let w = self.wall.get(i).and_then(Option::as_ref);
             if let Some(w) = w {
                 rho += self.walls.density(w);

@@ -1,0 +1,35 @@
+// The CPU's order of a sum over a particle's neighbours (`sph_core::lanes`):
+// neighbour k of its list (k counts the neighbours within h, in list
+// order) adds to partial sum k % BLOCK, and the partials join in order,
+// ((p_0 + p_1) + p_2) + ..., so that the GPU's density sums add as the
+// CPU's lanes do, whatever the CPU's vector width.
+#define_import_path sph::lanes
+
+// Partial sums of a lane sum (`sph_core::lanes::BLOCK`).
+const BLOCK: u32 = 8u;
+
+// A lane sum under way: its partials and the neighbours added.
+struct LaneSum {
+  part: array<f32, 8>,
+  k: u32,
+}
+
+fn lane_sum() -> LaneSum {
+  return LaneSum(array<f32, 8>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), 0u);
+}
+
+// Adds the next neighbour's term v.
+fn add(s: ptr<function, LaneSum>, v: f32) {
+  let b = (*s).k % BLOCK;
+  (*s).part[b] = (*s).part[b] + v;
+  (*s).k = (*s).k + 1u;
+}
+
+// The partials joined in block order.
+fn join(s: LaneSum) -> f32 {
+  var sum = s.part[0];
+  for (var b = 1u; b < BLOCK; b++) {
+    sum = sum + s.part[b];
+  }
+  return sum;
+}
