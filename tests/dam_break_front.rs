@@ -191,8 +191,8 @@ fn converges(columns: [u64; 3], speed_target: bool) {
 
 /// Contract (convergence): the error above is not one that refinement
 /// removes. With free-slip walls at 20, 40 and 80 columns the mean errors
-/// are 5.5 / 10.0 / 12.1 % (a = 1.125 in) and 7.2 / 11.5 / 14.0 %
-/// (a = 2.25 in), extrapolated 14.2 and 17.1 %: the coarsest lattice's
+/// are 5.7 / 10.3 / 12.3 % (a = 1.125 in) and 7.2 / 12.0 / 14.1 %
+/// (a = 2.25 in), extrapolated 13.7 and 15.9 % (2026-12-25): the coarsest lattice's
 /// numerical dissipation holds its front back, and the converged model of
 /// an instantaneous release errs by about 15 and 16 %
 /// (`converges_at_160_columns`), twice the issue's 8 %.
@@ -202,11 +202,12 @@ fn surge_front_converges_away_from_the_experiments() {
 }
 
 /// The same at 40, 80 and 160 columns (51 200 particles, about two
-/// minutes here): 10.0 / 12.1 / 13.3 % and 11.5 / 14.0 / 15.2 %,
-/// extrapolated 14.9 and 16.3 %; and issue 17's restated target, the
+/// minutes here): 10.3 / 12.3 / 13.4 % and 12.0 / 14.1 / 15.2 %,
+/// extrapolated 14.7 and 16.3 % (2026-12-25); and issue 17's restated target, the
 /// finest front's speed dZ/dT over 1.6 <= T <= 3 within 5 % of each
-/// series': 1.368 against 1.367 (a = 1.125 in, +0.1 %, met) and 1.278 (a =
-/// 2.25 in, +7.1 %, not met; the series differ by 7 %). Run with `cargo
+/// series' (fitted on `FRONT_SPEED_SAMPLES` times): 1.3775 against 1.367
+/// (a = 1.125 in, +0.74 %, met) and 1.278 (a = 2.25 in, +7.77 %, not met;
+/// the series differ by 7 %). Run with `cargo
 /// test --release --test integration dam_break_front -- --ignored
 /// --nocapture`.
 #[test]
