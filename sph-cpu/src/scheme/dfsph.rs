@@ -907,6 +907,13 @@ fn keep_best<T: Real, const D: usize, X: Executor>(s: &mut CpuSolver<T, D, X>, e
     });
 }
 
+/// Takes the solve's best stiffnesses back and applies them (`ap`, `r`).
+fn restore_best<T: Real, const D: usize, X: Executor>(s: &mut CpuSolver<T, D, X>) {
+    let work = &mut s.dfsph;
+    work.kappa.clone_from(&work.best);
+    apply(s);
+}
+
 /// Guards a sweep's iterate of error `error` against growth: keeps it
 /// where it is the solve's best; where its error is finite but beyond
 /// [`GROWN`] times the best, restarts from the best (its stiffnesses
@@ -942,13 +949,12 @@ pub(super) fn guard<T: Real, const D: usize, X: Executor>(
         return error;
     }
     let work = &mut s.dfsph;
-    work.kappa.clone_from(&work.best);
     work.prev.clone_from(&work.best);
     work.omega *= 0.5;
     work.chebyshev_from = work.reports[report_slot(work.solve)].iterations + 1;
     work.rises = 0;
     work.restarted = true;
-    apply(s);
+    restore_best(s);
     let error = solve_error(s);
     s.dfsph.previous = error;
     error
@@ -1033,9 +1039,7 @@ fn finish<T: Real, const D: usize, X: Executor>(s: &mut CpuSolver<T, D, X>, scal
     // that no rounding of a converged error decides its stiffnesses.
     s.dfsph.restored = s.current.residual > tol && s.dfsph.best_error < s.current.residual;
     if s.dfsph.restored {
-        let work = &mut s.dfsph;
-        work.kappa.clone_from(&work.best);
-        apply(s);
+        restore_best(s);
         s.current.residual = s.dfsph.best_error;
     }
     let report = &mut s.dfsph.reports[report_slot(solve)];
