@@ -49,7 +49,8 @@ use sph_core::{Displace, OpenAxes, Real, SolveStats, SolverError};
 /// converges for `omega < 2 / lambda`; `lambda` grows with the neighbour
 /// count: 5.5 for Wendland C2 at h = 4 dx in 2D, where the paper's
 /// `omega = 1` diverges), estimated by power iteration on a vector carried
-/// from step to step, and never above [`MAX_OMEGA`].
+/// from step to step, in the norm where `diag(A)^-1 A` is symmetric (see
+/// `norm_weight`), and never above [`MAX_OMEGA`].
 ///
 /// Projected Jacobi is a projected gradient method with the diagonal as
 /// its metric, and converges for any `omega lambda < 2` (`M A` is
@@ -580,10 +581,15 @@ fn relaxation<T: Real, const D: usize, X: Executor>(
                     *r = if d > T::zero() { -*r / d } else { T::zero() };
                 }
             });
+            // The norm of `M diag(A)`, in which `diag(A)^-1 A` is
+            // symmetric (see `norm_weight`).
+            let (m, diag) = (&s.m, &s.dfsph.diag);
             let norm2 = |v: &[T]| {
                 s.exec
                     .map_chunks(v.len(), |range| {
-                        range.map(|i| v[i].as_f64() * v[i].as_f64()).sum::<f64>()
+                        range
+                            .map(|i| norm_weight(m[i], diag[i]) * v[i].as_f64() * v[i].as_f64())
+                            .sum::<f64>()
                     })
                     .iter()
                     .sum::<f64>()
@@ -614,6 +620,18 @@ fn relaxation<T: Real, const D: usize, X: Executor>(
     let result = run(s);
     s.current.dt = dt;
     result
+}
+
+/// The weight of particle `i` in the power iteration's norm, `m_i
+/// A_ii`: `M A = dt^2 G^T M G` is symmetric, so `diag(A)^-1 A` is
+/// symmetric in the norm `|x|^2 = sum_i m_i A_ii x_i^2`, and there the
+/// ratio `|diag(A)^-1 A x| / |x|` never exceeds its largest eigenvalue
+/// (in the plain norm it can, without bound: a splash particle whose one
+/// neighbour sits at the kernel's edge has a diagonal near zero, and one
+/// power iteration's ratio reached 16,731 against the bulk's 5.5 on the
+/// Lobovsky dam break, every particle's relaxation 3,000 times too small).
+fn norm_weight<T: Real>(m: T, diag: T) -> f64 {
+    (m.as_f64() * diag.as_f64()).max(0.0)
 }
 
 /// The solve's error: the complementarity problem's natural residual,
@@ -1163,9 +1181,13 @@ mod tests {
 
     /// A 20 x 10 DFSPH tank after its step's factors and time step.
     fn prepared() -> CpuSolver<f64, 2, Serial> {
-        let scene = sph_test_support::scenes::small_dfsph_tank();
+        prepared_from(&sph_test_support::scenes::small_dfsph_tank())
+    }
+
+    /// [`prepared`] for `scene`.
+    fn prepared_from(scene: &sph_core::scene::Scene) -> CpuSolver<f64, 2, Serial> {
         let mut s =
-            CpuSolver::<f64, 2, Serial>::new(&scene, Serial).unwrap_or_else(|e| panic!("{e}"));
+            CpuSolver::<f64, 2, Serial>::new(scene, Serial).unwrap_or_else(|e| panic!("{e}"));
         s.current.number = 1;
         s.neighbour_stage();
         for stage in [
@@ -1329,6 +1351,64 @@ mod tests {
             (estimate - lambda).abs() <= 0.05 * lambda,
             "estimated {estimate}, power iteration {lambda}"
         );
+    }
+
+    #[test]
+    fn one_power_iteration_never_overestimates_the_largest_eigenvalue() {
+        // A splash particle above the tank whose one neighbour, the top
+        // particle below it, sits at 0.999 h: its diagonal A_ii is near
+        // zero (the kernel's gradient vanishes at the support's edge), so
+        // diag(A)^-1 A has entries of 1e9 in its row. The matrix is
+        // symmetric in the norm of M diag(A), where one power iteration's
+        // ratio is at most lambda_max from any vector (to 1e-9); in the
+        // plain norm the same step, from a vector with every mode in it,
+        // estimated 2.2e7, 4e6 times lambda_max = 5.37.
+        let mut scene = sph_test_support::scenes::small_dfsph_tank();
+        let (dx, h) = (scene.fluid[0].spacing, scene.physics.smoothing_length);
+        let mut lone = scene.fluid[0].clone();
+        lone.counts = vec![1, 1];
+        lone.origin = vec![10.5 * dx, 9.5 * dx + 0.999 * h];
+        scene.fluid.push(lone);
+        // The tank's lid well out of its reach (the wall's share would
+        // give it a diagonal of its own).
+        scene.boundary.geometry = sph_core::geometry::SdfSpec::InsideBox {
+            center: vec![0.5, 0.8],
+            half_extents: vec![0.5, 0.8],
+        };
+        let mut s = prepared_from(&scene);
+        let n = s.x.len();
+        let top = nalgebra::Vector2::new(10.5 * dx, 9.5 * dx + 0.999 * h);
+        let i = (0..n)
+            .find(|&k| (s.x[k] - top).norm() < 1e-12)
+            .unwrap_or_else(|| panic!("the lone particle"));
+        assert_eq!(s.neighbours.of(i).len(), 2, "itself and the one below");
+        // lambda_max of the symmetric W^-1/2 (M A) W^-1/2, W = diag(M A).
+        let columns: Vec<Vec<f64>> = (0..n).map(|j| column(&mut s, j)).collect();
+        let b = nalgebra::DMatrix::from_fn(n, n, |r, c| s.m[r] * columns[c][r]);
+        let asymmetry = (&b - b.transpose()).amax() / b.amax();
+        assert!(asymmetry < 1e-12, "M A asymmetric by {asymmetry:e}");
+        let w: Vec<f64> = (0..n).map(|k| b[(k, k)]).collect();
+        let scaled = nalgebra::DMatrix::from_fn(n, n, |r, c| b[(r, c)] / (w[r] * w[c]).sqrt());
+        let lambda_max = scaled.symmetric_eigenvalues().max();
+        let wmax = w.iter().fold(0.0f64, |a, &b| a.max(b));
+        assert!(
+            w[i] < 1e-9 * wmax,
+            "the lone diagonal {:e} of {wmax:e}",
+            w[i]
+        );
+
+        s.stats.step = 1;
+        for (k, c) in s.carried[2 * n..].iter_mut().enumerate() {
+            *c = ((k * 7919) % 13) as f64 - 6.0;
+        }
+        relaxation(&mut s).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(s.dfsph.power_iterations, 1);
+        let estimate = RELAXATION / s.dfsph.omega;
+        assert!(
+            estimate <= lambda_max * (1.0 + 1e-9),
+            "estimated {estimate:e}, lambda_max {lambda_max}"
+        );
+        assert!(estimate > 1.0, "estimated {estimate}");
     }
 
     /// Runs the step's stages of `s` up to (and with) `last`, each solve

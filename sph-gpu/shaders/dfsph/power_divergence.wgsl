@@ -1,12 +1,15 @@
 // One power iteration of DFSPH's relaxation estimate: y = -diag^-1 D ap
 // (that is diag(A)^-1 A applied to the vector, at dt = 1) into the
-// residual buffer, and per workgroup the sums of y^2 and of the vector's
-// squares into the partial sums.
+// residual buffer, and per workgroup the sums of m diag y^2 and of the
+// vector's m diag v^2 into the partial sums: the norm of M diag(A), in
+// which diag(A)^-1 A is symmetric and one iteration's ratio never exceeds
+// its largest eigenvalue (`sph_cpu::scheme::dfsph`'s `norm_weight`).
 #define RATE_PRESSURE
 #import sph::params::{params, thread_index}
 #import sph::status as st
 #import sph::reduce::wg_sum2
 #import sph::density_rate::rate
+#import sph::particles::mass
 
 @group(0) @binding(23) var<storage, read> diag: array<f32>;
 @group(0) @binding(25) var<storage, read> kappa: array<f32>;
@@ -30,7 +33,8 @@ fn main(
       y = -r / d;
     }
     y_out[i] = y;
-    mine = vec2<f32>(y * y, kappa[i] * kappa[i]);
+    let w = max(mass[i] * d, 0.0);
+    mine = vec2<f32>(w * y * y, w * kappa[i] * kappa[i]);
   }
   let sum = wg_sum2(lid, mine);
   if (lid == 0u && i < params.n) {
