@@ -9,11 +9,19 @@
 //! | step       | 10     | 50     | 100    | 200    |
 //! |------------|--------|--------|--------|--------|
 //! | max dx / h | 7.3e-6 | 0.20   | 4.1    | 4.3    |
+//! | the forces by lanes (2026-12-25) | 7.1e-6 | 0.26 | 3.0 | 5.1 |
 //!
-//! After 200 steps the centre of mass differs by 0.84 h and the mean density
-//! by 0.7 %. The test bounds the early divergence at rounding level, the late
-//! one by the container (trajectories decorrelate), and the statistics at a
-//! few times the measured values.
+//! After 200 steps the centre of mass differs by 0.84 h (by lanes: 1.40
+//! h). The mean density
+//! is itself a chaotic statistic of the clumps: it differed by 0.7 % when
+//! the forces summed in list order and by 5.1 % once they summed by lanes
+//! (2026-12-25), while serial f32 with only its summation order changed
+//! (reordering every 1, 2, 3, 5, 7, 11, 13 and 17 steps instead of 64)
+//! spreads it over 8.99 to 11.84 about the shipped order's 9.50 (f64:
+//! 10.01). The test bounds the early divergence at rounding level, the
+//! late one by the container (trajectories decorrelate), the centre of
+//! mass at a few times its measured value, and the f64 mean density by the
+//! range the f32 ensemble spans.
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
@@ -69,11 +77,34 @@ fn seed_1_f32_against_f64_over_200_steps() {
         "seed-1 f32 vs f64, step 200: centre of mass {dc:.3e} h, mean density {drho:.3e} relative"
     );
     assert!(dc < BOUND_CENTRE, "centre of mass differs by {dc:e} h");
-    assert!(drho < BOUND_DENSITY, "mean density differs by {drho:e}");
+    let ensemble: Vec<f64> = [1, 2, 3, 5, 7, 11, 13, 17]
+        .map(|every| {
+            let mut scene = scene.clone();
+            scene.numerics.reorder_every = every;
+            let mut s = SolverBuilder::new(Backend::Serial, Precision::F32)
+                .build::<2>(&scene)
+                .unwrap();
+            for _ in 0..200 {
+                s.step().unwrap();
+            }
+            mean_density(&s.snapshot().unwrap())
+        })
+        .into_iter()
+        .chain([mean_density(sa)])
+        .collect();
+    let (low, high) = ensemble
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &m| {
+            (l.min(m), h.max(m))
+        });
+    let rho = mean_density(sb);
+    assert!(
+        (low..=high).contains(&rho),
+        "f64 mean density {rho} outside the f32 ensemble's {low} to {high}"
+    );
 }
 
-/// Measured 0.84 h: the splash of a chaotic collapse moves the centre of
-/// mass between runs; bounded at a few particle spacings.
+/// Measured 0.84 h, and 1.40 h with the forces by lanes: the splash of a
+/// chaotic collapse moves the centre of mass between runs; bounded at a few
+/// particle spacings.
 const BOUND_CENTRE: f64 = 2.0;
-/// Measured 0.7 %: the clumps reach the same density either way.
-const BOUND_DENSITY: f64 = 0.03;

@@ -26,6 +26,25 @@ pub struct State<'a, T, const D: usize> {
     pub volume: &'a [T],
 }
 
+/// The [`State`] of a `CpuSolver` (`$s`) for its force pass: positions,
+/// velocities, masses, the step's densities and pressures, and the
+/// per-particle `p / rho^2` and volumes, each a borrow of its own field (so
+/// that the pass may write another field, its accelerations, beside it).
+macro_rules! force_state {
+    ($s:expr) => {
+        $crate::physics::State {
+            x: &$s.x,
+            v: &$s.v,
+            m: &$s.m,
+            rho: &$s.rho_new,
+            p: &$s.p_new,
+            p_over_rho2: &$s.p_over_rho2,
+            volume: &$s.volume,
+        }
+    };
+}
+pub(crate) use force_state;
+
 /// Particle `i`'s own values in its pair loop, read once per particle.
 #[derive(Clone, Copy, Debug)]
 pub struct Own<T, const D: usize> {

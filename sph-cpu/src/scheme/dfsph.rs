@@ -35,12 +35,11 @@ mod operator;
 use super::{Iteration, Node, Scheme, work};
 use crate::cpu_solver::CpuSolver;
 use crate::executor::Executor;
-use crate::physics::{Own, State, for_each_pair, viscosity_acceleration, viscosity_pair};
+use crate::physics::{Terms, pair_sums, viscosity_acceleration};
 use nalgebra::SVector;
 use operator::Operator;
 use sph_boundaries::WallModel;
-use sph_core::kernels::Kernel;
-use sph_core::model::{Dfsph, Model, SchemeKind, Viscosity};
+use sph_core::model::{Dfsph, Model, SchemeKind};
 use sph_core::scene::LinearSolver;
 use sph_core::{Displace, OpenAxes, Real, SolveStats, SolverError};
 
@@ -467,75 +466,54 @@ fn non_pressure_forces<T: Real, const D: usize, X: Executor>(
             }
         });
         let (model, walls) = (&s.model, &s.walls);
-        let state = State {
-            x: &s.x,
-            v: &s.v,
-            m: &s.m,
-            rho: &s.rho_new,
-            p: &s.p_new,
-            p_over_rho2: &s.p_over_rho2,
-            volume: &s.volume,
-        };
+        let state = crate::physics::force_state!(s);
         // The latest density solve's stiffnesses (carried field 0,
         // permuted with the particles): the pressure that scales the
         // hydrostatic wall term near a free surface.
         let (nb, wall, latest) = (&s.neighbours, &s.wall, &s.carried[..s.x.len()]);
-        let h = model.h;
-        let constants = (h, T::of(0.01) * h * h, model.sound_speed);
-        let morris = matches!(model.viscosity, Some(Viscosity::Morris { .. }));
+        let terms = Terms {
+            pressure: false,
+            stiffness: false,
+        };
         s.exec.for_chunks(&mut s.a, |start, out| {
-            for (k, a) in out.iter_mut().enumerate() {
-                let i = start + k;
-                let mut acc = SVector::<T, D>::zeros();
-                if let Some(visc) = &model.viscosity {
-                    let own = Own::of(&state, i);
-                    let mut sum = SVector::<T, D>::zeros();
-                    for_each_pair(disp, state.x[i], nb.of(i), state.x, |p| {
-                        if p.j != i {
-                            let d = p.d2.sqrt();
-                            // Morris's term takes the pressure kernel's
-                            // gradient; Mueller's its own Laplacian.
-                            let gf = if morris {
-                                model.pressure.kernel.grad_factor(d)
-                            } else {
-                                T::zero()
-                            };
-                            sum += viscosity_pair(
-                                visc,
-                                &own,
-                                &state,
-                                p.j,
-                                &p.r,
-                                (p.d2, d, gf),
-                                constants,
-                            );
-                        }
-                    });
-                    acc += viscosity_acceleration(visc, sum, state.rho[i]);
-                }
-                if let Some(g) = &model.gravity {
-                    acc += g;
-                }
-                if let Some(w) = wall.get(i).and_then(Option::as_ref) {
-                    match walls.model {
-                        WallModel::Penalty(_) => {
-                            acc += walls.acceleration(w, T::zero(), state.rho[i]);
-                        }
-                        WallModel::DensityMap(_) => {
-                            let rho = state.rho[i];
-                            acc += walls.hydrostatic_acceleration(w, latest[i] * rho * rho, rho);
-                        }
-                        WallModel::None => {}
+            pair_sums(
+                model,
+                disp,
+                start,
+                out.len(),
+                nb,
+                &state,
+                terms,
+                |i, sums| {
+                    let mut acc = SVector::<T, D>::zeros();
+                    if let Some(visc) = &model.viscosity {
+                        acc += viscosity_acceleration(visc, sums.viscosity, state.rho[i]);
                     }
-                    if let Some(f) = walls.friction(w, &state.x[i], &state.v[i]) {
-                        acc += f;
+                    if let Some(g) = &model.gravity {
+                        acc += g;
                     }
-                    if let Some(f) = walls.no_slip(w, &state.x[i], &state.v[i], state.rho[i]) {
-                        acc += f;
+                    if let Some(w) = wall.get(i).and_then(Option::as_ref) {
+                        match walls.model {
+                            WallModel::Penalty(_) => {
+                                acc += walls.acceleration(w, T::zero(), state.rho[i]);
+                            }
+                            WallModel::DensityMap(_) => {
+                                let rho = state.rho[i];
+                                acc +=
+                                    walls.hydrostatic_acceleration(w, latest[i] * rho * rho, rho);
+                            }
+                            WallModel::None => {}
+                        }
+                        if let Some(f) = walls.friction(w, &state.x[i], &state.v[i]) {
+                            acc += f;
+                        }
+                        if let Some(f) = walls.no_slip(w, &state.x[i], &state.v[i], state.rho[i]) {
+                            acc += f;
+                        }
                     }
-                }
-                *a = acc;
-            }
+                    out[i - start] = acc;
+                },
+            );
         });
         Ok(())
     }

@@ -8,7 +8,7 @@ mod forces;
 use super::{Node, Scheme, work};
 use crate::cpu_solver::CpuSolver;
 use crate::executor::Executor;
-use crate::physics::{self, State};
+use crate::physics;
 use crate::step::Bad;
 use nalgebra::SVector;
 use sph_core::model::{Continuity, Model, TimeStepping};
@@ -75,15 +75,7 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
     /// Every particle's acceleration, displacements by `disp`.
     fn accelerations<P: Displace<T, D>>(&mut self, disp: P) {
         let (model, walls) = (&self.model, &self.walls);
-        let state = State {
-            x: &self.x,
-            v: &self.v,
-            m: &self.m,
-            rho: &self.rho_new,
-            p: &self.p_new,
-            p_over_rho2: &self.p_over_rho2,
-            volume: &self.volume,
-        };
+        let state = crate::physics::force_state!(self);
         let (nb, wall) = (&self.neighbours, &self.wall);
         // The density diffusion's stiffness for the CFL step's limit, where
         // it has one.
@@ -93,19 +85,17 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
             &mut self.a,
             &mut self.diffusion_stiffness,
             |start, out, ks| {
-                for (k, (a, kd)) in out.iter_mut().zip(ks.iter_mut()).enumerate() {
-                    let i = start + k;
-                    (*a, *kd) = forces::acceleration(
-                        model,
-                        disp,
-                        walls,
-                        i,
-                        nb.of(i),
-                        &state,
-                        wall.get(i).and_then(Option::as_ref),
-                        stiffness,
-                    );
-                }
+                forces::accelerations(
+                    model,
+                    disp,
+                    walls,
+                    start,
+                    nb,
+                    &state,
+                    wall,
+                    stiffness,
+                    (out, ks),
+                );
             },
         );
     }

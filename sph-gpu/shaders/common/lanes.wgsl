@@ -33,3 +33,33 @@ fn join(s: LaneSum) -> f32 {
   }
   return sum;
 }
+
+// A vector lane sum under way (the force pass's pressure and viscosity
+// sums): its partials, each added and joined component by component as
+// the CPU's lanes add them.
+struct LaneSumVec {
+  part: array<vec#{DIM}<f32>, 8>,
+}
+
+fn lane_sum_vec() -> LaneSumVec {
+  var s: LaneSumVec;
+  for (var b = 0u; b < BLOCK; b++) {
+    s.part[b] = vec#{DIM}<f32>(0.0);
+  }
+  return s;
+}
+
+// Adds a term to partial b (the caller counts the neighbours: b = k %
+// BLOCK, as `add` does for a scalar sum).
+fn add_vec(s: ptr<function, LaneSumVec>, b: u32, v: vec#{DIM}<f32>) {
+  (*s).part[b] = (*s).part[b] + v;
+}
+
+// The partials joined in block order.
+fn join_vec(s: LaneSumVec) -> vec#{DIM}<f32> {
+  var sum = s.part[0];
+  for (var b = 1u; b < BLOCK; b++) {
+    sum = sum + s.part[b];
+  }
+  return sum;
+}

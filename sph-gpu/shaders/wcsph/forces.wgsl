@@ -12,6 +12,7 @@
 #import sph::particles::{mass, rho, prs, position, velocity, vec4_of}
 #import sph::roles::{pressure_gf, density_gf}
 #import sph::pairs::pair
+#import sph::lanes
 #import sph::terms
 #import sph::geometry::{sdf, wall_terms, wall_friction, wall_no_slip}
 #ifdef NEIGHBOUR_LISTS
@@ -43,31 +44,42 @@ fn main(
     let rhoi = rho[i];
     let pi = prs[i];
     let pr2i = pi / (rhoi * rhoi);
-    var sum_p = vec#{DIM}<f32>(0.0);
-    var sum_v = vec#{DIM}<f32>(0.0);
+    // The pair sums in the CPU's lane order (`sph::lanes`,
+    // `sph_cpu::physics::pair_sums`): neighbour k within h (the particle
+    // itself counted, adding nothing) to partial k % BLOCK, k = within.
+    var sum_p = lanes::lane_sum_vec();
+    var sum_v = lanes::lane_sum_vec();
+    var sum_k = lanes::lane_sum();
+    var within = 0u;
     var ranges = nbrs::ranges(i, xi);
     while (nbrs::next_range(&ranges)) {
       for (var t = ranges.start; t < ranges.end; t++) {
         let p = pair(xi, nbrs::at(i, t));
-        if (p.j == i || p.dist_sq >= params.h_sq) {
+        if (p.dist_sq >= params.h_sq) {
+          continue;
+        }
+        let b = within % lanes::BLOCK;
+        within += 1u;
+        if (p.j == i) {
           continue;
         }
         let d = sqrt(p.dist_sq);
         let gf = pressure_gf(d);
 #ifndef DFSPH
-        sum_p += terms::pressure_pair(i, p.j, p.r, gf, pi, pr2i);
+        lanes::add_vec(&sum_p, b, terms::pressure_pair(i, p.j, p.r, gf, pi, pr2i));
 #endif
 #ifdef VISCOSITY
-        sum_v += terms::viscosity_pair(i, p.j, p.r, p.dist_sq, d, gf, vi, rhoi);
+        lanes::add_vec(&sum_v, b, terms::viscosity_pair(i, p.j, p.r, p.dist_sq, d, gf, vi, rhoi));
 #endif
 #ifdef DIFFUSION_LIMIT
-        stiffness += mass[p.j] / rho[p.j] * abs(density_gf(d));
+        sum_k.part[b] = sum_k.part[b] + mass[p.j] / rho[p.j] * abs(density_gf(d));
 #endif
       }
     }
-    var a = terms::pressure_acceleration(sum_p, rhoi);
+    stiffness = lanes::join(sum_k);
+    var a = terms::pressure_acceleration(lanes::join_vec(sum_p), rhoi);
 #ifdef VISCOSITY
-    a += terms::viscosity_acceleration(sum_v, rhoi);
+    a += terms::viscosity_acceleration(lanes::join_vec(sum_v), rhoi);
 #endif
 #ifdef GRAVITY
     a += gravity();
