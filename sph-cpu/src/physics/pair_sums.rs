@@ -222,20 +222,36 @@ where
         let eta2 = l.splat(h * h * T::of(MORRIS_ETA2));
         let half = l.splat(T::of(0.5));
         let one = l.splat(T::one());
+        // What the terms read of a neighbour beside its displacement, mass
+        // and volume, and whether they take the pressure kernel's gf.
+        let (needs_v, needs_p) = (visc.is_some(), p.terms.pressure);
+        let needs_rho = matches!(
+            visc,
+            Some(Viscosity::Morris { .. } | Viscosity::Monaghan { .. })
+        );
+        let needs_gf = needs_p || needs_rho || (p.terms.stiffness && shared);
         for block in p.lists.of(i).chunks(BLOCK) {
             for slot in 0..BLOCK {
                 let j = block.get(slot).map_or(i, |&j| j as usize);
                 let r = p.disp.displacement(&xi, &s.x[j]);
                 for c in 0..D {
                     b.r[c][slot] = r[c];
-                    b.v[c][slot] = s.v[j][c];
                 }
                 b.d2[slot] = r.norm_squared();
                 let other = j != i;
                 b.m[slot] = if other { s.m[j] } else { T::zero() };
                 b.volume[slot] = if other { s.volume[j] } else { T::zero() };
-                b.p[slot] = if SYMMETRIC { s.p_over_rho2[j] } else { s.p[j] };
-                b.rho[slot] = s.rho[j];
+                if needs_v {
+                    for c in 0..D {
+                        b.v[c][slot] = s.v[j][c];
+                    }
+                }
+                if needs_p {
+                    b.p[slot] = if SYMMETRIC { s.p_over_rho2[j] } else { s.p[j] };
+                }
+                if needs_rho {
+                    b.rho[slot] = s.rho[j];
+                }
             }
             for v in 0..vectors {
                 let lanes = v * w..(v + 1) * w;
@@ -244,7 +260,11 @@ where
                 let r: [T::V<S>; D] = std::array::from_fn(|c| load(&b.r[c]));
                 let d = l.sqrt(d2);
                 // grad W_ij = r gf, r = x_i - x_j.
-                let gf = kernel.grad_factor_lanes(l, d);
+                let gf = if needs_gf {
+                    kernel.grad_factor_lanes(l, d)
+                } else {
+                    zero
+                };
                 // Monaghan (1992) `m_j (p_i / rho_i^2 + p_j / rho_j^2)` or
                 // the seed's `(p_i + p_j) m_j / rho_j`, times gf.
                 if p.terms.pressure {

@@ -25,6 +25,12 @@ fn add(s: ptr<function, LaneSum>, v: f32) {
   (*s).k = (*s).k + 1u;
 }
 
+// Adds a term to partial b (the caller counts the neighbours, as for
+// `add_vec`).
+fn add_at(s: ptr<function, LaneSum>, b: u32, v: f32) {
+  (*s).part[b] = (*s).part[b] + v;
+}
+
 // The partials joined in block order.
 fn join(s: LaneSum) -> f32 {
   var sum = s.part[0];

@@ -72,7 +72,7 @@ fn main(
         lanes::add_vec(&sum_v, b, terms::viscosity_pair(i, p.j, p.r, p.dist_sq, d, gf, vi, rhoi));
 #endif
 #ifdef DIFFUSION_LIMIT
-        sum_k.part[b] = sum_k.part[b] + mass[p.j] / rho[p.j] * abs(density_gf(d));
+        lanes::add_at(&sum_k, b, mass[p.j] / rho[p.j] * abs(density_gf(d)));
 #endif
       }
     }
