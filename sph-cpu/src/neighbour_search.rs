@@ -42,7 +42,8 @@ impl PartialEq for ChunkList {
 
 /// For each particle, every particle (itself included) closer than h, in a
 /// deterministic order: stencil cell by stencil cell, and by index within a
-/// cell. Stored as one CSR block per chunk of particles, so that chunks are
+/// cell (in the dense box; where the hash numbers the cells, two stencil
+/// cells that share a bucket come together, at the first one's place). Stored as one CSR block per chunk of particles, so that chunks are
 /// built in parallel and never copied; there is no fixed capacity per cell
 /// or per particle.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -547,6 +548,45 @@ mod tests {
         assert_eq!(list.of(0), &[0, 1]);
         assert_eq!(list.of(1), &[0, 1]);
         assert_eq!(list.of(2), &[2]);
+    }
+
+    /// In the dense box each list is in the documented order: stencil
+    /// cell by stencil cell ([`stencil`]'s order), and by index within a
+    /// cell (which a hash keeps only where no two stencil cells share a
+    /// bucket).
+    #[test]
+    fn dense_lists_run_stencil_cell_by_cell_then_by_index() {
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let x: Vec<SVector<f64, 3>> = (0..1500)
+            .map(|_| SVector::from_fn(|_, _| 1.3 * next()))
+            .collect();
+        let h = 0.1;
+        let mut grid = Grid::default();
+        let mut list = NeighbourList::default();
+        build(&Serial, &Domain::open(), &x, h, &mut grid, &mut list);
+        assert!(
+            grid.buckets() <= 4 * x.len() + 1,
+            "the dense box was not taken"
+        );
+        let cell =
+            |p: &SVector<f64, 3>| -> Cell<3> { std::array::from_fn(|k| (p[k] / h).floor() as i64) };
+        for (i, xi) in x.iter().enumerate() {
+            let ci = cell(xi);
+            let mut want = Vec::new();
+            for o in stencil::<3>() {
+                let c: Cell<3> = std::array::from_fn(|k| ci[k] + o[k]);
+                want.extend(
+                    (0..x.len() as u32)
+                        .filter(|&j| cell(&x[j as usize]) == c)
+                        .filter(|&j| (x[j as usize] - xi).norm_squared() < h * h),
+                );
+            }
+            assert_eq!(list.of(i), &want[..], "particle {i}");
+        }
     }
 
     /// A compact cloud is numbered in its dense box (its cells' bounding
