@@ -3,10 +3,9 @@
 //! double loop finds them, for random, clustered, coincident, far-flung and
 //! negative-coordinate particles and for many particles in one cell, in 2D
 //! and 3D, f32 and f64; building twice gives the same lists in the same
-//! order, on either executor; in periodic boxes, the minimum image's set.
-//! Compact clouds are numbered in a dense box of cells, far-flung ones by
-//! the hash: both are checked. A stencil missing a cell (or its wrap), a
-//! hash collision visited twice or a fixed per-cell capacity fails this.
+//! order, on either executor; in periodic boxes, the minimum image's set. A
+//! stencil missing a cell (or its wrap), a hash collision
+//! visited twice or a fixed per-cell capacity fails this.
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
