@@ -1,4 +1,6 @@
-//! Neighbour lists by spatial hashing and counting sort.
+//! Neighbour lists by counting sort into cells: a dense grid over the
+//! particles' bounding box where it is small enough, spatial hashing
+//! otherwise.
 
 use crate::executor::{CHUNK, Executor};
 use crate::spatial_hash::{Cell, SpatialHash, stencil};
@@ -40,7 +42,8 @@ impl PartialEq for ChunkList {
 
 /// For each particle, every particle (itself included) closer than h, in a
 /// deterministic order: stencil cell by stencil cell, and by index within a
-/// cell. Stored as one CSR block per chunk of particles, so that chunks are
+/// cell (in the dense box; where the hash numbers the cells, two stencil
+/// cells that share a bucket come together, at the first one's place). Stored as one CSR block per chunk of particles, so that chunks are
 /// built in parallel and never copied; there is no fixed capacity per cell
 /// or per particle.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -120,7 +123,8 @@ pub struct Grid<const D: usize> {
 }
 
 impl<const D: usize> Grid<D> {
-    /// The hash table's buckets at the last build.
+    /// The buckets (dense grid cells, or hash table entries) at the last
+    /// build.
     #[must_use]
     pub fn buckets(&self) -> usize {
         self.start.len().saturating_sub(1)
@@ -141,6 +145,8 @@ impl<const D: usize> Grid<D> {
 #[derive(Debug)]
 struct Cells<T, const D: usize> {
     hash: SpatialHash<T>,
+    /// The dense grid the cells are numbered in, where the sort chose one.
+    dense: Option<DenseBox<D>>,
     periodic: [bool; D],
     lower: SVector<T, D>,
     /// Cells per periodic axis, and cells per unit length.
@@ -153,6 +159,7 @@ impl<T: Real, const D: usize> Cells<T, D> {
         let cells = domain.periodic_cells(h);
         Self {
             hash: SpatialHash::new(h, n),
+            dense: None,
             periodic: domain.periodic(),
             lower: *domain.lower(),
             count: cells.map(|c| c.map_or(0, |(n, _)| n)),
@@ -174,6 +181,25 @@ impl<T: Real, const D: usize> Cells<T, D> {
         c
     }
 
+    /// The bucket of cell `c`: its row-major index in the dense box (one
+    /// past the box's cells for a cell outside it, a bucket that stays
+    /// empty), or its hash.
+    #[inline]
+    fn bucket(&self, c: &Cell<D>) -> usize {
+        match &self.dense {
+            Some(b) => b.index(c),
+            None => self.hash.bucket(c),
+        }
+    }
+
+    /// The number of buckets.
+    fn buckets(&self) -> usize {
+        match &self.dense {
+            Some(b) => b.cells + 1,
+            None => self.hash.buckets(),
+        }
+    }
+
     /// Cell `c` moved by stencil offset `o`, wrapped on periodic axes.
     #[inline]
     fn offset(&self, c: &Cell<D>, o: &Cell<D>) -> Cell<D> {
@@ -185,6 +211,67 @@ impl<T: Real, const D: usize> Cells<T, D> {
                 v
             }
         })
+    }
+}
+
+/// A box of cells numbered row-major (axis 0 fastest): the particles'
+/// bounding box of cells on open axes (a stencil cell beyond it is
+/// empty), every cell of a periodic axis (where the stencil wraps). Neighbouring cells along axis 0 are neighbouring buckets, so a
+/// stencil row's buckets and their particles lie together in memory,
+/// where a hash scatters them over the table (on the 1e5-particle 2D dam
+/// break the bucket starts' cache misses were a fifth of the search).
+#[derive(Clone, Copy, Debug)]
+struct DenseBox<const D: usize> {
+    lower: Cell<D>,
+    dims: [i64; D],
+    cells: usize,
+}
+
+/// The dense box is used where it has at most this many cells a particle
+/// (the hash table has 2 to 4 buckets a particle).
+const DENSE_CELLS_PER_PARTICLE: usize = 4;
+
+impl<const D: usize> DenseBox<D> {
+    /// The box of cells `lo..=hi` (`0..count` on periodic axes), or
+    /// `None` where it would hold more than `max_cells` cells.
+    fn around(
+        lo: Cell<D>,
+        hi: Cell<D>,
+        periodic: [bool; D],
+        count: [i64; D],
+        max_cells: usize,
+    ) -> Option<Self> {
+        let mut lower = [0i64; D];
+        let mut dims = [0i64; D];
+        let mut cells: usize = 1;
+        for k in 0..D {
+            let (a, b) = if periodic[k] {
+                (0, count[k] - 1)
+            } else {
+                (lo[k], hi[k])
+            };
+            lower[k] = a;
+            dims[k] = b.checked_sub(a)?.checked_add(1)?;
+            cells = cells.checked_mul(usize::try_from(dims[k]).ok()?)?;
+            if cells > max_cells {
+                return None;
+            }
+        }
+        Some(Self { lower, dims, cells })
+    }
+
+    /// Row-major index of cell `c`; `cells` (the empty bucket) outside.
+    #[inline]
+    fn index(&self, c: &Cell<D>) -> usize {
+        let mut index = 0i64;
+        for k in (0..D).rev() {
+            let v = c[k].wrapping_sub(self.lower[k]);
+            if !(0..self.dims[k]).contains(&v) {
+                return self.cells;
+            }
+            index = index * self.dims[k] + v;
+        }
+        index as usize
     }
 }
 
@@ -205,7 +292,6 @@ pub fn build<T: Real, const D: usize, X: Executor>(
 ) {
     let n = x.len();
     let cells = sort(exec, domain, x, h, grid);
-    let hash = cells.hash;
     let cell_map = &cells;
     let offsets = stencil::<D>();
     let h2 = h * h;
@@ -228,7 +314,7 @@ pub fn build<T: Real, const D: usize, X: Executor>(
                 chunk.seen.clear();
                 for o in &offsets {
                     let c = cell_map.offset(&ci, o);
-                    let b = hash.bucket(&c);
+                    let b = cell_map.bucket(&c);
                     // Two stencil cells may share a bucket; visit it once.
                     if chunk.seen.contains(&b) {
                         continue;
@@ -323,29 +409,64 @@ fn sort<T: Real, const D: usize, X: Executor>(
     grid: &mut Grid<D>,
 ) -> Cells<T, D> {
     let n = x.len();
-    let cells = Cells::new(domain, h, n);
-    let hash = cells.hash;
+    let mut cells = Cells::new(domain, h, n);
     grid.cells.resize(n, [0; D]);
     grid.buckets.resize(n, 0);
-    let cell_map = &cells;
-    exec.for_chunks2(
-        &mut grid.cells,
-        &mut grid.buckets,
-        |start, cells, buckets| {
-            for k in 0..cells.len() {
-                cells[k] = cell_map.cell(&x[start + k]);
-                buckets[k] = hash.bucket(&cells[k]) as u32;
+    {
+        let cell_map = &cells;
+        exec.for_chunks(&mut grid.cells, |start, out| {
+            for (k, c) in out.iter_mut().enumerate() {
+                *c = cell_map.cell(&x[start + k]);
             }
-        },
-    );
+        });
+    }
+    // The cells' bounding box (min and max per axis are exact in any
+    // order, so serial and rayon choose alike).
+    let cell_of = &grid.cells;
+    let bounds = exec.map_chunks(n, |range| {
+        range.fold(([i64::MAX; D], [i64::MIN; D]), |(mut lo, mut hi), i| {
+            for k in 0..D {
+                lo[k] = lo[k].min(cell_of[i][k]);
+                hi[k] = hi[k].max(cell_of[i][k]);
+            }
+            (lo, hi)
+        })
+    });
+    if n > 0 {
+        let (lo, hi) = bounds.iter().fold(
+            ([i64::MAX; D], [i64::MIN; D]),
+            |(mut lo, mut hi), (a, b)| {
+                for k in 0..D {
+                    lo[k] = lo[k].min(a[k]);
+                    hi[k] = hi[k].max(b[k]);
+                }
+                (lo, hi)
+            },
+        );
+        cells.dense = DenseBox::around(
+            lo,
+            hi,
+            cells.periodic,
+            cells.count,
+            DENSE_CELLS_PER_PARTICLE * n,
+        );
+    }
+    let cell_map = &cells;
+    let cell_of = &grid.cells;
+    exec.for_chunks(&mut grid.buckets, |start, out| {
+        for (k, b) in out.iter_mut().enumerate() {
+            *b = cell_map.bucket(&cell_of[start + k]) as u32;
+        }
+    });
     // Counting sort by bucket. Serial: O(n) integer work, and a stable
     // scatter keeps indices ascending within a bucket.
     grid.start.clear();
-    grid.start.resize(hash.buckets() + 1, 0);
+    let buckets = cells.buckets();
+    grid.start.resize(buckets + 1, 0);
     for &b in &grid.buckets {
         grid.start[b as usize + 1] += 1;
     }
-    for b in 0..hash.buckets() {
+    for b in 0..buckets {
         grid.start[b + 1] += grid.start[b];
     }
     grid.sorted.resize(n, 0);
@@ -391,7 +512,7 @@ impl<'a, T: Real, const D: usize> PointQuery<'a, T, D> {
         let c = self.cells.cell(point);
         seen.clear();
         for o in &self.offsets {
-            let b = self.cells.hash.bucket(&self.cells.offset(&c, o));
+            let b = self.cells.bucket(&self.cells.offset(&c, o));
             if seen.contains(&b) {
                 continue;
             }
@@ -427,5 +548,80 @@ mod tests {
         assert_eq!(list.of(0), &[0, 1]);
         assert_eq!(list.of(1), &[0, 1]);
         assert_eq!(list.of(2), &[2]);
+    }
+
+    /// In the dense box each list is in the documented order: stencil
+    /// cell by stencil cell ([`stencil`]'s order), and by index within a
+    /// cell (which a hash keeps only where no two stencil cells share a
+    /// bucket).
+    #[test]
+    fn dense_lists_run_stencil_cell_by_cell_then_by_index() {
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let x: Vec<SVector<f64, 3>> = (0..1500)
+            .map(|_| SVector::from_fn(|_, _| 1.3 * next()))
+            .collect();
+        let h = 0.1;
+        let mut grid = Grid::default();
+        let mut list = NeighbourList::default();
+        build(&Serial, &Domain::open(), &x, h, &mut grid, &mut list);
+        assert!(
+            grid.buckets() <= 4 * x.len() + 1,
+            "the dense box was not taken"
+        );
+        let cell =
+            |p: &SVector<f64, 3>| -> Cell<3> { std::array::from_fn(|k| (p[k] / h).floor() as i64) };
+        for (i, xi) in x.iter().enumerate() {
+            let ci = cell(xi);
+            let mut want = Vec::new();
+            for o in stencil::<3>() {
+                let c: Cell<3> = std::array::from_fn(|k| ci[k] + o[k]);
+                want.extend(
+                    (0..x.len() as u32)
+                        .filter(|&j| cell(&x[j as usize]) == c)
+                        .filter(|&j| (x[j as usize] - xi).norm_squared() < h * h),
+                );
+            }
+            assert_eq!(list.of(i), &want[..], "particle {i}");
+        }
+    }
+
+    /// A compact cloud is numbered in its dense box (its cells' bounding
+    /// box: buckets = box cells + the empty one), a far-flung one
+    /// by the hash (a power-of-two table), and a point query outside the
+    /// box meets only the empty bucket.
+    #[test]
+    fn compact_clouds_take_the_dense_box_and_far_flung_ones_the_hash() {
+        let compact: Vec<_> = (0..40)
+            .map(|k| Vector2::new(0.01 * f64::from(k % 8), 0.01 * f64::from(k / 8)))
+            .collect();
+        let mut grid = Grid::default();
+        let mut list = NeighbourList::default();
+        build(
+            &Serial,
+            &Domain::open(),
+            &compact,
+            0.1,
+            &mut grid,
+            &mut list,
+        );
+        // Cells 0 (0.07 / 0.1 = 0) on axis 0, 0 (0.04 / 0.1) on axis 1:
+        // one cell.
+        assert_eq!(grid.buckets(), 1 + 1);
+        assert!(list.of(0).len() == 40);
+        let query = PointQuery::new(&Serial, &Domain::open(), &compact, 0.1, &mut grid);
+        let mut found = 0;
+        query.candidates(&Vector2::new(5.0, 5.0), &mut Vec::new(), |_| found += 1);
+        assert_eq!(found, 0);
+        query.candidates(&Vector2::new(0.05, 0.05), &mut Vec::new(), |_| found += 1);
+        assert_eq!(found, 40);
+        let far = vec![Vector2::new(0.0, 0.0), Vector2::new(1e6, -1e6)];
+        build(&Serial, &Domain::open(), &far, 0.1, &mut grid, &mut list);
+        assert_eq!(grid.buckets(), 4);
+        assert_eq!(list.of(0), &[0]);
+        assert_eq!(list.of(1), &[1]);
     }
 }

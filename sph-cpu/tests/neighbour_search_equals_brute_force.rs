@@ -3,9 +3,11 @@
 //! double loop finds them, for random, clustered, coincident, far-flung and
 //! negative-coordinate particles and for many particles in one cell, in 2D
 //! and 3D, f32 and f64; building twice gives the same lists in the same
-//! order, on either executor; in periodic boxes, the minimum image's set. A
-//! stencil missing a cell (or its wrap), a hash collision
-//! visited twice or a fixed per-cell capacity fails this.
+//! order, on either executor; in periodic boxes, the minimum image's set.
+//! Compact clouds are numbered in a dense box of cells, far-flung ones by
+//! the hash: both are checked, and lattices whose pairs lie at exactly h
+//! and whose points lie on the cells' faces. A stencil missing a cell (or its wrap), a
+//! hash collision visited twice or a fixed per-cell capacity fails this.
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
@@ -70,7 +72,27 @@ fn cloud<const D: usize>() -> impl Strategy<Value = Vec<[f64; D]>> {
             .collect()
     });
     let one_cell = prop::collection::vec(proptest::array::uniform::<_, D>(0.0..0.999f64), 50..600);
-    prop_oneof![uniform, clustered, coincident, far_flung, one_cell]
+    // Lattices of spacing h / m: pairs at exactly h and points on the
+    // cells' faces.
+    let lattice = (
+        1u32..5,
+        2usize..12,
+        prop::sample::select(vec![0.0, -3.7, 41.3]),
+    )
+        .prop_map(|(m, side, origin)| {
+            let count = side.pow(D as u32);
+            (0..count)
+                .map(|i| {
+                    let mut rest = i;
+                    std::array::from_fn(|_| {
+                        let c = rest % side;
+                        rest /= side;
+                        origin + c as f64 / f64::from(m)
+                    })
+                })
+                .collect()
+        });
+    prop_oneof![uniform, clustered, coincident, far_flung, one_cell, lattice]
 }
 
 fn check<T: Real, const D: usize>(points: &[[f64; D]], h: f64) -> Result<(), TestCaseError> {

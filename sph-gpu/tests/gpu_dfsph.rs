@@ -305,7 +305,16 @@ fn shifting_agrees_with_serial_f32() {
     // The dam break with shifting, the summed density (the density solve's
     // source reads the shifts) and the transported one (the integration
     // adds Lind et al.'s correction); the bounds are the dam break's
-    // without shifting (above).
+    // without shifting (above), but for the densities of the summed one.
+    // Those part at steps 4 and 5 by a jump that the summation order
+    // decides, not the device: measured (2026-12-25, lavapipe) with the
+    // CPU's cells numbered by the hash, GPU against serial f32 1.5e-6 and
+    // serial f32 against serial f64 2.3e-5; with them numbered in the
+    // dense box (the lists' order changed where the hash had collided),
+    // GPU against serial f32 2.3e-5 (positions 5.4e-6 h; at step 4
+    // pressures 2.9e-3 of the largest, at step 3 3.0e-5) and serial f32
+    // against f64 2.9e-6. Either order lands 2.3e-5 from one of the
+    // others; the bound is twice that.
     for scene in [
         shifted(small_dam_break(), 4.0),
         shifted(transported(small_dam_break()), 4.0),
@@ -317,7 +326,7 @@ fn shifting_agrees_with_serial_f32() {
                 scene.name
             );
             assert!(
-                dx < 2e-5 && drho < 2e-5 && dp < 2e-3,
+                dx < 2e-5 && drho < 5e-5 && dp < 2e-3,
                 "{dx:e} h, {drho:e}, {dp:e}"
             );
         }
