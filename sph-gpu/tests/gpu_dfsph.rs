@@ -315,9 +315,9 @@ fn shifting_agrees_with_serial_f32() {
     // pressures 2.9e-3 of the largest, at step 3 3.0e-5) and serial f32
     // against f64 2.9e-6. Either order lands 2.3e-5 from one of the
     // others; the bound is twice that.
-    for scene in [
-        shifted(small_dam_break(), 4.0),
-        shifted(transported(small_dam_break()), 4.0),
+    for (scene, density_bound) in [
+        (shifted(small_dam_break(), 4.0), 5e-5),
+        (shifted(transported(small_dam_break()), 4.0), 2e-5),
     ] {
         for mode in MODES {
             let (dx, drho, dp) = compare::<2>(&scene, 5, mode);
@@ -326,7 +326,7 @@ fn shifting_agrees_with_serial_f32() {
                 scene.name
             );
             assert!(
-                dx < 2e-5 && drho < 5e-5 && dp < 2e-3,
+                dx < 2e-5 && drho < density_bound && dp < 2e-3,
                 "{dx:e} h, {drho:e}, {dp:e}"
             );
         }
