@@ -423,26 +423,12 @@ fn sort<T: Real, const D: usize, X: Executor>(
     // The cells' bounding box (min and max per axis are exact in any
     // order, so serial and rayon choose alike).
     let cell_of = &grid.cells;
+    let empty = ([i64::MAX; D], [i64::MIN; D]);
     let bounds = exec.map_chunks(n, |range| {
-        range.fold(([i64::MAX; D], [i64::MIN; D]), |(mut lo, mut hi), i| {
-            for k in 0..D {
-                lo[k] = lo[k].min(cell_of[i][k]);
-                hi[k] = hi[k].max(cell_of[i][k]);
-            }
-            (lo, hi)
-        })
+        range.fold(empty, |acc, i| widen(acc, &cell_of[i], &cell_of[i]))
     });
     if n > 0 {
-        let (lo, hi) = bounds.iter().fold(
-            ([i64::MAX; D], [i64::MIN; D]),
-            |(mut lo, mut hi), (a, b)| {
-                for k in 0..D {
-                    lo[k] = lo[k].min(a[k]);
-                    hi[k] = hi[k].max(b[k]);
-                }
-                (lo, hi)
-            },
-        );
+        let (lo, hi) = bounds.iter().fold(empty, |acc, (a, b)| widen(acc, a, b));
         cells.dense = DenseBox::around(
             lo,
             hi,
@@ -477,6 +463,20 @@ fn sort<T: Real, const D: usize, X: Executor>(
         grid.fill[b as usize] += 1;
     }
     cells
+}
+
+/// The box of cells `lo..=hi` widened to hold `a..=b`, axis by axis.
+#[inline]
+fn widen<const D: usize>(
+    (mut lo, mut hi): (Cell<D>, Cell<D>),
+    a: &Cell<D>,
+    b: &Cell<D>,
+) -> (Cell<D>, Cell<D>) {
+    for k in 0..D {
+        lo[k] = lo[k].min(a[k]);
+        hi[k] = hi[k].max(b[k]);
+    }
+    (lo, hi)
 }
 
 /// Points queried against particles sorted into a grid: for each point,
@@ -529,6 +529,18 @@ mod tests {
     use crate::executor::Serial;
     use nalgebra::Vector2;
 
+    /// The serial lists of `x` in an open domain for support `h`, sorted
+    /// into `grid`.
+    fn open_lists<const D: usize>(
+        x: &[SVector<f64, D>],
+        h: f64,
+        grid: &mut Grid<D>,
+    ) -> NeighbourList {
+        let mut list = NeighbourList::default();
+        build(&Serial, &Domain::open(), x, h, grid, &mut list);
+        list
+    }
+
     #[test]
     fn pair_at_distance_below_h_is_found_both_ways() {
         let x = vec![
@@ -536,15 +548,7 @@ mod tests {
             Vector2::new(0.09, 0.0),
             Vector2::new(0.3, 0.0),
         ];
-        let mut list = NeighbourList::default();
-        build(
-            &Serial,
-            &Domain::open(),
-            &x,
-            0.1,
-            &mut Grid::default(),
-            &mut list,
-        );
+        let list = open_lists(&x, 0.1, &mut Grid::default());
         assert_eq!(list.of(0), &[0, 1]);
         assert_eq!(list.of(1), &[0, 1]);
         assert_eq!(list.of(2), &[2]);
@@ -566,8 +570,7 @@ mod tests {
             .collect();
         let h = 0.1;
         let mut grid = Grid::default();
-        let mut list = NeighbourList::default();
-        build(&Serial, &Domain::open(), &x, h, &mut grid, &mut list);
+        let list = open_lists(&x, h, &mut grid);
         assert!(
             grid.buckets() <= 4 * x.len() + 1,
             "the dense box was not taken"
@@ -599,15 +602,7 @@ mod tests {
             .map(|k| Vector2::new(0.01 * f64::from(k % 8), 0.01 * f64::from(k / 8)))
             .collect();
         let mut grid = Grid::default();
-        let mut list = NeighbourList::default();
-        build(
-            &Serial,
-            &Domain::open(),
-            &compact,
-            0.1,
-            &mut grid,
-            &mut list,
-        );
+        let list = open_lists(&compact, 0.1, &mut grid);
         // Cells 0 (0.07 / 0.1 = 0) on axis 0, 0 (0.04 / 0.1) on axis 1:
         // one cell.
         assert_eq!(grid.buckets(), 1 + 1);
@@ -619,7 +614,7 @@ mod tests {
         query.candidates(&Vector2::new(0.05, 0.05), &mut Vec::new(), |_| found += 1);
         assert_eq!(found, 40);
         let far = vec![Vector2::new(0.0, 0.0), Vector2::new(1e6, -1e6)];
-        build(&Serial, &Domain::open(), &far, 0.1, &mut grid, &mut list);
+        let list = open_lists(&far, 0.1, &mut grid);
         assert_eq!(grid.buckets(), 4);
         assert_eq!(list.of(0), &[0]);
         assert_eq!(list.of(1), &[1]);
