@@ -4,8 +4,12 @@
 
 use crate::executor::{CHUNK, Executor};
 use crate::spatial_hash::{Cell, SpatialHash, stencil};
+use filter::Filter;
 use nalgebra::SVector;
 use sph_core::{Domain, NeighbourStats, Real};
+use std::ops::Range;
+
+mod filter;
 
 /// Neighbours of one chunk of [`CHUNK`] consecutive particles, in CSR form,
 /// with the chunk's scratch (kept between steps: no allocation once warm).
@@ -292,16 +296,60 @@ pub fn build<T: Real, const D: usize, X: Executor>(
 ) {
     let n = x.len();
     let cells = sort(exec, domain, x, h, grid);
-    let cell_map = &cells;
     let offsets = stencil::<D>();
     let h2 = h * h;
     let periodic = domain.periodic();
-    let grid_ref = &*grid;
+    let ctx = Context {
+        domain,
+        x,
+        h2,
+        periodic,
+        cells: &cells,
+        offsets: &offsets,
+        grid: &*grid,
+    };
     list.len = n;
     list.chunks
         .resize_with(n.div_ceil(CHUNK), ChunkList::default);
     exec.for_each(&mut list.chunks, |c, chunk| {
         let range = c * CHUNK..((c + 1) * CHUNK).min(n);
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = pulp::x86::V3::try_new() {
+            // The whole chunk under AVX2, so that the distance loops
+            // vectorise eight lanes wide too (each lane's arithmetic is
+            // the scalar one: no contraction, the same bits).
+            return v3.vectorize(|| ctx.fill(filter::Avx2(v3), range, chunk));
+        }
+        ctx.fill(filter::Scalar, range, chunk);
+    });
+    list.chunks.truncate(n.div_ceil(CHUNK));
+}
+
+/// What the list build of every chunk reads.
+struct Context<'a, T, const D: usize> {
+    domain: &'a Domain<T, D>,
+    x: &'a [SVector<T, D>],
+    h2: T,
+    periodic: [bool; D],
+    cells: &'a Cells<T, D>,
+    offsets: &'a [Cell<D>],
+    grid: &'a Grid<D>,
+}
+
+impl<T: Real, const D: usize> Context<'_, T, D> {
+    /// The lists of particles `range` into `chunk`, the support test by
+    /// `filter`.
+    #[inline(always)]
+    fn fill<F: Filter>(&self, filter: F, range: Range<usize>, chunk: &mut ChunkList) {
+        let Self {
+            domain,
+            x,
+            h2,
+            periodic,
+            cells: cell_map,
+            offsets,
+            grid: grid_ref,
+        } = *self;
         chunk.offsets.clear();
         chunk.offsets.push(0);
         chunk.tested = 0;
@@ -312,7 +360,7 @@ pub fn build<T: Real, const D: usize, X: Executor>(
                 cell = Some(ci);
                 chunk.candidates.clear();
                 chunk.seen.clear();
-                for o in &offsets {
+                for o in offsets {
                     let c = cell_map.offset(&ci, o);
                     let b = cell_map.bucket(&c);
                     // Two stencil cells may share a bucket; visit it once.
@@ -367,25 +415,19 @@ pub fn build<T: Real, const D: usize, X: Executor>(
                     }
                 }
             }
-            // Branch-free filter: about a third of the candidates are kept,
-            // in no predictable pattern, so a conditional push would
-            // mispredict on most of them. Write every candidate, advance the
-            // end only for those inside h.
             let mut end = *chunk.offsets.last().unwrap_or(&0) as usize;
             if chunk.indices.len() < end + len {
                 chunk.indices.resize(end + len, 0);
             }
-            let out = &mut chunk.indices[end..end + len];
-            let mut kept = 0;
-            for (&j, &d) in chunk.candidates.iter().zip(d2.iter()) {
-                out[kept] = j;
-                kept += usize::from(d < h2);
-            }
-            end += kept;
+            end += filter.keep(
+                &chunk.candidates,
+                d2,
+                h2,
+                &mut chunk.indices[end..end + len],
+            );
             chunk.offsets.push(end as u32);
         }
-    });
-    list.chunks.truncate(n.div_ceil(CHUNK));
+    }
 }
 
 /// The first `len` words of `words` as `T`, growing it where it is
