@@ -6,6 +6,7 @@ use crate::executor::{CHUNK, Executor};
 use crate::spatial_hash::{Cell, SpatialHash, stencil};
 use filter::Filter;
 use nalgebra::SVector;
+use sph_core::lanes::Simd;
 use sph_core::{Domain, NeighbourStats, Real};
 use std::ops::Range;
 
@@ -27,6 +28,12 @@ struct ChunkList {
     /// parameter.
     words: Vec<f64>,
     seen: Vec<usize>,
+    /// The kept candidates' squared distances, in list order, for the
+    /// particle being filtered (`T` words).
+    kept_d2: Vec<f64>,
+    /// Each particle's [`ListSum`] at the last build that had one (`T`
+    /// words).
+    sums: Vec<f64>,
     /// Candidates tested against the support at the last build.
     tested: usize,
 }
@@ -54,6 +61,8 @@ impl PartialEq for ChunkList {
 pub struct NeighbourList {
     chunks: Vec<ChunkList>,
     len: usize,
+    /// Whether the last build computed a [`ListSum`] for every particle.
+    summed: bool,
 }
 
 impl NeighbourList {
@@ -64,6 +73,24 @@ impl NeighbourList {
         let c = &self.chunks[i / CHUNK];
         let k = i % CHUNK;
         &c.indices[c.offsets[k] as usize..c.offsets[k + 1] as usize]
+    }
+
+    /// Particle `i`'s [`ListSum`] from the last build, where that build
+    /// was given one ([`build_with_sums`]); `None` otherwise.
+    #[inline]
+    #[must_use]
+    pub fn sum<T: Real>(&self, i: usize) -> Option<T> {
+        if !self.summed {
+            return None;
+        }
+        let c = &self.chunks[i / CHUNK];
+        Some(bytemuck::cast_slice::<f64, T>(&c.sums)[i % CHUNK])
+    }
+
+    /// Whether the last build computed a [`ListSum`] for every particle.
+    #[must_use]
+    pub fn has_sums(&self) -> bool {
+        self.summed
     }
 
     /// Number of particles.
@@ -294,6 +321,41 @@ pub fn build<T: Real, const D: usize, X: Executor>(
     grid: &mut Grid<D>,
     list: &mut NeighbourList,
 ) {
+    build_with_sums::<T, D, X, NoSum>(exec, domain, x, h, grid, list, None);
+}
+
+/// A sum over each particle's neighbours, `f(r_ij^2)` weighted by what
+/// the neighbour carries, computed by [`build_with_sums`] as each list is
+/// filtered, while the list and its squared distances are in cache (the
+/// summed density: `physics::density`).
+pub trait ListSum<T: Real>: Sync {
+    /// Particle `i`'s sum over its `neighbours` (list order, itself
+    /// included) at squared distances `d2`, under instruction set `simd`.
+    fn sum<S: Simd>(&self, simd: S, i: usize, neighbours: &[u32], d2: &[T]) -> T;
+}
+
+/// No sum.
+enum NoSum {}
+
+impl<T: Real> ListSum<T> for NoSum {
+    fn sum<S: Simd>(&self, _: S, _: usize, _: &[u32], _: &[T]) -> T {
+        match *self {}
+    }
+}
+
+/// [`build`], and where `sum` is given, its value for every particle's
+/// fresh list, read back with [`NeighbourList::sum`]. The lists are
+/// [`build`]'s, bit for bit, and the squared distances those of
+/// `Domain::displacement`'s `norm_squared`.
+pub fn build_with_sums<T: Real, const D: usize, X: Executor, L: ListSum<T>>(
+    exec: &X,
+    domain: &Domain<T, D>,
+    x: &[SVector<T, D>],
+    h: T,
+    grid: &mut Grid<D>,
+    list: &mut NeighbourList,
+    sum: Option<&L>,
+) {
     let n = x.len();
     let cells = sort(exec, domain, x, h, grid);
     let offsets = stencil::<D>();
@@ -309,6 +371,7 @@ pub fn build<T: Real, const D: usize, X: Executor>(
         grid: &*grid,
     };
     list.len = n;
+    list.summed = sum.is_some();
     list.chunks
         .resize_with(n.div_ceil(CHUNK), ChunkList::default);
     exec.for_each(&mut list.chunks, |c, chunk| {
@@ -318,9 +381,9 @@ pub fn build<T: Real, const D: usize, X: Executor>(
             // The whole chunk under AVX2, so that the distance loops
             // vectorise eight lanes wide too (each lane's arithmetic is
             // the scalar one: no contraction, the same bits).
-            return v3.vectorize(|| ctx.fill(filter::Avx2(v3), range, chunk));
+            return v3.vectorize(|| ctx.fill(filter::Avx2(v3), range, chunk, sum));
         }
-        ctx.fill(filter::Scalar, range, chunk);
+        ctx.fill(filter::Scalar, range, chunk, sum);
     });
     list.chunks.truncate(n.div_ceil(CHUNK));
 }
@@ -340,7 +403,13 @@ impl<T: Real, const D: usize> Context<'_, T, D> {
     /// The lists of particles `range` into `chunk`, the support test by
     /// `filter`.
     #[inline(always)]
-    fn fill<F: Filter>(&self, filter: F, range: Range<usize>, chunk: &mut ChunkList) {
+    fn fill<F: Filter, L: ListSum<T>>(
+        &self,
+        filter: F,
+        range: Range<usize>,
+        chunk: &mut ChunkList,
+        sum: Option<&L>,
+    ) {
         let Self {
             domain,
             x,
@@ -353,6 +422,10 @@ impl<T: Real, const D: usize> Context<'_, T, D> {
         chunk.offsets.clear();
         chunk.offsets.push(0);
         chunk.tested = 0;
+        if sum.is_some() {
+            axis_words::<T>(&mut chunk.sums, range.len());
+        }
+        let first = range.start;
         let mut cell = None;
         for i in range {
             let ci = grid_ref.cells[i];
@@ -419,12 +492,17 @@ impl<T: Real, const D: usize> Context<'_, T, D> {
             if chunk.indices.len() < end + len {
                 chunk.indices.resize(end + len, 0);
             }
-            end += filter.keep(
-                &chunk.candidates,
-                d2,
-                h2,
-                &mut chunk.indices[end..end + len],
-            );
+            let out = &mut chunk.indices[end..end + len];
+            match sum {
+                None => end += filter.keep(&chunk.candidates, d2, h2, out, None),
+                Some(sum) => {
+                    let kd = axis_words::<T>(&mut chunk.kept_d2, len);
+                    let kept = filter.keep(&chunk.candidates, d2, h2, out, Some(&mut *kd));
+                    let value = sum.sum(filter.simd(), i, &out[..kept], &kd[..kept]);
+                    axis_words::<T>(&mut chunk.sums, i - first + 1)[i - first] = value;
+                    end += kept;
+                }
+            }
             chunk.offsets.push(end as u32);
         }
     }

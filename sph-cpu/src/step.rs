@@ -10,7 +10,7 @@ use crate::reorder::{permute, z_order};
 use nalgebra::SVector;
 use sph_core::diffusion_time_step;
 use sph_core::eos::Eos;
-use sph_core::model::TimeStepping;
+use sph_core::model::{SchemeKind, TimeStepping};
 use sph_core::{Displace, OpenAxes, Real, SolveStats, SolverError, StepStats};
 
 /// A particle that failed the stability check: id, quantity, value.
@@ -49,15 +49,32 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
     /// Stages 1-2: grid and neighbour lists, and the wall samples of every
     /// particle (when the scene has wall forces). Public for stage
     /// benchmarks and profiling; [`step`](sph_core::Solver::step) runs it.
+    ///
+    /// Where the step's density is the weakly compressible scheme's sum,
+    /// each particle's fluid share is summed as its list is filtered
+    /// ([`physics::lists_and_densities`]), and the density stage only adds
+    /// the walls' share.
     pub fn neighbour_stage(&mut self) {
-        neighbour_search::build(
-            &self.exec,
-            &self.model.domain,
-            &self.x,
-            self.model.h,
-            &mut self.grid,
-            &mut self.neighbours,
-        );
+        if self.sums_density_in_search() {
+            physics::lists_and_densities(
+                &self.exec,
+                &self.model,
+                &self.model.domain,
+                &self.x,
+                &self.m,
+                &mut self.grid,
+                &mut self.neighbours,
+            );
+        } else {
+            neighbour_search::build(
+                &self.exec,
+                &self.model.domain,
+                &self.x,
+                self.model.h,
+                &mut self.grid,
+                &mut self.neighbours,
+            );
+        }
         let walls = &self.walls;
         let x = &self.x;
         if self.model.walls.has_forces() {
@@ -89,6 +106,13 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         }
     }
 
+    /// Whether the neighbour search sums the density: the weakly
+    /// compressible scheme's summed density (DFSPH sums its own with its
+    /// factors, the relaxation scheme weights its masses).
+    fn sums_density_in_search(&self) -> bool {
+        self.model.density.continuity.is_none() && matches!(self.model.scheme, SchemeKind::Wcsph)
+    }
+
     /// With the continuity density: the step starts from the carried
     /// densities and pressures.
     pub(crate) fn carry_density(&mut self) {
@@ -103,9 +127,14 @@ impl<T: Real, const D: usize, X: Executor> CpuSolver<T, D, X> {
         let (model, walls) = (&self.model, &self.walls);
         let (x, m, nb, wall) = (&self.x, &self.m, &self.neighbours, &self.wall);
         let eos = model.pressure.eos;
+        let listed = nb.has_sums();
         self.exec
             .for_chunks2(&mut self.rho_new, &mut self.p_new, |start, rho, p| {
-                physics::densities(model, disp, walls, start, nb, x, m, wall, rho);
+                if listed {
+                    physics::listed_densities(walls, start, nb, wall, rho);
+                } else {
+                    physics::densities(model, disp, walls, start, nb, x, m, wall, rho);
+                }
                 if let Some(eos) = &eos {
                     for (p, &rho) in p.iter_mut().zip(rho.iter()) {
                         *p = eos.pressure(rho);

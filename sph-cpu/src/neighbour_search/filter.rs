@@ -10,10 +10,26 @@ use sph_core::Real;
 /// Writes to the front of `out` the candidates whose squared distance is
 /// below `h2`, in order, and returns how many.
 pub(super) trait Filter: Copy {
+    /// The instruction set the filter runs under, for the sums over the
+    /// fresh lists ([`super::ListSum`]).
+    type Simd: pulp::Simd;
+
+    /// The instruction set's token.
+    fn simd(self) -> Self::Simd;
+
     /// `out` is at least as long as `candidates`; `d2[k]` is candidate
     /// `k`'s squared distance. Words of `out` past the returned count are
-    /// scratch.
-    fn keep<T: Real>(self, candidates: &[u32], d2: &[T], h2: T, out: &mut [u32]) -> usize;
+    /// scratch. Where `kept_d2` is given (as long as `candidates`), the
+    /// kept candidates' squared distances go to its front, in the same
+    /// order.
+    fn keep<T: Real>(
+        self,
+        candidates: &[u32],
+        d2: &[T],
+        h2: T,
+        out: &mut [u32],
+        kept_d2: Option<&mut [T]>,
+    ) -> usize;
 }
 
 /// The scalar filter: every candidate written, the end advanced only for
@@ -23,19 +39,51 @@ pub(super) trait Filter: Copy {
 pub(super) struct Scalar;
 
 impl Filter for Scalar {
+    type Simd = pulp::Scalar;
+
     #[inline(always)]
-    fn keep<T: Real>(self, candidates: &[u32], d2: &[T], h2: T, out: &mut [u32]) -> usize {
-        scalar_keep(candidates, d2, h2, out)
+    fn simd(self) -> pulp::Scalar {
+        pulp::Scalar::new()
+    }
+
+    #[inline(always)]
+    fn keep<T: Real>(
+        self,
+        candidates: &[u32],
+        d2: &[T],
+        h2: T,
+        out: &mut [u32],
+        kept_d2: Option<&mut [T]>,
+    ) -> usize {
+        scalar_keep(candidates, d2, h2, out, kept_d2)
     }
 }
 
 #[inline(always)]
-fn scalar_keep<T: Real>(candidates: &[u32], d2: &[T], h2: T, out: &mut [u32]) -> usize {
+fn scalar_keep<T: Real>(
+    candidates: &[u32],
+    d2: &[T],
+    h2: T,
+    out: &mut [u32],
+    kept_d2: Option<&mut [T]>,
+) -> usize {
     let out = &mut out[..candidates.len()];
     let mut kept = 0;
-    for (&j, &d) in candidates.iter().zip(d2) {
-        out[kept] = j;
-        kept += usize::from(d < h2);
+    match kept_d2 {
+        None => {
+            for (&j, &d) in candidates.iter().zip(d2) {
+                out[kept] = j;
+                kept += usize::from(d < h2);
+            }
+        }
+        Some(kd) => {
+            let kd = &mut kd[..candidates.len()];
+            for (&j, &d) in candidates.iter().zip(d2) {
+                out[kept] = j;
+                kd[kept] = d;
+                kept += usize::from(d < h2);
+            }
+        }
     }
     kept
 }
@@ -44,22 +92,38 @@ fn scalar_keep<T: Real>(candidates: &[u32], d2: &[T], h2: T, out: &mut [u32]) ->
 /// the positions of its set bits in ascending order, then zeros: the
 /// `vpermd` indices that move the kept candidates to the front.
 #[cfg(target_arch = "x86_64")]
-const LEFT_PACK: [[u32; 8]; 256] = {
-    let mut table = [[0u32; 8]; 256];
+const LEFT_PACK: [[u32; 8]; 256] = left_pack(1);
+
+/// For each mask of four comparisons of `f64`s, the `vpermps` indices
+/// that move the kept doubles (two 32-bit words each) to the front.
+#[cfg(target_arch = "x86_64")]
+const LEFT_PACK_64: [[u32; 8]; 16] = left_pack(2);
+
+/// The left-pack permutations of eight 32-bit words taken as lanes of
+/// `words` words each: for each mask of the lanes (bit `k`: lane `k`
+/// kept), the kept lanes' words in order, then zeros.
+#[cfg(target_arch = "x86_64")]
+const fn left_pack<const MASKS: usize>(words: usize) -> [[u32; 8]; MASKS] {
+    let lanes = 8 / words;
+    let mut table = [[0u32; 8]; MASKS];
     let mut mask = 0;
-    while mask < 256 {
-        let (mut bit, mut kept) = (0, 0);
-        while bit < 8 {
-            if mask & (1 << bit) != 0 {
-                table[mask][kept] = bit as u32;
+    while mask < MASKS {
+        let (mut lane, mut kept) = (0, 0);
+        while lane < lanes {
+            if mask & (1 << lane) != 0 {
+                let mut w = 0;
+                while w < words {
+                    table[mask][words * kept + w] = (words * lane + w) as u32;
+                    w += 1;
+                }
                 kept += 1;
             }
-            bit += 1;
+            lane += 1;
         }
         mask += 1;
     }
     table
-};
+}
 
 /// The AVX2 filter (x86-64 with AVX2, FMA and the rest of pulp's x86-v3
 /// level, detected at run time): blocks of eight candidates compared as
@@ -95,9 +159,57 @@ impl Avx2 {
 }
 
 #[cfg(target_arch = "x86_64")]
-impl Filter for Avx2 {
+impl Avx2 {
+    /// The block's kept squared distances, left-packed by the mask's
+    /// permutation, to the front of `out` (eight words written).
     #[inline(always)]
-    fn keep<T: Real>(self, candidates: &[u32], d2: &[T], h2: T, out: &mut [u32]) -> usize {
+    fn pack_d2<T: Real>(self, d2: &[T; 8], mask: usize, out: &mut [T]) {
+        use core::arch::x86_64::{__m256, __m256i};
+        let avx2 = self.0.avx2;
+        if size_of::<T>() == size_of::<f32>() {
+            let d = *bytemuck::cast_ref::<[T; 8], [f32; 8]>(d2);
+            let packed = avx2._mm256_permutevar8x32_ps(
+                pulp::cast::<[f32; 8], __m256>(d),
+                pulp::cast::<[u32; 8], __m256i>(LEFT_PACK[mask]),
+            );
+            let out: &mut [f32] = bytemuck::cast_slice_mut(&mut out[..8]);
+            out.copy_from_slice(&pulp::cast::<__m256, [f32; 8]>(packed));
+        } else {
+            // Each half of four doubles packed on its own, the second
+            // written after the first's kept ones.
+            let halves = bytemuck::cast_ref::<[T; 8], [[f32; 8]; 2]>(d2);
+            let mut at = 0;
+            for (half, m) in halves.iter().zip([mask & 15, mask >> 4]) {
+                let packed = avx2._mm256_permutevar8x32_ps(
+                    pulp::cast::<[f32; 8], __m256>(*half),
+                    pulp::cast::<[u32; 8], __m256i>(LEFT_PACK_64[m]),
+                );
+                let out: &mut [f32] = bytemuck::cast_slice_mut(&mut out[at..at + 4]);
+                out.copy_from_slice(&pulp::cast::<__m256, [f32; 8]>(packed));
+                at += m.count_ones() as usize;
+            }
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Filter for Avx2 {
+    type Simd = pulp::x86::V3;
+
+    #[inline(always)]
+    fn simd(self) -> pulp::x86::V3 {
+        self.0
+    }
+
+    #[inline(always)]
+    fn keep<T: Real>(
+        self,
+        candidates: &[u32],
+        d2: &[T],
+        h2: T,
+        out: &mut [u32],
+        mut kept_d2: Option<&mut [T]>,
+    ) -> usize {
         use core::arch::x86_64::__m256i;
         let avx2 = self.0.avx2;
         let (blocks, rest) = candidates.as_chunks::<8>();
@@ -112,9 +224,18 @@ impl Filter for Avx2 {
             // kept <= the candidates before this block, so the eight
             // words fit within the block's own place.
             out[kept..kept + 8].copy_from_slice(&pulp::cast::<__m256i, [u32; 8]>(packed));
+            if let Some(kd) = kept_d2.as_deref_mut() {
+                self.pack_d2(d, mask, &mut kd[kept..kept + 8]);
+            }
             kept += mask.count_ones() as usize;
         }
-        kept + scalar_keep(rest, d2_rest, h2, &mut out[kept..])
+        kept + scalar_keep(
+            rest,
+            d2_rest,
+            h2,
+            &mut out[kept..],
+            kept_d2.map(|kd| &mut kd[kept..]),
+        )
     }
 }
 
@@ -151,11 +272,19 @@ mod tests {
     }
 
     #[test]
-    fn the_left_pack_table_lists_each_masks_bits_in_order() {
+    fn the_left_pack_tables_list_each_masks_lanes_in_order() {
         #[cfg(target_arch = "x86_64")]
         for (mask, row) in LEFT_PACK.iter().enumerate() {
             let bits: Vec<u32> = (0..8).filter(|b| mask & (1 << b) != 0).collect();
             assert_eq!(&row[..bits.len()], &bits[..], "mask {mask:#010b}");
+        }
+        #[cfg(target_arch = "x86_64")]
+        for (mask, row) in LEFT_PACK_64.iter().enumerate() {
+            let words: Vec<u32> = (0..4)
+                .filter(|b| mask & (1 << b) != 0)
+                .flat_map(|b| [2 * b, 2 * b + 1])
+                .collect();
+            assert_eq!(&row[..words.len()], &words[..], "mask {mask:#06b}");
         }
     }
 
@@ -165,14 +294,23 @@ mod tests {
             for seed in 0..4 {
                 let (c, d2) = case::<T>(len, seed);
                 let want = expected(&c, &d2, h2);
+                let want_d2: Vec<T> = want.iter().map(|&j| d2[((j - 3) / 7) as usize]).collect();
                 let mut out = vec![u32::MAX; len];
-                let kept = Scalar.keep(&c, &d2, h2, &mut out);
+                let kept = Scalar.keep(&c, &d2, h2, &mut out, None);
                 assert_eq!(&out[..kept], &want[..], "scalar, {len} candidates");
+                let mut kd = vec![T::of(-1.0); len];
+                let kept = Scalar.keep(&c, &d2, h2, &mut out, Some(&mut kd));
+                assert_eq!(&out[..kept], &want[..], "scalar, {len} candidates");
+                assert_eq!(&kd[..kept], &want_d2[..], "scalar, {len} distances");
                 #[cfg(target_arch = "x86_64")]
                 if let Some(v3) = pulp::x86::V3::try_new() {
                     let mut out = vec![u32::MAX; len];
-                    let kept = v3.vectorize(|| Avx2(v3).keep(&c, &d2, h2, &mut out));
+                    let kept = v3.vectorize(|| Avx2(v3).keep(&c, &d2, h2, &mut out, None));
                     assert_eq!(&out[..kept], &want[..], "avx2, {len} candidates");
+                    let mut kd = vec![T::of(-1.0); len];
+                    let kept = v3.vectorize(|| Avx2(v3).keep(&c, &d2, h2, &mut out, Some(&mut kd)));
+                    assert_eq!(&out[..kept], &want[..], "avx2, {len} candidates");
+                    assert_eq!(&kd[..kept], &want_d2[..], "avx2, {len} distances");
                 }
             }
         }

@@ -1,13 +1,15 @@
 //! Density: by summation, and the continuity equation's rate.
 
 use super::pairs::for_each_pair;
-use crate::neighbour_search::NeighbourList;
+use crate::executor::Executor;
+use crate::neighbour_search::{self, Grid, ListSum, NeighbourList};
 use nalgebra::SVector;
 use sph_boundaries::{WallSample, Walls};
 use sph_core::kernels::{Kernel, KernelVisitor};
 use sph_core::lanes::{Arch, BLOCK, Lanes, Scalar, Simd, WithSimd, join};
 use sph_core::model::{Continuity, Model};
-use sph_core::{Displace, Real};
+use sph_core::{Displace, Domain, Real};
+use std::marker::PhantomData;
 
 /// `rho_i = sum_j m_j W(|x_i - x_j|)` over the neighbours (i itself
 /// included), plus the wall's share when the boundary model has one: one
@@ -88,6 +90,25 @@ pub fn weighted_densities<T: Real, const D: usize, P: Displace<T, D>>(
         m: (m, weight),
     };
     sum.into(model, rho);
+    add_walls(walls, start, wall, rho);
+}
+
+/// [`densities`] from the sums that [`lists_and_densities`] left in
+/// `lists` (built at the current positions, with this model's kernel and
+/// these masses), plus the walls' share: no pass over the pairs. Lists
+/// built without sums give NaN, which the density check stops the step
+/// on.
+#[inline]
+pub fn listed_densities<T: Real, const D: usize>(
+    walls: &Walls<T, D>,
+    start: usize,
+    lists: &NeighbourList,
+    wall: &[Option<WallSample<T, D>>],
+    rho: &mut [T],
+) {
+    for (k, r) in rho.iter_mut().enumerate() {
+        *r = lists.sum(start + k).unwrap_or_else(|| T::of(f64::NAN));
+    }
     add_walls(walls, start, wall, rho);
 }
 
@@ -224,33 +245,184 @@ where
             x,
             m,
         } = self.sum;
-        let w = l.width();
-        let zero = l.splat(T::zero());
         for (k, out) in self.out.iter_mut().enumerate() {
             let i = start + k;
             let xi = x[i];
-            let mut acc = [zero; BLOCK];
-            let (mut d2, mut mass) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
-            for block in lists(i).chunks(BLOCK) {
-                for (b, &j) in block.iter().enumerate() {
-                    let j = j as usize;
-                    d2[b] = disp.displacement(&xi, &x[j]).norm_squared();
-                    mass[b] = m.mass(j);
-                }
-                mass[block.len()..].fill(T::zero());
-                for (v, a) in acc.iter_mut().enumerate().take(vectors) {
-                    let lanes = v * w..(v + 1) * w;
-                    let wij = self.kernel.w_lanes(l, l.sqrt(l.load(&d2[lanes.clone()])));
-                    *a = l.add(*a, l.mul(l.load(&mass[lanes]), wij));
-                }
-            }
-            let mut partials = [T::zero(); BLOCK];
-            for (v, a) in acc.iter().enumerate().take(vectors) {
-                l.store(*a, &mut partials[v * w..(v + 1) * w]);
-            }
-            *out = join(&partials);
+            let list = lists(i);
+            *out = lane_sum(l, vectors, self.kernel, list.len(), |b| {
+                let j = list[b] as usize;
+                (disp.displacement(&xi, &x[j]).norm_squared(), m.mass(j))
+            });
         }
     }
+}
+
+/// `sum_k mass_k W(sqrt(d2_k))` over a particle's `n` neighbours, `pair(k)
+/// = (d2_k, mass_k)` in list order, by lanes with `vectors` vectors of `l`
+/// to a block: each block's squared distances and masses gathered, then
+/// roots, kernel values and products by lanes. A short block's missing
+/// neighbours have mass 0: they add +0.
+#[inline(always)]
+fn lane_sum<S: Simd, T: Real, const D: usize, K: Kernel<T, D>>(
+    l: Lanes<S, T>,
+    vectors: usize,
+    kernel: &K,
+    n: usize,
+    mut pair: impl FnMut(usize) -> (T, T),
+) -> T {
+    let w = l.width();
+    let zero = l.splat(T::zero());
+    let mut acc = [zero; BLOCK];
+    let (mut d2, mut mass) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
+    for start in (0..n).step_by(BLOCK) {
+        let len = BLOCK.min(n - start);
+        for b in 0..len {
+            (d2[b], mass[b]) = pair(start + b);
+        }
+        mass[len..].fill(T::zero());
+        for (v, a) in acc.iter_mut().enumerate().take(vectors) {
+            let lanes = v * w..(v + 1) * w;
+            let wij = kernel.w_lanes(l, l.sqrt(l.load(&d2[lanes.clone()])));
+            *a = l.add(*a, l.mul(l.load(&mass[lanes]), wij));
+        }
+    }
+    let mut partials = [T::zero(); BLOCK];
+    for (v, a) in acc.iter().enumerate().take(vectors) {
+        l.store(*a, &mut partials[v * w..(v + 1) * w]);
+    }
+    join(&partials)
+}
+
+/// The fluid part of the summed density as a [`ListSum`]: each particle's
+/// `sum_j m_j W(|x_i - x_j|)` over its fresh list, the same lanes and
+/// order as [`densities`], so bit for bit its sums.
+struct FluidDensity<'a, T, const D: usize, K> {
+    kernel: &'a K,
+    m: &'a [T],
+    dimension: PhantomData<[(); D]>,
+}
+
+impl<T: Real, const D: usize, K: Kernel<T, D>> ListSum<T> for FluidDensity<'_, T, D, K> {
+    #[inline(always)]
+    fn sum<S: Simd>(&self, simd: S, _: usize, neighbours: &[u32], d2: &[T]) -> T {
+        let l = Lanes::<S, T>::new(simd);
+        match l.per_block() {
+            Some(vectors) => self.by_lanes(l, vectors, neighbours, d2),
+            None => self.by_lanes(
+                Lanes::<Scalar, T>::new(Scalar::new()),
+                BLOCK,
+                neighbours,
+                d2,
+            ),
+        }
+    }
+}
+
+impl<T: Real, const D: usize, K: Kernel<T, D>> FluidDensity<'_, T, D, K> {
+    /// [`lane_sum`]'s lanes and order over squared distances already in
+    /// list order: a whole block's loaded where they lie and its masses
+    /// gathered by value; the last, short block through arrays padded
+    /// with mass 0 (and distance 0, whose kernel value is finite).
+    #[inline(always)]
+    fn by_lanes<S: Simd>(&self, l: Lanes<S, T>, vectors: usize, nb: &[u32], d2: &[T]) -> T {
+        let w = l.width();
+        let zero = l.splat(T::zero());
+        let mut acc = [zero; BLOCK];
+        let (blocks, rest) = nb.as_chunks::<BLOCK>();
+        for (k, block) in blocks.iter().enumerate() {
+            let mut mass = [T::zero(); BLOCK];
+            for (m, &j) in mass.iter_mut().zip(block) {
+                *m = self.m[j as usize];
+            }
+            self.add(l, vectors, &mut acc, &d2[k * BLOCK..(k + 1) * BLOCK], &mass);
+        }
+        if !rest.is_empty() {
+            let start = blocks.len() * BLOCK;
+            let (mut tail_d2, mut mass) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
+            for (b, &j) in rest.iter().enumerate() {
+                tail_d2[b] = d2[start + b];
+                mass[b] = self.m[j as usize];
+            }
+            self.add(l, vectors, &mut acc, &tail_d2, &mass);
+        }
+        let mut partials = [T::zero(); BLOCK];
+        for (v, a) in acc.iter().enumerate().take(vectors) {
+            l.store(*a, &mut partials[v * w..(v + 1) * w]);
+        }
+        join(&partials)
+    }
+
+    /// One block's `mass W(sqrt(d2))` added to the partial sums.
+    #[inline(always)]
+    fn add<S: Simd>(
+        &self,
+        l: Lanes<S, T>,
+        vectors: usize,
+        acc: &mut [T::V<S>; BLOCK],
+        d2: &[T],
+        mass: &[T; BLOCK],
+    ) {
+        let w = l.width();
+        for (v, a) in acc.iter_mut().enumerate().take(vectors) {
+            let lanes = v * w..(v + 1) * w;
+            let wij = self.kernel.w_lanes(l, l.sqrt(l.load(&d2[lanes.clone()])));
+            *a = l.add(*a, l.mul(l.load(&mass[lanes]), wij));
+        }
+    }
+}
+
+/// The neighbour lists of `x` for the model's support
+/// ([`neighbour_search::build`]), each particle's fluid density `sum_j m_j
+/// W(|x_i - x_j|)` summed as its list is filtered ([`FluidDensity`], read
+/// back with [`NeighbourList::sum`]): bit for bit the lists of `build` and
+/// the sums of [`densities`], without a second pass over the pairs.
+#[allow(clippy::too_many_arguments)] // the search's inputs and outputs, and the masses
+pub fn lists_and_densities<T: Real, const D: usize, X: Executor>(
+    exec: &X,
+    model: &Model<T, D>,
+    domain: &Domain<T, D>,
+    x: &[SVector<T, D>],
+    m: &[T],
+    grid: &mut Grid<D>,
+    list: &mut NeighbourList,
+) {
+    struct Build<'a, T: Real, const D: usize, X> {
+        exec: &'a X,
+        domain: &'a Domain<T, D>,
+        h: T,
+        x: &'a [SVector<T, D>],
+        m: &'a [T],
+        grid: &'a mut Grid<D>,
+        list: &'a mut NeighbourList,
+    }
+    impl<T: Real, const D: usize, X: Executor> KernelVisitor<T, D> for Build<'_, T, D, X> {
+        type Output = ();
+        fn visit<K: Kernel<T, D>>(self, kernel: &K) {
+            let sum = FluidDensity {
+                kernel,
+                m: self.m,
+                dimension: PhantomData,
+            };
+            neighbour_search::build_with_sums(
+                self.exec,
+                self.domain,
+                self.x,
+                self.h,
+                self.grid,
+                self.list,
+                Some(&sum),
+            );
+        }
+    }
+    model.density.kernel.visit(Build {
+        exec,
+        domain,
+        h: model.h,
+        x,
+        m,
+        grid,
+        list,
+    });
 }
 
 /// The continuity equation's `d rho_i / dt` (the model's [`Continuity`]):
@@ -343,5 +515,72 @@ impl<T: Real, const D: usize, P: Displace<T, D>> KernelVisitor<T, D> for Rate<'_
             diffusion -= excess * (self.m[j] / self.rho[j]) * d2 * gf / (d2 + c.eta2);
         });
         flux + diffusion * c.diffusion
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Contract: the densities the neighbour search sums as it filters
+    //! ([`lists_and_densities`], read back by the density stage) are bit
+    //! for bit the sums over the same lists ([`densities`]), and its lists
+    //! bit for bit [`neighbour_search::build`]'s, on random scenes (every
+    //! kernel, boundary model and equation of state), 2D and 3D, f32 and
+    //! f64.
+
+    use super::*;
+    use crate::{CpuSolver, Serial};
+    use proptest::prelude::*;
+    use sph_core::Solver;
+    use sph_core::scene::Scene;
+    use sph_test_support::scenes::{SceneSpace, scenes};
+
+    fn check<T: Real, const D: usize>(scene: &Scene) -> Result<(), TestCaseError> {
+        let Ok(mut s) = CpuSolver::<T, D, Serial>::new(scene, Serial) else {
+            return Ok(());
+        };
+        for _ in 0..3 {
+            if s.step().is_err() {
+                return Ok(());
+            }
+        }
+        s.neighbour_stage();
+        if !s.neighbours.has_sums() {
+            // The continuity density: nothing summed.
+            prop_assert!(s.model.density.continuity.is_some());
+            return Ok(());
+        }
+        s.density_stage();
+        let mut grid = Grid::default();
+        let mut plain = NeighbourList::default();
+        let domain = s.model.domain;
+        neighbour_search::build(&Serial, &domain, &s.x, s.model.h, &mut grid, &mut plain);
+        prop_assert!(!plain.has_sums());
+        let n = s.x.len();
+        for i in 0..n {
+            prop_assert_eq!(plain.of(i), s.neighbours.of(i), "particle {}'s list", i);
+        }
+        let mut rho = vec![T::zero(); n];
+        densities(
+            &s.model, &domain, &s.walls, 0, &plain, &s.x, &s.m, &s.wall, &mut rho,
+        );
+        let bits = |r: &[T]| bytemuck::cast_slice::<T, u8>(r).to_vec();
+        prop_assert_eq!(bits(&rho), bits(&s.rho_new));
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        #[test]
+        fn the_searchs_sums_are_the_density_stages_2d(scene in scenes::<2>(SceneSpace::smooth::<2>())) {
+            check::<f32, 2>(&scene)?;
+            check::<f64, 2>(&scene)?;
+        }
+
+        #[test]
+        fn the_searchs_sums_are_the_density_stages_3d(scene in scenes::<3>(SceneSpace::smooth::<3>())) {
+            check::<f32, 3>(&scene)?;
+            check::<f64, 3>(&scene)?;
+        }
     }
 }

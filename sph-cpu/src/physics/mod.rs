@@ -8,7 +8,9 @@ mod pair_sums;
 mod pairs;
 mod shifting;
 
-pub use density::{densities, density, density_rate, weighted_densities};
+pub use density::{
+    densities, density, density_rate, listed_densities, lists_and_densities, weighted_densities,
+};
 pub(crate) use forces::force_state;
 pub use forces::{
     Own, State, pressure_acceleration, pressure_pair, viscosity_acceleration, viscosity_pair,

@@ -111,7 +111,8 @@ pub(crate) fn reorder<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, 
 /// The grid and the neighbour lists: cells from the positions (`D`
 /// products and floors), the counting sort over the hash table, every
 /// candidate's distance against the support (written, kept or not: the
-/// branch-free filter), the lists written; and the wall samples.
+/// branch-free filter), the lists written; and the wall samples. Where
+/// the search sums the density, its pairs too.
 pub(crate) fn neighbours<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X>) -> Work {
     let z = Sizes::of(s);
     let candidates = s.neighbours.candidates() as f64;
@@ -126,15 +127,28 @@ pub(crate) fn neighbours<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, 
     } else {
         0.0
     };
-    Work {
+    let search = Work {
         bytes: z.n * (cells + walls) + sort + 4.0 * candidates + 4.0 * z.n,
         flops: z.n * 2.0 * z.d + candidates * (3.0 * z.d - 1.0),
+    };
+    if s.neighbours.has_sums() {
+        // The summed density's pairs, on the filter's squared distances:
+        // root, kernel, product and sum; the sums written.
+        let w = s.model.density.kernel.kind().flops().w;
+        search
+            + Work {
+                bytes: z.n * z.s,
+                flops: z.pairs * (w + 3.0),
+            }
+    } else {
+        search
     }
 }
 
 /// The summed density (each pair `m_j W`, its distance and root) and the
-/// equation of state; or, with the continuity equation, the carried
-/// densities and pressures copied.
+/// equation of state, or only the walls' share and the equation of state
+/// where the search summed the pairs; or, with the continuity equation,
+/// the carried densities and pressures copied.
 pub(crate) fn density<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, X>) -> Work {
     let z = Sizes::of(s);
     if s.model.density.continuity.is_some() {
@@ -146,6 +160,10 @@ pub(crate) fn density<T: Real, const D: usize, X: Executor>(s: &CpuSolver<T, D, 
     } else {
         0.0
     };
+    if s.neighbours.has_sums() {
+        // The search's sums read, the walls' share added.
+        return z.particles(4.0 * z.s, 1.0 + eos);
+    }
     z.pair_pass(z.distance() + w + 2.0) + z.particles(z.v() + 3.0 * z.s, eos)
 }
 
@@ -562,33 +580,39 @@ mod tests {
     }
 
     /// Contract: the stage clocks carry the models' counts, which follow
-    /// the module's rules: the summed density of a step is the lists
-    /// (four bytes a pair and a particle), positions, masses, densities
-    /// and pressures once, and `3 D + W + 2` operations a pair and the
-    /// equation of state's three a particle; the neighbour search counts
-    /// its candidates, at least the pairs kept.
+    /// the module's rules: the summed density of a step, summed by the
+    /// neighbour search, is there `W + 3` operations a pair (root, kernel,
+    /// product and sum on the filter's squared distances) and the sums
+    /// written; the density stage reads them, writes densities and
+    /// pressures and adds the walls' share (four reals and one operation a
+    /// particle, and the equation of state's three); the search counts its
+    /// candidates, at least the pairs kept.
     #[test]
     fn the_clocks_carry_the_counted_work() {
         let toml = include_str!("../../../scenes/dam-break-2d.toml");
         let mut s = CpuSolver::<f32, 2, Serial>::new(&scene(toml), Serial)
             .unwrap_or_else(|e| panic!("{e}"));
         s.step().unwrap_or_else(|e| panic!("{e}"));
+        assert!(s.neighbours.has_sums());
         let (n, pairs) = (s.x.len() as f64, s.neighbours.pairs() as f64);
         let times = s.stage_times();
         let density = times.iter().find(|t| t.name == "density");
         let density = density.unwrap_or_else(|| panic!("{times:?}"));
         let w = s.model.density.kernel.kind().flops().w;
-        assert_eq!(density.bytes, 4.0 * pairs + 4.0 * n + n * (8.0 + 12.0));
-        assert_eq!(density.flops, pairs * (6.0 + w + 2.0) + 3.0 * n);
+        assert_eq!(density.bytes, n * 16.0);
+        assert_eq!(density.flops, n * (1.0 + 3.0));
         let search = times.iter().find(|t| t.name == "neighbours");
         let search = search.unwrap_or_else(|| panic!("{times:?}"));
         let candidates = s.neighbours.candidates() as f64;
         assert!(candidates >= pairs, "{candidates} < {pairs}");
-        assert!(search.flops >= candidates * 5.0, "{search:?}");
+        assert!(
+            search.flops >= candidates * 5.0 + pairs * (w + 3.0),
+            "{search:?}"
+        );
         for t in &times {
             assert!(t.bytes >= 0.0 && t.flops >= 0.0, "{t:?}");
         }
         let forces = times.iter().find(|t| t.name == "forces");
-        assert!(forces.is_some_and(|f| f.flops > density.flops), "{times:?}");
+        assert!(forces.is_some_and(|f| f.flops > search.flops), "{times:?}");
     }
 }
