@@ -152,6 +152,72 @@ struct Block<T, const D: usize> {
     v: [[T; BLOCK]; D],
 }
 
+impl<T: Real, const D: usize> Block<T, D> {
+    /// Particle `i`'s neighbours `block` (at most [`BLOCK`]) gathered
+    /// field by field, each field a loop over the whole block (unrolled,
+    /// so that the arrays stay in registers and the lanes are built from
+    /// them, not stored and loaded back), velocities, pressures (`p_j /
+    /// rho_j^2` where `SYMMETRIC`) and densities where `(v, p, rho)` asks
+    /// for them.
+    #[inline(always)]
+    fn gather<P: Displace<T, D>, const SYMMETRIC: bool>(
+        run: &Run<'_, T, D, P>,
+        i: usize,
+        block: &[u32],
+        (needs_v, needs_p, needs_rho): (bool, bool, bool),
+    ) -> Self {
+        let s = run.s;
+        let xi = s.x[i];
+        let mut js = [i; BLOCK];
+        for (slot, j) in js.iter_mut().enumerate() {
+            if let Some(&k) = block.get(slot) {
+                *j = k as usize;
+            }
+        }
+        let zeros = [T::zero(); BLOCK];
+        let mut b = Self {
+            r: [zeros; D],
+            d2: zeros,
+            m: zeros,
+            volume: zeros,
+            p: zeros,
+            rho: zeros,
+            v: [zeros; D],
+        };
+        for (slot, &j) in js.iter().enumerate() {
+            let r = run.disp.displacement(&xi, &s.x[j]);
+            for c in 0..D {
+                b.r[c][slot] = r[c];
+            }
+            b.d2[slot] = r.norm_squared();
+        }
+        for (slot, &j) in js.iter().enumerate() {
+            b.m[slot] = if j == i { T::zero() } else { s.m[j] };
+        }
+        for (slot, &j) in js.iter().enumerate() {
+            b.volume[slot] = if j == i { T::zero() } else { s.volume[j] };
+        }
+        if needs_v {
+            for (slot, &j) in js.iter().enumerate() {
+                for c in 0..D {
+                    b.v[c][slot] = s.v[j][c];
+                }
+            }
+        }
+        if needs_p {
+            for (slot, &j) in js.iter().enumerate() {
+                b.p[slot] = if SYMMETRIC { s.p_over_rho2[j] } else { s.p[j] };
+            }
+        }
+        if needs_rho {
+            for (slot, &j) in js.iter().enumerate() {
+                b.rho[slot] = s.rho[j];
+            }
+        }
+        b
+    }
+}
+
 /// By lanes: `volume_j |gf|`, `volume_j` and `gf` a vector of pairs each
 /// (the density diffusion's stiffness bound, `scheme::wcsph::forces`).
 #[inline(always)]
@@ -191,7 +257,6 @@ where
     ) -> PairSums<T, D> {
         let (s, model) = (p.s, p.model);
         let own = Own::of(s, i);
-        let xi = s.x[i];
         let h = model.h;
         let visc = model.viscosity.as_ref();
         // The density kernel's gf is the pressure kernel's where the two
@@ -201,15 +266,6 @@ where
         let w = l.width();
         let zero = l.splat(T::zero());
         let (mut sp, mut sv, mut sk) = ([[zero; BLOCK]; D], [[zero; BLOCK]; D], [zero; BLOCK]);
-        let mut b = Block {
-            r: [[T::zero(); BLOCK]; D],
-            d2: [T::zero(); BLOCK],
-            m: [T::zero(); BLOCK],
-            volume: [T::zero(); BLOCK],
-            p: [T::zero(); BLOCK],
-            rho: [T::zero(); BLOCK],
-            v: [[T::zero(); BLOCK]; D],
-        };
         let own_p = l.splat(if SYMMETRIC { own.p_over_rho2 } else { own.p });
         let own_rho = l.splat(own.rho);
         let own_v: [T::V<S>; D] = std::array::from_fn(|c| l.splat(own.v[c]));
@@ -231,28 +287,7 @@ where
         );
         let needs_gf = needs_p || needs_rho || (p.terms.stiffness && shared);
         for block in p.lists.of(i).chunks(BLOCK) {
-            for slot in 0..BLOCK {
-                let j = block.get(slot).map_or(i, |&j| j as usize);
-                let r = p.disp.displacement(&xi, &s.x[j]);
-                for c in 0..D {
-                    b.r[c][slot] = r[c];
-                }
-                b.d2[slot] = r.norm_squared();
-                let other = j != i;
-                b.m[slot] = if other { s.m[j] } else { T::zero() };
-                b.volume[slot] = if other { s.volume[j] } else { T::zero() };
-                if needs_v {
-                    for c in 0..D {
-                        b.v[c][slot] = s.v[j][c];
-                    }
-                }
-                if needs_p {
-                    b.p[slot] = if SYMMETRIC { s.p_over_rho2[j] } else { s.p[j] };
-                }
-                if needs_rho {
-                    b.rho[slot] = s.rho[j];
-                }
-            }
+            let b = Block::gather::<_, SYMMETRIC>(p, i, block, (needs_v, needs_p, needs_rho));
             for v in 0..vectors {
                 let lanes = v * w..(v + 1) * w;
                 let load = |x: &[T; BLOCK]| l.load(&x[lanes.clone()]);
