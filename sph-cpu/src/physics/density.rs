@@ -373,9 +373,10 @@ impl<T: Real, const D: usize, K: Kernel<T, D>> FluidDensity<'_, T, D, K> {
 
 /// The neighbour lists of `x` for the model's support
 /// ([`neighbour_search::build`]), each particle's fluid density `sum_j m_j
-/// W(|x_i - x_j|)` summed as its list is filtered ([`FluidDensity`], read
-/// back with [`NeighbourList::sum`]): bit for bit the lists of `build` and
-/// the sums of [`densities`], without a second pass over the pairs.
+/// W(|x_i - x_j|)` summed as its list is filtered (by lanes over the kept
+/// squared distances, read back with [`NeighbourList::sum`]): bit for bit
+/// the lists of `build` and the sums of [`densities`], without a second
+/// pass over the pairs.
 #[allow(clippy::too_many_arguments)] // the search's inputs and outputs, and the masses
 pub fn lists_and_densities<T: Real, const D: usize, X: Executor>(
     exec: &X,
