@@ -356,6 +356,32 @@ pub fn build_with_sums<T: Real, const D: usize, X: Executor, L: ListSum<T>>(
     list: &mut NeighbourList,
     sum: Option<&L>,
 ) {
+    build_on(Isa::Best, exec, domain, x, h, grid, list, sum);
+}
+
+/// The instruction set the list build runs its filter and sums under.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Isa {
+    /// AVX2 where the machine has it (detected at run time), else scalar.
+    Best,
+    /// The scalar filter and sums, whatever the machine has (for the tests
+    /// of the fallback).
+    #[cfg_attr(not(test), allow(dead_code))]
+    Scalar,
+}
+
+/// [`build_with_sums`] under `isa`.
+#[allow(clippy::too_many_arguments)] // build_with_sums's, and the instruction set
+pub(crate) fn build_on<T: Real, const D: usize, X: Executor, L: ListSum<T>>(
+    isa: Isa,
+    exec: &X,
+    domain: &Domain<T, D>,
+    x: &[SVector<T, D>],
+    h: T,
+    grid: &mut Grid<D>,
+    list: &mut NeighbourList,
+    sum: Option<&L>,
+) {
     let n = x.len();
     let cells = sort(exec, domain, x, h, grid);
     let offsets = stencil::<D>();
@@ -377,7 +403,7 @@ pub fn build_with_sums<T: Real, const D: usize, X: Executor, L: ListSum<T>>(
     exec.for_each(&mut list.chunks, |c, chunk| {
         let range = c * CHUNK..((c + 1) * CHUNK).min(n);
         #[cfg(target_arch = "x86_64")]
-        if let Some(v3) = pulp::x86::V3::try_new() {
+        if let Some(v3) = pulp::x86::V3::try_new().filter(|_| isa == Isa::Best) {
             // The whole chunk under AVX2, so that the distance loops
             // vectorise eight lanes wide too (each lane's arithmetic is
             // the scalar one: no contraction, the same bits).

@@ -2,7 +2,7 @@
 
 use super::pairs::for_each_pair;
 use crate::executor::Executor;
-use crate::neighbour_search::{self, Grid, ListSum, NeighbourList};
+use crate::neighbour_search::{self, Grid, Isa, ListSum, NeighbourList};
 use nalgebra::SVector;
 use sph_boundaries::{WallSample, Walls};
 use sph_core::kernels::{Kernel, KernelVisitor};
@@ -387,7 +387,23 @@ pub fn lists_and_densities<T: Real, const D: usize, X: Executor>(
     grid: &mut Grid<D>,
     list: &mut NeighbourList,
 ) {
+    lists_and_densities_on(Isa::Best, exec, model, domain, x, m, grid, list);
+}
+
+/// [`lists_and_densities`] under instruction set `isa`.
+#[allow(clippy::too_many_arguments)] // lists_and_densities's, and the instruction set
+fn lists_and_densities_on<T: Real, const D: usize, X: Executor>(
+    isa: Isa,
+    exec: &X,
+    model: &Model<T, D>,
+    domain: &Domain<T, D>,
+    x: &[SVector<T, D>],
+    m: &[T],
+    grid: &mut Grid<D>,
+    list: &mut NeighbourList,
+) {
     struct Build<'a, T: Real, const D: usize, X> {
+        isa: Isa,
         exec: &'a X,
         domain: &'a Domain<T, D>,
         h: T,
@@ -404,7 +420,8 @@ pub fn lists_and_densities<T: Real, const D: usize, X: Executor>(
                 m: self.m,
                 dimension: PhantomData,
             };
-            neighbour_search::build_with_sums(
+            neighbour_search::build_on(
+                self.isa,
                 self.exec,
                 self.domain,
                 self.x,
@@ -416,6 +433,7 @@ pub fn lists_and_densities<T: Real, const D: usize, X: Executor>(
         }
     }
     model.density.kernel.visit(Build {
+        isa,
         exec,
         domain,
         h: model.h,
@@ -566,6 +584,28 @@ mod tests {
         );
         let bits = |r: &[T]| bytemuck::cast_slice::<T, u8>(r).to_vec();
         prop_assert_eq!(bits(&rho), bits(&s.rho_new));
+        // The scalar filter and sums (the fallback where AVX2 is missing):
+        // the same lists and sums.
+        let mut scalar = NeighbourList::default();
+        lists_and_densities_on(
+            Isa::Scalar,
+            &Serial,
+            &s.model,
+            &domain,
+            &s.x,
+            &s.m,
+            &mut grid,
+            &mut scalar,
+        );
+        for i in 0..n {
+            prop_assert_eq!(plain.of(i), scalar.of(i), "particle {}'s scalar list", i);
+            prop_assert_eq!(
+                scalar.sum::<T>(i).map(|v| v.as_f64().to_bits()),
+                s.neighbours.sum::<T>(i).map(|v| v.as_f64().to_bits()),
+                "particle {}'s scalar sum",
+                i
+            );
+        }
         Ok(())
     }
 
