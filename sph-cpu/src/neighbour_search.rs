@@ -75,8 +75,9 @@ impl NeighbourList {
         &c.indices[c.offsets[k] as usize..c.offsets[k + 1] as usize]
     }
 
-    /// Particle `i`'s [`ListSum`] from the last build, where that build
-    /// was given one ([`build_with_sums`]); `None` otherwise.
+    /// Particle `i`'s sum from the last build, where that build summed
+    /// over the fresh lists ([`crate::physics::lists_and_densities`]);
+    /// `None` otherwise.
     #[inline]
     #[must_use]
     pub fn sum<T: Real>(&self, i: usize) -> Option<T> {
@@ -87,7 +88,8 @@ impl NeighbourList {
         Some(bytemuck::cast_slice::<f64, T>(&c.sums)[i % CHUNK])
     }
 
-    /// Whether the last build computed a [`ListSum`] for every particle.
+    /// Whether the last build computed a sum for every particle
+    /// ([`sum`](Self::sum)).
     #[must_use]
     pub fn has_sums(&self) -> bool {
         self.summed
@@ -321,14 +323,14 @@ pub fn build<T: Real, const D: usize, X: Executor>(
     grid: &mut Grid<D>,
     list: &mut NeighbourList,
 ) {
-    build_with_sums::<T, D, X, NoSum>(exec, domain, x, h, grid, list, None);
+    build_on::<T, D, X, NoSum>(Isa::Best, exec, domain, x, h, grid, list, None);
 }
 
 /// A sum over each particle's neighbours, `f(r_ij^2)` weighted by what
-/// the neighbour carries, computed by [`build_with_sums`] as each list is
+/// the neighbour carries, computed by [`build_on`] as each list is
 /// filtered, while the list and its squared distances are in cache (the
-/// summed density: `physics::density`).
-pub trait ListSum<T: Real>: Sync {
+/// summed density: `physics::lists_and_densities`).
+pub(crate) trait ListSum<T: Real>: Sync {
     /// Particle `i`'s sum over its `neighbours` (list order, itself
     /// included) at squared distances `d2`, under instruction set `simd`.
     fn sum<S: Simd>(&self, simd: S, i: usize, neighbours: &[u32], d2: &[T]) -> T;
@@ -343,22 +345,6 @@ impl<T: Real> ListSum<T> for NoSum {
     }
 }
 
-/// [`build`], and where `sum` is given, its value for every particle's
-/// fresh list, read back with [`NeighbourList::sum`]. The lists are
-/// [`build`]'s, bit for bit, and the squared distances those of
-/// `Domain::displacement`'s `norm_squared`.
-pub fn build_with_sums<T: Real, const D: usize, X: Executor, L: ListSum<T>>(
-    exec: &X,
-    domain: &Domain<T, D>,
-    x: &[SVector<T, D>],
-    h: T,
-    grid: &mut Grid<D>,
-    list: &mut NeighbourList,
-    sum: Option<&L>,
-) {
-    build_on(Isa::Best, exec, domain, x, h, grid, list, sum);
-}
-
 /// The instruction set the list build runs its filter and sums under.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Isa {
@@ -370,8 +356,11 @@ pub(crate) enum Isa {
     Scalar,
 }
 
-/// [`build_with_sums`] under `isa`.
-#[allow(clippy::too_many_arguments)] // build_with_sums's, and the instruction set
+/// [`build`] under `isa`, and where `sum` is given, its value for every
+/// particle's fresh list, read back with [`NeighbourList::sum`]. The lists
+/// are [`build`]'s, bit for bit, and the squared distances those of
+/// `Domain::displacement`'s `norm_squared`.
+#[allow(clippy::too_many_arguments)] // build's, the instruction set and the sum
 pub(crate) fn build_on<T: Real, const D: usize, X: Executor, L: ListSum<T>>(
     isa: Isa,
     exec: &X,

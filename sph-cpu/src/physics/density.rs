@@ -270,9 +270,7 @@ fn lane_sum<S: Simd, T: Real, const D: usize, K: Kernel<T, D>>(
     n: usize,
     mut pair: impl FnMut(usize) -> (T, T),
 ) -> T {
-    let w = l.width();
-    let zero = l.splat(T::zero());
-    let mut acc = [zero; BLOCK];
+    let mut acc = [l.splat(T::zero()); BLOCK];
     let (mut d2, mut mass) = ([T::zero(); BLOCK], [T::zero(); BLOCK]);
     for start in (0..n).step_by(BLOCK) {
         let len = BLOCK.min(n - start);
@@ -280,12 +278,34 @@ fn lane_sum<S: Simd, T: Real, const D: usize, K: Kernel<T, D>>(
             (d2[b], mass[b]) = pair(start + b);
         }
         mass[len..].fill(T::zero());
-        for (v, a) in acc.iter_mut().enumerate().take(vectors) {
-            let lanes = v * w..(v + 1) * w;
-            let wij = kernel.w_lanes(l, l.sqrt(l.load(&d2[lanes.clone()])));
-            *a = l.add(*a, l.mul(l.load(&mass[lanes]), wij));
-        }
+        add_block(l, vectors, kernel, &mut acc, &d2, &mass);
     }
+    joined(l, vectors, &acc)
+}
+
+/// One block's `mass W(sqrt(d2))` added to the partial sums `acc` (the
+/// block's first `vectors` vectors of `l`).
+#[inline(always)]
+fn add_block<S: Simd, T: Real, const D: usize, K: Kernel<T, D>>(
+    l: Lanes<S, T>,
+    vectors: usize,
+    kernel: &K,
+    acc: &mut [T::V<S>; BLOCK],
+    d2: &[T],
+    mass: &[T; BLOCK],
+) {
+    let w = l.width();
+    for (v, a) in acc.iter_mut().enumerate().take(vectors) {
+        let lanes = v * w..(v + 1) * w;
+        let wij = kernel.w_lanes(l, l.sqrt(l.load(&d2[lanes.clone()])));
+        *a = l.add(*a, l.mul(l.load(&mass[lanes]), wij));
+    }
+}
+
+/// The partial sums `acc` joined in block order ([`join`]).
+#[inline(always)]
+fn joined<S: Simd, T: Real>(l: Lanes<S, T>, vectors: usize, acc: &[T::V<S>; BLOCK]) -> T {
+    let w = l.width();
     let mut partials = [T::zero(); BLOCK];
     for (v, a) in acc.iter().enumerate().take(vectors) {
         l.store(*a, &mut partials[v * w..(v + 1) * w]);
@@ -325,16 +345,15 @@ impl<T: Real, const D: usize, K: Kernel<T, D>> FluidDensity<'_, T, D, K> {
     /// with mass 0 (and distance 0, whose kernel value is finite).
     #[inline(always)]
     fn by_lanes<S: Simd>(&self, l: Lanes<S, T>, vectors: usize, nb: &[u32], d2: &[T]) -> T {
-        let w = l.width();
-        let zero = l.splat(T::zero());
-        let mut acc = [zero; BLOCK];
+        let mut acc = [l.splat(T::zero()); BLOCK];
         let (blocks, rest) = nb.as_chunks::<BLOCK>();
         for (k, block) in blocks.iter().enumerate() {
             let mut mass = [T::zero(); BLOCK];
             for (m, &j) in mass.iter_mut().zip(block) {
                 *m = self.m[j as usize];
             }
-            self.add(l, vectors, &mut acc, &d2[k * BLOCK..(k + 1) * BLOCK], &mass);
+            let d2 = &d2[k * BLOCK..(k + 1) * BLOCK];
+            add_block(l, vectors, self.kernel, &mut acc, d2, &mass);
         }
         if !rest.is_empty() {
             let start = blocks.len() * BLOCK;
@@ -343,31 +362,9 @@ impl<T: Real, const D: usize, K: Kernel<T, D>> FluidDensity<'_, T, D, K> {
                 tail_d2[b] = d2[start + b];
                 mass[b] = self.m[j as usize];
             }
-            self.add(l, vectors, &mut acc, &tail_d2, &mass);
+            add_block(l, vectors, self.kernel, &mut acc, &tail_d2, &mass);
         }
-        let mut partials = [T::zero(); BLOCK];
-        for (v, a) in acc.iter().enumerate().take(vectors) {
-            l.store(*a, &mut partials[v * w..(v + 1) * w]);
-        }
-        join(&partials)
-    }
-
-    /// One block's `mass W(sqrt(d2))` added to the partial sums.
-    #[inline(always)]
-    fn add<S: Simd>(
-        &self,
-        l: Lanes<S, T>,
-        vectors: usize,
-        acc: &mut [T::V<S>; BLOCK],
-        d2: &[T],
-        mass: &[T; BLOCK],
-    ) {
-        let w = l.width();
-        for (v, a) in acc.iter_mut().enumerate().take(vectors) {
-            let lanes = v * w..(v + 1) * w;
-            let wij = self.kernel.w_lanes(l, l.sqrt(l.load(&d2[lanes.clone()])));
-            *a = l.add(*a, l.mul(l.load(&mass[lanes]), wij));
-        }
+        joined(l, vectors, &acc)
     }
 }
 
